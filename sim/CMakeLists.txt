@@ -1,6 +1,7 @@
 tudp_add_library(tudp_sim
   SOURCES
     error.cpp rng.cpp shape.cpp mesh_io.cpp robot_model.cpp kinematics.cpp ik.cpp
+    bullet_util.cpp bullet_multibody.cpp world_robot.cpp world.cpp
   DEPS
     Eigen3::Eigen urdfdom::urdfdom_model assimp::assimp ${TUDP_BULLET_LIBS} Threads::Threads
   SYSTEM_INCLUDES

@@ -1,0 +1,196 @@
+// Building the robot's btMultiBody from a RobotModel: links joined by fixed joints are merged into
+// one rigid group (Bullet needs mass on every link, and fewer links step faster); every movable joint
+// starts a new group. Arm joints get velocity-limited, torque-bounded position servos; the two fingers
+// get force-bounded servos and a gear constraint that mirrors them (Bullet ignores URDF <mimic>).
+#include <BulletDynamics/Featherstone/btMultiBodyGearConstraint.h>
+
+#include <algorithm>
+#include <numbers>
+
+#include "sim/error.h"
+#include "sim/world_impl.h"
+
+namespace tudp::sim {
+namespace {
+
+struct Group {
+  int parent = -1;                // parent group (-1 = base)
+  LinkIndex root;                 // the model link whose frame is the group frame G
+  JointIndex joint;               // the movable joint that starts the group (invalid for the base)
+  Pose X_PJ = Pose::Identity();   // that joint's frame in the parent group's frame
+  double mass = 0.0;
+  Vec3 mass_moment = Vec3::Zero();   // sum of m * com, in G
+  std::vector<std::pair<double, std::pair<Vec3, Mat3>>> members;  // (mass, (com, inertia)) in G
+  std::vector<ShapeInstance> collision;
+};
+
+MassProperties group_mass(const Group& g) {
+  if (g.mass <= 0) return principal_mass_properties(0.0, Vec3::Zero(), Mat3::Identity() * 1e-6);
+  const Vec3 com = g.mass_moment / g.mass;
+  Mat3 I = Mat3::Zero();
+  for (const auto& [m, ci] : g.members) {
+    const Vec3 d = ci.first - com;
+    I += ci.second + m * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+  }
+  return principal_mass_properties(g.mass, com, I);
+}
+
+}  // namespace
+
+VecX panda_ready_pose() {
+  constexpr double kPi = std::numbers::pi;
+  VecX q(7);
+  q << 0, -kPi / 4, 0, -3 * kPi / 4, 0, kPi / 2, kPi / 4;
+  return q;
+}
+
+std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel> model, const RobotConfig& config,
+                                                const PhysicsConfig& physics, ShapeStore& shapes) {
+  auto robot = std::make_unique<World::Impl::Robot>();
+  robot->model = model;
+  robot->config = config;
+  robot->tcp_link = model->find_link(config.tcp_link);
+  robot->tcp_chain = std::make_unique<Chain>(*model, robot->tcp_link);
+  const auto& links = model->links();
+  const auto& joints = model->joints();
+
+  // group every link; links are in depth-first order, so parents come first
+  std::vector<Group> groups;
+  std::vector<int> group_of(links.size(), -1);
+  std::vector<Pose> X_G_link(links.size(), Pose::Identity());
+  Group base;
+  base.root = model->root();
+  groups.push_back(base);  // groups[0] is the base; multibody link = group index - 1
+  group_of[0] = 0;
+  for (size_t l = 1; l < links.size(); ++l) {
+    const Joint& j = model->joint(*links[l].parent_joint);
+    const int pg = group_of[static_cast<size_t>(j.parent.value)];
+    const Pose X_Gp_J = X_G_link[static_cast<size_t>(j.parent.value)] * j.X_PJ;
+    if (j.type == JointType::kFixed) {
+      group_of[l] = pg;
+      X_G_link[l] = X_Gp_J;
+    } else {
+      Group g;
+      g.parent = pg;
+      g.root = LinkIndex{static_cast<int>(l)};
+      g.joint = *links[l].parent_joint;
+      g.X_PJ = X_Gp_J;
+      groups.push_back(g);
+      group_of[l] = static_cast<int>(groups.size()) - 1;
+    }
+  }
+  for (size_t l = 0; l < links.size(); ++l) {
+    Group& g = groups[static_cast<size_t>(group_of[l])];
+    const Pose& X = X_G_link[l];
+    const Inertial& in = links[l].inertial;
+    if (in.mass > 0) {
+      g.mass += in.mass;
+      g.mass_moment += in.mass * (X * in.com);
+      g.members.push_back({in.mass, {X * in.com, X.linear() * in.inertia * X.linear().transpose()}});
+    }
+    for (const auto& s : links[l].collision) g.collision.push_back(ShapeInstance{s.shape, X * s.X_PS, s.color});
+  }
+
+  MbDesc desc;
+  desc.fixed_base = true;
+  desc.X_WL = config.X_WB;
+  desc.base_mass = group_mass(groups[0]);
+  desc.base_collision = groups[0].collision;
+  desc.base_friction = config.link_friction;
+  for (size_t gi = 1; gi < groups.size(); ++gi) {
+    const Group& g = groups[gi];
+    const Joint& j = model->joint(g.joint);
+    if (g.mass <= 0) {
+      throw InputError("URDF '" + model->source() + "': link '" + links[static_cast<size_t>(g.root.value)].name +
+                       "' is moved by joint '" + j.name + "' but has no mass (Bullet needs mass on moving links)");
+    }
+    MbLinkDesc ld;
+    ld.name = links[static_cast<size_t>(g.root.value)].name;
+    ld.parent = g.parent - 1;
+    ld.type = j.type;
+    ld.X_PJ = g.X_PJ;
+    ld.axis = j.axis;
+    ld.mass = group_mass(g);
+    if (j.type == JointType::kPrismatic && ld.mass.mass < config.min_finger_mass_kg) {
+      const double scale = config.min_finger_mass_kg / ld.mass.mass;
+      ld.mass.mass *= scale;
+      ld.mass.principal_inertia *= scale;
+    }
+    ld.collision = g.collision;
+    ld.lower = j.limits.lower;
+    ld.upper = j.limits.upper;
+    const bool finger = j.type == JointType::kPrismatic;
+    ld.surface_friction = finger ? config.finger_friction : config.link_friction;
+    desc.links.push_back(ld);
+  }
+  robot->data = build_multibody(desc, shapes);
+  btMultiBody* mb = robot->data.mb.get();
+
+  // where each model link sits in its group's collider
+  robot->links.resize(links.size());
+  for (size_t l = 0; l < links.size(); ++l) {
+    const int mb_link = group_of[l] - 1;
+    robot->links[l].mb_link = mb_link;
+    robot->links[l].X_CL = robot->data.X_CL[static_cast<size_t>(mb_link + 1)] * X_G_link[l];
+  }
+
+  // arm servos on the TCP chain's joints
+  const double dt = physics.time_step_s;
+  for (const ChainJoint& cj : robot->tcp_chain->joints()) {
+    const Joint& j = model->joint(cj.joint);
+    const int mb_link = group_of[static_cast<size_t>(j.child.value)] - 1;
+    robot->arm_links.push_back(mb_link);
+    auto motor = std::make_unique<btMultiBodyJointMotor>(mb, mb_link, 0.0F, btScalar(j.limits.effort * dt));
+    motor->setRhsClamp(btScalar(j.limits.velocity));
+    robot->arm_motors.push_back(motor.get());
+    robot->data.constraints.push_back(std::move(motor));
+  }
+  // the gripper: the prismatic joints off the TCP chain, the mimic one second
+  std::vector<JointIndex> fingers;
+  for (size_t ji = 0; ji < joints.size(); ++ji) {
+    const Joint& j = joints[ji];
+    if (j.type != JointType::kPrismatic) continue;
+    bool on_chain = false;
+    for (const ChainJoint& cj : robot->tcp_chain->joints()) on_chain |= cj.joint.value == static_cast<int>(ji);
+    if (!on_chain) fingers.push_back(JointIndex{static_cast<int>(ji)});
+  }
+  if (fingers.size() != 2) {
+    throw InputError("URDF '" + model->source() + "': expected 2 prismatic finger joints off the arm, found " +
+                     std::to_string(fingers.size()));
+  }
+  if (model->joint(fingers[0]).mimic) std::swap(fingers[0], fingers[1]);
+  robot->finger_max_q = model->joint(fingers[0]).limits.upper;
+  for (int f = 0; f < 2; ++f) {
+    const Joint& j = model->joint(fingers[static_cast<size_t>(f)]);
+    const int mb_link = group_of[static_cast<size_t>(j.child.value)] - 1;
+    robot->finger_links[f] = mb_link;
+    // soft pad contacts: a rigid squeeze between light links makes the solver creep or eject
+    robot->data.colliders[static_cast<size_t>(mb_link + 1)]->setContactStiffnessAndDamping(
+        btScalar(config.finger_contact_stiffness), btScalar(config.finger_contact_damping));
+      const double force = std::min(config.grasp_force_n, j.limits.effort);
+    auto motor = std::make_unique<btMultiBodyJointMotor>(mb, mb_link, 0.0F, btScalar(force * dt));
+    motor->setRhsClamp(btScalar(j.limits.velocity));
+    robot->finger_motors[f] = motor.get();
+    robot->data.constraints.push_back(std::move(motor));
+  }
+  const Joint& f2 = model->joint(fingers[1]);
+  const double multiplier = f2.mimic ? f2.mimic->multiplier : 1.0;
+  auto gear = std::make_unique<btMultiBodyGearConstraint>(mb, robot->finger_links[0], mb, robot->finger_links[1],
+                                                          btVector3(0, 0, 0), btVector3(0, 0, 0),
+                                                          btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
+  gear->setGearRatio(btScalar(-multiplier));
+  gear->setErp(1.0F);  // full position correction: anything less lets the fingers drift apart
+  gear->setMaxAppliedImpulse(btScalar(200.0 * dt));
+  robot->data.constraints.push_back(std::move(gear));
+
+  robot->q_ref = config.start_q.size() == robot->tcp_chain->dof() ? config.start_q : panda_ready_pose();
+  if (robot->q_ref.size() != robot->tcp_chain->dof()) {
+    throw InputError("robot '" + model->name() + "': the start configuration needs " +
+                     std::to_string(robot->tcp_chain->dof()) + " joint values");
+  }
+  robot->qd_ref = VecX::Zero(robot->q_ref.size());
+  robot->opening_cmd = config.start_opening;
+  return robot;
+}
+
+}  // namespace tudp::sim
