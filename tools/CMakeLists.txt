@@ -1,0 +1,9 @@
+add_executable(tudp-bench main.cpp assets.cpp cmd_info.cpp cmd_bench.cpp cmd_run.cpp)
+target_link_libraries(tudp-bench PRIVATE tudp_eval tudp_policy tudp_sim CLI11::CLI11 nlohmann_json::nlohmann_json
+                      yaml-cpp fcl ${OMPL_LIBRARIES} ${OpenCV_LIBS})
+target_include_directories(tudp-bench PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+target_include_directories(tudp-bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+target_compile_options(tudp-bench PRIVATE ${TUDP_WARNINGS})
+target_compile_definitions(tudp-bench PRIVATE TUDP_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+# the binary sits at build/tudp-bench, where the README's commands expect it
+set_target_properties(tudp-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

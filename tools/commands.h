@@ -1,0 +1,20 @@
+// The subcommands of tudp-bench. Each add_* registers its options on `app` and, when chosen, sets
+// `action` to the function main runs after parsing. Actions return the process exit code.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <filesystem>
+#include <functional>
+
+namespace tudp::tools {
+
+using Action = std::function<int()>;
+
+void add_info_command(CLI::App& app, Action& action);
+void add_bench_command(CLI::App& app, Action& action);
+void add_run_command(CLI::App& app, Action& action);
+
+// the project's assets: $TUDP_ASSETS if set, else the source tree's assets/ this binary was built from.
+std::filesystem::path assets_dir();
+
+}  // namespace tudp::tools

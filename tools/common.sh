@@ -1,0 +1,18 @@
+# Shared by tools/run.sh and tools/test.sh (sourced, not run): set-up, configure and build.
+# BUILD_DIR (default build) and JOBS (default: the core count) may be set by the caller.
+set -euo pipefail
+
+repo_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
+
+tudp_build() {
+  local root build jobs
+  root=$(repo_root)
+  build=${BUILD_DIR:-$root/build}
+  jobs=${JOBS:-$(nproc)}
+  bash "$root/tools/setup.sh"
+  cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$build" -j "$jobs"
+}
+
+# torch and OpenBLAS must not fight over the cores (ENVIRONMENT.md)
+export OPENBLAS_NUM_THREADS=${OPENBLAS_NUM_THREADS:-1}
