@@ -3,9 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <fstream>
 #include <numbers>
 
 #include "sim/ik.h"
+#include "sim/mesh_io.h"
 #include "tests/sim/test_assets.h"
 
 namespace tudp::sim {
@@ -258,6 +260,61 @@ TEST(WorldTest, PhysicsFaultIsContainedAndResetRecovers) {
   world->reset();
   EXPECT_TRUE(world->step(240).ok);
   EXPECT_NEAR(world->body_pose(box).translation().z(), 0.752 + 0.025, 2e-3);
+}
+
+
+// a mesh body: a 6 cm octahedron written as OBJ, loaded through assimp, simulated as its convex hull
+TEST(WorldTest, MeshBodyRestsOnTheTableAtItsHullHeight) {
+  const auto path = std::filesystem::temp_directory_path() / "tudp_world_test_octahedron.obj";
+  {
+    std::ofstream obj(path);
+    obj << "v 0.03 0 0\nv -0.03 0 0\nv 0 0.03 0\nv 0 -0.03 0\nv 0 0 0.03\nv 0 0 -0.03\n"
+        << "f 1 3 5\nf 3 2 5\nf 2 4 5\nf 4 1 5\nf 3 1 6\nf 2 3 6\nf 4 2 6\nf 1 4 6\n";
+  }
+  const auto meshes = load_mesh_file(path);
+  ASSERT_EQ(meshes.size(), 1U);
+  EXPECT_NEAR(shape_volume(Mesh{meshes[0]}), 4.0 / 3.0 * std::pow(0.03, 3), 1e-9);
+  auto world = make_world();
+  BodySpec b;
+  b.name = "octahedron";
+  b.mass_kg = 0.05;
+  b.shapes.push_back(ShapeInstance{Mesh{meshes[0], MeshCollision::kConvexHull}, Pose::Identity(), Rgba{}});
+  b.X_W = make_pose(Vec3(0.3, 0.1, 0.9), Quat(Eigen::AngleAxisd(0.4, Vec3(1, 0.3, 0).normalized())));
+  const BodyId id = world->add_body(b);
+  ASSERT_TRUE(world->step(960).ok);
+  // dropped tilted, it topples onto a face: its centre rests one inradius (0.03 / sqrt 3) above the top
+  const double z = world->body_pose(id).translation().z() - 0.752;
+  EXPECT_NEAR(z, 0.03 / std::sqrt(3.0), 2e-3);
+  EXPECT_LT(world->body_linear_velocity(id).norm(), 1e-2);
+}
+
+// a spring-loaded button: pressed down by a force, it returns when released
+TEST(WorldTest, SpringButtonReturnsWhenReleased) {
+  auto world = make_world();
+  ArticulationSpec a;
+  a.name = "button";
+  a.X_W = make_pose(Vec3(0.3, -0.2, 0.752));
+  a.base_shapes = {{Box{Vec3(0.04, 0.04, 0.01)}, make_pose(Vec3(0, 0, 0.01)), Rgba{}}};
+  ArticulationLinkSpec cap;
+  cap.name = "cap";
+  cap.X_PJ = make_pose(Vec3(0, 0, 0.03));
+  cap.axis = -Vec3::UnitZ();  // q > 0 is pressed
+  cap.lower = 0.0;
+  cap.upper = 0.01;
+  cap.mass_kg = 0.02;
+  cap.spring_stiffness = 200.0;
+  cap.damping = 1.0;
+  cap.shapes = {{Cylinder{0.02, 0.01}, Pose::Identity(), Rgba{1, 0, 0, 1}}};
+  a.links.push_back(cap);
+  const ArticulationId id = world->add_articulation(a);
+  const PartId part = world->articulation_part(id, 0);
+  for (int i = 0; i < 120; ++i) {
+    world->apply_force(part, Vec3(0, 0, -5));
+    world->step();
+  }
+  EXPECT_NEAR(world->joint_position(id, 0), 0.01, 1e-3) << "pressed to its limit";
+  world->step(240);
+  EXPECT_LT(world->joint_position(id, 0), 2e-3) << "released, the spring pushes it back";
 }
 
 }  // namespace
