@@ -2,8 +2,9 @@ tudp_add_library(tudp_sim
   SOURCES
     error.cpp rng.cpp shape.cpp mesh_io.cpp robot_model.cpp kinematics.cpp ik.cpp
     bullet_util.cpp bullet_multibody.cpp world_robot.cpp world.cpp bench_physics.cpp egl_context.cpp
+    action.cpp collision.cpp trajectory.cpp planner.cpp executor.cpp bench_motion.cpp
   DEPS
     Eigen3::Eigen urdfdom::urdfdom_model assimp::assimp ${TUDP_BULLET_LIBS} OpenGL::OpenGL ${CMAKE_DL_LIBS}
-    Threads::Threads
+    fcl ${OMPL_LIBRARIES} Threads::Threads
   SYSTEM_INCLUDES
-    ${BULLET_INCLUDE_DIRS})
+    ${BULLET_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS})

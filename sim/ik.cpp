@@ -1,6 +1,7 @@
 #include "sim/ik.h"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <limits>
 
 #include "sim/error.h"
@@ -47,11 +48,13 @@ Attempt descend(const Chain& chain, const Pose& X_target, VecX q, const VecX& re
       dq = H.ldlt().solve(JtW * e);
       // null-space pull toward the rest posture, (I - J+ J)(rest - q), while far from the target and in
       // the first half of the iterations: near the target it would stall convergence against the limits
-      const bool far = a.position_error > 10 * o.position_tolerance || a.rotation_error > 10 * o.rotation_tolerance;
+      const bool far =
+          a.position_error > 10 * o.position_tolerance || a.rotation_error > 10 * o.rotation_tolerance;
       if (o.nullspace_gain > 0 && far && 2 * it < o.max_iterations) {
         Eigen::Matrix<double, 6, 6> JJt = J * J.transpose();
         JJt.diagonal().array() += 1e-6;
-        const Eigen::MatrixXd Jpinv = J.transpose() * JJt.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
+        const Eigen::MatrixXd Jpinv =
+            J.transpose() * JJt.ldlt().solve(Eigen::Matrix<double, 6, 6>::Identity());
         dq += o.nullspace_gain * (Eigen::MatrixXd::Identity(n, n) - Jpinv * J) * (rest - q);
       }
       bool locked = false;
@@ -73,14 +76,16 @@ Attempt descend(const Chain& chain, const Pose& X_target, VecX q, const VecX& re
 }
 
 bool better(const Attempt& a, const Attempt& b, double rotation_weight) {
-  return a.position_error + rotation_weight * a.rotation_error < b.position_error + rotation_weight * b.rotation_error;
+  return a.position_error + rotation_weight * a.rotation_error <
+         b.position_error + rotation_weight * b.rotation_error;
 }
 
 }  // namespace
 
 IkResult solve_ik(const Chain& chain, const Pose& X_RTarget, const VecX& q_start, const IkOptions& options) {
   TUDP_DEMAND(q_start.size() == chain.dof(), "solve_ik: q_start has the wrong size");
-  const VecX rest = options.rest.size() == chain.dof() ? options.rest : VecX((chain.lower() + chain.upper()) / 2);
+  const VecX rest =
+      options.rest.size() == chain.dof() ? options.rest : VecX((chain.lower() + chain.upper()) / 2);
   // starts: q_start, rest, then seeded random configurations inside the limits (10 % margin)
   Rng rng(options.seed);
   const VecX margin = 0.1 * (chain.upper() - chain.lower());
@@ -96,7 +101,8 @@ IkResult solve_ik(const Chain& chain, const Pose& X_RTarget, const VecX& q_start
       q0 = chain.clamp(rest);
     } else {
       q0.resize(chain.dof());
-      for (int i = 0; i < chain.dof(); ++i) q0[i] = rng.uniform(chain.lower()[i] + margin[i], chain.upper()[i] - margin[i]);
+      for (int i = 0; i < chain.dof(); ++i)
+        q0[i] = rng.uniform(chain.lower()[i] + margin[i], chain.upper()[i] - margin[i]);
     }
     Attempt a = descend(chain, X_RTarget, q0, rest, options);
     result.iterations += a.iterations;
@@ -105,10 +111,16 @@ IkResult solve_ik(const Chain& chain, const Pose& X_RTarget, const VecX& q_start
       if (!have_success || (a.q - q_start).squaredNorm() < (best.q - q_start).squaredNorm()) best = a;
       have_success = true;
       if (!options.pick_nearest) break;
+      bool distinct = true;
+      for (const VecX& other : result.solutions) distinct &= (other - a.q).cwiseAbs().maxCoeff() > 1e-3;
+      if (distinct) result.solutions.push_back(a.q);
     } else if (!have_success && (best.q.size() == 0 || better(a, best, options.rotation_weight))) {
       best = a;
     }
   }
+  std::stable_sort(result.solutions.begin(), result.solutions.end(), [&](const VecX& x, const VecX& y) {
+    return (x - q_start).squaredNorm() < (y - q_start).squaredNorm();
+  });
   result.success = have_success;
   result.q = best.q;
   result.position_error = best.position_error;

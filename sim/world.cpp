@@ -1,5 +1,7 @@
 #include "sim/world.h"
 
+#include <BulletDynamics/Featherstone/btMultiBodyFixedConstraint.h>
+
 #include <algorithm>
 #include <cmath>
 
@@ -8,12 +10,15 @@
 
 namespace tudp::sim {
 
-std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel> model, const RobotConfig& config,
-                                                const PhysicsConfig& physics, ShapeStore& shapes);
+std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel> model,
+                                                const RobotConfig& config, const PhysicsConfig& physics,
+                                                ShapeStore& shapes);
 
 namespace {
 
-bool finite3(const btVector3& v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
+bool finite3(const btVector3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
 
 void push(std::vector<double>& out, const btVector3& v) {
   out.push_back(v.x());
@@ -59,7 +64,8 @@ void restore_multibody(const std::vector<double>& in, size_t& k, btMultiBody& mb
 std::string fault_in(const std::string& what, const btVector3& p, const btVector3& v, const btVector3& w,
                      const PhysicsConfig& c) {
   if (!finite3(p) || !finite3(v) || !finite3(w)) return what + " has a non-finite state";
-  if (p.length() > c.fault_distance_m) return what + " left the world (" + std::to_string(p.length()) + " m from the origin)";
+  if (p.length() > c.fault_distance_m)
+    return what + " left the world (" + std::to_string(p.length()) + " m from the origin)";
   if (v.length() > c.fault_speed || w.length() > c.fault_speed) {
     return what + " exploded (speed " + std::to_string(std::max(v.length(), w.length())) + ")";
   }
@@ -101,6 +107,7 @@ void World::Impl::rebuild_containers() {
   if (robot) add_multibody_to_world(robot->data);
   for (auto& b : bodies) world->addRigidBody(b.rb.get());
   for (auto& a : articulations) add_multibody_to_world(a.data);
+  for (auto& g : grasps) world->addMultiBodyConstraint(g.constraint.get());
 }
 
 void World::Impl::sync_multibody(btMultiBody& mb) {
@@ -111,6 +118,7 @@ void World::Impl::sync_multibody(btMultiBody& mb) {
 PartId World::Impl::add_part(PartInfo info, const btCollisionObject* collider, const Pose& X_CP) {
   const PartId id{static_cast<int>(parts.size())};
   info.id = ObjectId{id.value + 1};
+  if (info.kind != PartKind::kRobotLink) collider_part.emplace(collider, id);
   parts.push_back(Part{std::move(info), collider, X_CP});
   return id;
 }
@@ -136,7 +144,8 @@ void World::Impl::apply_articulation_forces() {
     for (int i = 0; i < mb.getNumLinks(); ++i) {
       const ArticulationLinkSpec& l = a.spec.links[static_cast<size_t>(i)];
       if (l.joint == JointType::kFixed) continue;
-      const double tau = -l.spring_stiffness * (mb.getJointPos(i) - l.spring_rest_q) - l.damping * mb.getJointVel(i);
+      const double tau =
+          -l.spring_stiffness * (mb.getJointPos(i) - l.spring_rest_q) - l.damping * mb.getJointVel(i);
       mb.addJointTorque(i, btScalar(tau));
     }
   }
@@ -146,19 +155,21 @@ StepResult World::Impl::check_state() const {
   auto check_mb = [&](const btMultiBody& mb, const std::string& name) -> std::string {
     for (int i = 0; i < mb.getNumLinks(); ++i) {
       const double q = mb.getJointPos(i), qd = mb.getJointVel(i);
-      if (!std::isfinite(q) || !std::isfinite(qd)) return name + " joint " + std::to_string(i) + " is non-finite";
+      if (!std::isfinite(q) || !std::isfinite(qd))
+        return name + " joint " + std::to_string(i) + " is non-finite";
       if (std::abs(qd) > physics.fault_speed) return name + " joint " + std::to_string(i) + " exploded";
     }
     if (mb.hasFixedBase()) return {};
-    return fault_in(name, mb.getBaseWorldTransform().getOrigin(), mb.getBaseVel(), mb.getBaseOmega(), physics);
+    return fault_in(name, mb.getBaseWorldTransform().getOrigin(), mb.getBaseVel(), mb.getBaseOmega(),
+                    physics);
   };
   std::string fault;
   if (robot) fault = check_mb(*robot->data.mb, "robot");
   for (size_t i = 0; fault.empty() && i < bodies.size(); ++i) {
     const btRigidBody& rb = *bodies[i].rb;
     if (rb.isStaticObject()) continue;
-    fault = fault_in("body '" + bodies[i].spec.name + "'", rb.getWorldTransform().getOrigin(), rb.getLinearVelocity(),
-                     rb.getAngularVelocity(), physics);
+    fault = fault_in("body '" + bodies[i].spec.name + "'", rb.getWorldTransform().getOrigin(),
+                     rb.getLinearVelocity(), rb.getAngularVelocity(), physics);
   }
   for (size_t i = 0; fault.empty() && i < articulations.size(); ++i) {
     fault = check_mb(*articulations[i].data.mb, "articulation '" + articulations[i].spec.name + "'");
@@ -213,7 +224,8 @@ World::World(const PhysicsConfig& physics, const TableConfig& table, std::shared
     if (table.floor) {
       BodySpec floor;
       floor.name = "floor";
-      floor.shapes.push_back(ShapeInstance{Box{Vec3(4, 4, 0.05)}, make_pose(Vec3(0, 0, -0.05)), Rgba{0.30F, 0.31F, 0.33F, 1}});
+      floor.shapes.push_back(
+          ShapeInstance{Box{Vec3(4, 4, 0.05)}, make_pose(Vec3(0, 0, -0.05)), Rgba{0.30F, 0.31F, 0.33F, 1}});
       add_body(floor);
     }
   }
@@ -230,7 +242,8 @@ World::~World() {
 BodyId World::add_body(const BodySpec& spec) {
   if (spec.shapes.empty()) throw InputError("body '" + spec.name + "' has no shapes");
   if (!(std::isfinite(spec.mass_kg) && spec.mass_kg >= 0)) {
-    throw InputError("body '" + spec.name + "' has mass " + std::to_string(spec.mass_kg) + " (expected >= 0)");
+    throw InputError("body '" + spec.name + "' has mass " + std::to_string(spec.mass_kg) +
+                     " (expected >= 0)");
   }
   auto& I = *impl_;
   Impl::Body b;
@@ -281,10 +294,13 @@ ArticulationId World::add_articulation(const ArticulationSpec& spec) {
   for (size_t i = 0; i < spec.links.size(); ++i) {
     const ArticulationLinkSpec& l = spec.links[i];
     const std::string where = "articulation '" + spec.name + "', link '" + l.name + "'";
-    if (l.parent >= static_cast<int>(i) || l.parent < -1) throw InputError(where + ": parent must be an earlier link or -1");
+    if (l.parent >= static_cast<int>(i) || l.parent < -1)
+      throw InputError(where + ": parent must be an earlier link or -1");
     if (!(l.mass_kg > 0)) throw InputError(where + ": mass must be > 0");
-    if (l.joint != JointType::kFixed && !(l.lower < l.upper)) throw InputError(where + ": joint limits need lower < upper");
-    if (l.joint != JointType::kFixed && !(l.axis.norm() > 1e-9)) throw InputError(where + ": zero joint axis");
+    if (l.joint != JointType::kFixed && !(l.lower < l.upper))
+      throw InputError(where + ": joint limits need lower < upper");
+    if (l.joint != JointType::kFixed && !(l.axis.norm() > 1e-9))
+      throw InputError(where + ": zero joint axis");
     MbLinkDesc ld;
     ld.name = l.name;
     ld.parent = l.parent;
@@ -322,7 +338,8 @@ ArticulationId World::add_articulation(const ArticulationSpec& spec) {
     info.kind = PartKind::kArticulationLink;
     info.articulation = id;
     info.link = link;
-    info.name = spec.name + "/" + (link < 0 ? std::string("base") : spec.links[static_cast<size_t>(link)].name);
+    info.name =
+        spec.name + "/" + (link < 0 ? std::string("base") : spec.links[static_cast<size_t>(link)].name);
     info.shapes = link < 0 ? spec.base_shapes : spec.links[static_cast<size_t>(link)].shapes;
     info.graspable = link >= 0 && spec.links[static_cast<size_t>(link)].graspable;
     a.parts.push_back(I.add_part(std::move(info), a.data.colliders[static_cast<size_t>(link + 1)].get(),
@@ -338,16 +355,22 @@ ArticulationId World::add_articulation(const ArticulationSpec& spec) {
 // ---------------------------------------------------------------------------------------------------
 // parts
 
-int World::num_parts() const { return static_cast<int>(impl_->parts.size()); }
+int World::num_parts() const {
+  return static_cast<int>(impl_->parts.size());
+}
 
-const PartInfo& World::part(PartId p) const { return impl_->parts.at(static_cast<size_t>(p.value)).info; }
+const PartInfo& World::part(PartId p) const {
+  return impl_->parts.at(static_cast<size_t>(p.value)).info;
+}
 
 Pose World::part_pose(PartId p) const {
   const Impl::Part& part = impl_->parts.at(static_cast<size_t>(p.value));
   return from_bt(part.collider->getWorldTransform()) * part.X_CP;
 }
 
-PartId World::body_part(BodyId b) const { return impl_->bodies.at(static_cast<size_t>(b.value)).part; }
+PartId World::body_part(BodyId b) const {
+  return impl_->bodies.at(static_cast<size_t>(b.value)).part;
+}
 
 PartId World::articulation_part(ArticulationId a, int link) const {
   return impl_->articulations.at(static_cast<size_t>(a.value)).parts.at(static_cast<size_t>(link + 1));
@@ -363,7 +386,9 @@ std::optional<PartId> World::find_part(const std::string& name) const {
 // ---------------------------------------------------------------------------------------------------
 // bodies
 
-int World::num_bodies() const { return static_cast<int>(impl_->bodies.size()); }
+int World::num_bodies() const {
+  return static_cast<int>(impl_->bodies.size());
+}
 
 Pose World::body_pose(BodyId b) const {
   const auto& body = impl_->bodies.at(static_cast<size_t>(b.value));
@@ -387,12 +412,16 @@ void World::set_body_pose(BodyId b, const Pose& X_WB) {
   if (body.rb->getBroadphaseHandle() != nullptr) impl_->world->updateSingleAabb(body.rb.get());
 }
 
-const BodySpec& World::body_spec(BodyId b) const { return impl_->bodies.at(static_cast<size_t>(b.value)).spec; }
+const BodySpec& World::body_spec(BodyId b) const {
+  return impl_->bodies.at(static_cast<size_t>(b.value)).spec;
+}
 
 // ---------------------------------------------------------------------------------------------------
 // articulations
 
-int World::num_articulations() const { return static_cast<int>(impl_->articulations.size()); }
+int World::num_articulations() const {
+  return static_cast<int>(impl_->articulations.size());
+}
 
 double World::joint_position(ArticulationId a, int link) const {
   return impl_->articulations.at(static_cast<size_t>(a.value)).data.mb->getJointPos(link);
@@ -426,7 +455,9 @@ const ArticulationSpec& World::articulation_spec(ArticulationId a) const {
 // ---------------------------------------------------------------------------------------------------
 // robot
 
-bool World::has_robot() const { return impl_->robot != nullptr; }
+bool World::has_robot() const {
+  return impl_->robot != nullptr;
+}
 
 const RobotModel& World::robot_model() const {
   TUDP_DEMAND(has_robot(), "the world has no robot");
@@ -469,7 +500,9 @@ Pose World::robot_link_pose(LinkIndex link) const {
   return from_bt(r.data.colliders[static_cast<size_t>(ref.mb_link + 1)]->getWorldTransform()) * ref.X_CL;
 }
 
-Pose World::tcp_pose() const { return robot_link_pose(impl_->robot->tcp_link); }
+Pose World::tcp_pose() const {
+  return robot_link_pose(impl_->robot->tcp_link);
+}
 
 double World::gripper_opening() const {
   const RobotState s = robot_state();
@@ -479,7 +512,8 @@ double World::gripper_opening() const {
 void World::set_robot_configuration(const VecX& q, double opening) {
   TUDP_DEMAND(has_robot(), "the world has no robot");
   auto& r = *impl_->robot;
-  TUDP_DEMAND(q.size() == static_cast<Eigen::Index>(r.arm_links.size()), "set_robot_configuration: wrong q size");
+  TUDP_DEMAND(q.size() == static_cast<Eigen::Index>(r.arm_links.size()),
+              "set_robot_configuration: wrong q size");
   btMultiBody& mb = *r.data.mb;
   for (size_t i = 0; i < r.arm_links.size(); ++i) {
     mb.setJointPos(r.arm_links[i], btScalar(q[static_cast<Eigen::Index>(i)]));
@@ -546,6 +580,117 @@ void World::apply_force(PartId p, const Vec3& f_W) {
 }
 
 // ---------------------------------------------------------------------------------------------------
+// contacts and grasping
+
+std::vector<PartId> World::Impl::touching(const std::vector<const btCollisionObject*>& robot_colliders,
+                                          double tolerance) const {
+  auto is_robot = [&](const btCollisionObject* o) {
+    return std::find(robot_colliders.begin(), robot_colliders.end(), o) != robot_colliders.end();
+  };
+  std::vector<PartId> out;
+  for (int m = 0; m < dispatcher->getNumManifolds(); ++m) {
+    const btPersistentManifold* manifold = dispatcher->getManifoldByIndexInternal(m);
+    const btCollisionObject* a = manifold->getBody0();
+    const btCollisionObject* b = manifold->getBody1();
+    const btCollisionObject* other = is_robot(a) ? b : (is_robot(b) ? a : nullptr);
+    if (other == nullptr) continue;
+    bool close = false;
+    for (int c = 0; c < manifold->getNumContacts() && !close; ++c) {
+      close = manifold->getContactPoint(c).getDistance() <= tolerance;
+    }
+    if (!close) continue;
+    if (auto it = collider_part.find(other); it != collider_part.end()) out.push_back(it->second);
+  }
+  std::sort(out.begin(), out.end(), [](PartId x, PartId y) { return x.value < y.value; });
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+std::vector<PartId> World::parts_touching_robot(double tolerance_m) const {
+  TUDP_DEMAND(has_robot(), "the world has no robot");
+  std::vector<const btCollisionObject*> cols;
+  for (const auto& c : impl_->robot->data.colliders) cols.push_back(c.get());
+  return impl_->touching(cols, tolerance_m);
+}
+
+std::vector<PartId> World::parts_touching_finger(int finger, double tolerance_m) const {
+  TUDP_DEMAND(has_robot() && (finger == 0 || finger == 1), "parts_touching_finger: finger 0 or 1");
+  const auto& r = *impl_->robot;
+  return impl_->touching({r.data.colliders[static_cast<size_t>(r.finger_links[finger] + 1)].get()},
+                         tolerance_m);
+}
+
+World::Impl::Grasp World::Impl::make_grasp(const Attachment& a) {
+  TUDP_DEMAND(robot != nullptr, "grasping needs a robot");
+  const Part& part = parts.at(static_cast<size_t>(a.part.value));
+  const RobotLinkRef& hand = robot->links.at(static_cast<size_t>(robot->hand_link.value));
+  // the constraint holds the part's collider frame B at X_AB in the hand collider frame A
+  const Pose X_AB = hand.X_CL * a.X_HP * part.X_CP.inverse();
+  const btVector3 pivot_a = to_bt(Vec3(X_AB.translation()));
+  const btMatrix3x3 frame_a = to_bt(Mat3(X_AB.linear()));
+  const btVector3 pivot_b(0, 0, 0);
+  const btMatrix3x3 frame_b = btMatrix3x3::getIdentity();
+  btMultiBody* mb = robot->data.mb.get();
+  std::unique_ptr<btMultiBodyConstraint> c;
+  if (part.info.kind == PartKind::kBody) {
+    auto* rb = bodies.at(static_cast<size_t>(part.info.body.value)).rb.get();
+    c = std::make_unique<btMultiBodyFixedConstraint>(mb, hand.mb_link, rb, pivot_a, pivot_b, frame_a,
+                                                     frame_b);
+  } else {
+    TUDP_DEMAND(part.info.kind == PartKind::kArticulationLink && part.info.link >= 0,
+                "only dynamic bodies and articulation links can be attached");
+    btMultiBody* other = articulations.at(static_cast<size_t>(part.info.articulation.value)).data.mb.get();
+    c = std::make_unique<btMultiBodyFixedConstraint>(mb, hand.mb_link, other, part.info.link, pivot_a,
+                                                     pivot_b, frame_a, frame_b);
+  }
+  c->setMaxAppliedImpulse(btScalar(500.0 * physics.time_step_s));
+  return Grasp{a, std::move(c)};
+}
+
+void World::attach_to_hand(PartId p) {
+  auto& I = *impl_;
+  const PartInfo& info = part(p);
+  if (info.kind != PartKind::kBody && !(info.kind == PartKind::kArticulationLink && info.link >= 0)) {
+    throw InputError("part '" + info.name +
+                     "' cannot be attached (only dynamic bodies and articulation links)");
+  }
+  if (is_attached(p)) return;
+  const Pose X_WH = robot_link_pose(I.robot->hand_link);
+  I.grasps.push_back(I.make_grasp(Attachment{p, X_WH.inverse() * part_pose(p)}));
+  I.world->addMultiBodyConstraint(I.grasps.back().constraint.get());
+}
+
+void World::detach(PartId p) {
+  auto& I = *impl_;
+  for (auto it = I.grasps.begin(); it != I.grasps.end(); ++it) {
+    if (it->attachment.part == p) {
+      I.world->removeMultiBodyConstraint(it->constraint.get());
+      I.grasps.erase(it);
+      return;
+    }
+  }
+}
+
+void World::detach_all() {
+  auto& I = *impl_;
+  for (auto& g : I.grasps) I.world->removeMultiBodyConstraint(g.constraint.get());
+  I.grasps.clear();
+}
+
+std::vector<Attachment> World::attachments() const {
+  std::vector<Attachment> out;
+  for (const auto& g : impl_->grasps) out.push_back(g.attachment);
+  return out;
+}
+
+bool World::is_attached(PartId p) const {
+  for (const auto& g : impl_->grasps) {
+    if (g.attachment.part == p) return true;
+  }
+  return false;
+}
+
+// ---------------------------------------------------------------------------------------------------
 // stepping and state
 
 StepResult World::step(int n) {
@@ -562,9 +707,15 @@ StepResult World::step(int n) {
   return {};
 }
 
-double World::time_s() const { return impl_->time_s; }
-std::int64_t World::step_count() const { return impl_->steps; }
-const PhysicsConfig& World::physics_config() const { return impl_->physics; }
+double World::time_s() const {
+  return impl_->time_s;
+}
+std::int64_t World::step_count() const {
+  return impl_->steps;
+}
+const PhysicsConfig& World::physics_config() const {
+  return impl_->physics;
+}
 
 WorldState World::save_state() const {
   const auto& I = *impl_;
@@ -585,6 +736,7 @@ WorldState World::save_state() const {
     push(v, b.rb->getAngularVelocity());
   }
   for (const auto& a : I.articulations) save_multibody(v, *a.data.mb);
+  for (const auto& g : I.grasps) s.attachments.push_back(g.attachment);
   return s;
 }
 
@@ -592,9 +744,12 @@ void World::restore_state(const WorldState& state) {
   auto& I = *impl_;
   const WorldState shape = save_state();
   if (shape.values.size() != state.values.size()) {
-    throw InputError("world state of " + std::to_string(state.values.size()) + " values does not fit this world (" +
-                     std::to_string(shape.values.size()) + " expected)");
+    throw InputError("world state of " + std::to_string(state.values.size()) +
+                     " values does not fit this world (" + std::to_string(shape.values.size()) +
+                     " expected)");
   }
+  I.grasps.clear();
+  for (const Attachment& a : state.attachments) I.grasps.push_back(I.make_grasp(a));
   I.rebuild_containers();
   const auto& v = state.values;
   size_t k = 0;
@@ -626,6 +781,8 @@ void World::restore_state(const WorldState& state) {
   I.world->updateAabbs();
 }
 
-void World::reset() { restore_state(impl_->initial); }
+void World::reset() {
+  restore_state(impl_->initial);
+}
 
 }  // namespace tudp::sim

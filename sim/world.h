@@ -58,7 +58,7 @@ struct PhysicsConfig {
 
 struct TableConfig {
   bool enabled = true;
-  double top_z = 0.752;               // m
+  double top_z = 0.752;                // m
   Vec3 size = Vec3(1.30, 1.60, 0.05);  // m, the top slab
   Vec3 centre_xy = Vec3(0.20, 0.0, 0.0);
   double friction = 0.8;
@@ -69,8 +69,9 @@ struct TableConfig {
 struct RobotConfig {
   Pose X_WB = make_pose(Vec3(-0.30, 0.0, 0.752));
   std::string tcp_link = "panda_hand_tcp";
+  std::string hand_link = "panda_hand";  // grasped objects are fixed to this link
   // the configuration the robot starts in and returns to on reset (arm, rad)
-  VecX start_q;  // empty = PANDA.md's ready pose
+  VecX start_q;                 // empty = PANDA.md's ready pose
   double start_opening = 0.08;  // m between the finger pads
   // the position servo: commanded joint velocity = v_ref + gain (q_ref - q), clamped to the URDF
   // velocity limit, with at most the URDF effort per joint.
@@ -108,8 +109,8 @@ struct ArticulationLinkSpec {
   std::string name;
   int parent = -1;
   JointType joint = JointType::kPrismatic;
-  Pose X_PJ = Pose::Identity();  // the joint frame in the parent link frame; at q = 0 the link frame
-  Vec3 axis = Vec3::UnitX();     // in the joint frame
+  Pose X_PJ = Pose::Identity();     // the joint frame in the parent link frame; at q = 0 the link frame
+  Vec3 axis = Vec3::UnitX();        // in the joint frame
   double lower = 0.0, upper = 0.0;  // joint limits (m or rad)
   double damping = 0.0;             // N s/m or N m s/rad
   double friction = 0.0;            // N or N m of joint friction
@@ -141,23 +142,33 @@ struct PartInfo {
   PartKind kind = PartKind::kBody;
   std::vector<ShapeInstance> shapes;  // visual geometry in the part frame
   bool graspable = false;
-  BodyId body;                   // for kBody / kStatic
-  ArticulationId articulation;   // for kArticulationLink (-1 link index = base)
-  int link = -1;                 // robot model link index, or articulation link index
+  BodyId body;                  // for kBody / kStatic
+  ArticulationId articulation;  // for kArticulationLink (-1 link index = base)
+  int link = -1;                // robot model link index, or articulation link index
 };
 
 // The robot's joint state. Arm joints in chain order; fingers as the opening of each finger (m).
 struct RobotState {
-  VecX q;                  // (7) rad
-  VecX qd;                 // (7) rad/s
+  VecX q;                        // (7) rad
+  VecX qd;                       // (7) rad/s
   double finger_q[2] = {0, 0};   // m, each finger's travel from closed
   double finger_qd[2] = {0, 0};  // m/s
+};
+
+// A part fixed to the robot's hand, as RLBench grasps: X_HP is the part frame in the hand frame.
+struct Attachment {
+  PartId part;
+  Pose X_HP = Pose::Identity();
+  friend bool operator==(const Attachment& a, const Attachment& b) {
+    return a.part == b.part && a.X_HP.matrix() == b.X_HP.matrix();
+  }
 };
 
 // The full dynamic state of a world, opaque but comparable byte for byte.
 struct WorldState {
   std::vector<double> values;
   double time_s = 0.0;
+  std::vector<Attachment> attachments;
   friend bool operator==(const WorldState&, const WorldState&) = default;
 };
 
@@ -227,6 +238,18 @@ class World {
 
   // a force (N, world frame) through the part's centre of mass during the next step only.
   void apply_force(PartId p, const Vec3& f_W);
+
+  // ---- contacts and grasping ----
+  // non-robot parts in contact with any robot link (distance <= tolerance), by ascending id.
+  std::vector<PartId> parts_touching_robot(double tolerance_m = 1e-3) const;
+  // non-robot parts in contact with finger 0 (left) or 1 (right).
+  std::vector<PartId> parts_touching_finger(int finger, double tolerance_m = 1e-3) const;
+  // fixes a dynamic body or an articulation link to the hand where it is now (a rigid constraint).
+  void attach_to_hand(PartId part);
+  void detach(PartId part);
+  void detach_all();
+  std::vector<Attachment> attachments() const;
+  bool is_attached(PartId part) const;
 
   // ---- stepping ----
   // n physics steps of time_step_s. Stops at the first step whose state is a physics fault and

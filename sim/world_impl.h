@@ -9,6 +9,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "sim/bullet_util.h"
@@ -23,7 +24,7 @@ struct MbLinkDesc {
   JointType type = JointType::kRevolute;
   Pose X_PJ = Pose::Identity();  // joint frame in the parent's link frame; L = J at q = 0
   Vec3 axis = Vec3::UnitZ();
-  MassProperties mass;            // in L
+  MassProperties mass;                   // in L
   std::vector<ShapeInstance> collision;  // in L
   double surface_friction = 0.8;
   double lower = 0.0, upper = 0.0;  // joint limits
@@ -61,7 +62,7 @@ struct World::Impl {
     ArticulationSpec spec;
     MultiBodyData data;
     std::vector<btMultiBodyJointMotor*> friction_motors;  // per link, or null
-    std::vector<PartId> parts;  // [0] base, [i + 1] link i
+    std::vector<PartId> parts;                            // [0] base, [i + 1] link i
     bool has_springs = false;
   };
   struct Part {
@@ -69,8 +70,12 @@ struct World::Impl {
     const btCollisionObject* collider = nullptr;
     Pose X_CP = Pose::Identity();
   };
+  struct Grasp {
+    Attachment attachment;
+    std::unique_ptr<btMultiBodyConstraint> constraint;
+  };
   struct RobotLinkRef {
-    int mb_link = -1;  // -1 base
+    int mb_link = -1;              // -1 base
     Pose X_CL = Pose::Identity();  // the model link's frame in the collider frame
   };
   struct Robot {
@@ -78,12 +83,13 @@ struct World::Impl {
     RobotConfig config;
     std::unique_ptr<Chain> tcp_chain;
     LinkIndex tcp_link;
+    LinkIndex hand_link;
     MultiBodyData data;
-    std::vector<int> arm_links;            // multibody link per arm joint
+    std::vector<int> arm_links;  // multibody link per arm joint
     int finger_links[2] = {-1, -1};
     std::vector<btMultiBodyJointMotor*> arm_motors;
     btMultiBodyJointMotor* finger_motors[2] = {nullptr, nullptr};
-    std::vector<RobotLinkRef> links;       // per model link
+    std::vector<RobotLinkRef> links;  // per model link
     VecX q_ref, qd_ref;
     double opening_cmd = 0.08;
     double finger_max_q = 0.04;
@@ -102,6 +108,8 @@ struct World::Impl {
   std::vector<Articulation> articulations;
   std::vector<Part> parts;
   std::unique_ptr<Robot> robot;
+  std::vector<Grasp> grasps;
+  std::unordered_map<const btCollisionObject*, PartId> collider_part;  // non-robot colliders
 
   WorldState initial;
   double time_s = 0.0;
@@ -117,6 +125,10 @@ struct World::Impl {
   void apply_robot_commands();
   void apply_articulation_forces();
   StepResult check_state() const;
+  // creates the constraint that holds `part` at X_HP in the hand frame
+  Grasp make_grasp(const Attachment& a);
+  std::vector<PartId> touching(const std::vector<const btCollisionObject*>& robot_colliders,
+                               double tolerance) const;
 };
 
 }  // namespace tudp::sim

@@ -14,12 +14,12 @@ namespace tudp::sim {
 namespace {
 
 struct Group {
-  int parent = -1;                // parent group (-1 = base)
-  LinkIndex root;                 // the model link whose frame is the group frame G
-  JointIndex joint;               // the movable joint that starts the group (invalid for the base)
-  Pose X_PJ = Pose::Identity();   // that joint's frame in the parent group's frame
+  int parent = -1;               // parent group (-1 = base)
+  LinkIndex root;                // the model link whose frame is the group frame G
+  JointIndex joint;              // the movable joint that starts the group (invalid for the base)
+  Pose X_PJ = Pose::Identity();  // that joint's frame in the parent group's frame
   double mass = 0.0;
-  Vec3 mass_moment = Vec3::Zero();   // sum of m * com, in G
+  Vec3 mass_moment = Vec3::Zero();                                // sum of m * com, in G
   std::vector<std::pair<double, std::pair<Vec3, Mat3>>> members;  // (mass, (com, inertia)) in G
   std::vector<ShapeInstance> collision;
 };
@@ -44,12 +44,14 @@ VecX panda_ready_pose() {
   return q;
 }
 
-std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel> model, const RobotConfig& config,
-                                                const PhysicsConfig& physics, ShapeStore& shapes) {
+std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel> model,
+                                                const RobotConfig& config, const PhysicsConfig& physics,
+                                                ShapeStore& shapes) {
   auto robot = std::make_unique<World::Impl::Robot>();
   robot->model = model;
   robot->config = config;
   robot->tcp_link = model->find_link(config.tcp_link);
+  robot->hand_link = model->find_link(config.hand_link);
   robot->tcp_chain = std::make_unique<Chain>(*model, robot->tcp_link);
   const auto& links = model->links();
   const auto& joints = model->joints();
@@ -88,7 +90,8 @@ std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel
       g.mass_moment += in.mass * (X * in.com);
       g.members.push_back({in.mass, {X * in.com, X.linear() * in.inertia * X.linear().transpose()}});
     }
-    for (const auto& s : links[l].collision) g.collision.push_back(ShapeInstance{s.shape, X * s.X_PS, s.color});
+    for (const auto& s : links[l].collision)
+      g.collision.push_back(ShapeInstance{s.shape, X * s.X_PS, s.color});
   }
 
   MbDesc desc;
@@ -101,8 +104,9 @@ std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel
     const Group& g = groups[gi];
     const Joint& j = model->joint(g.joint);
     if (g.mass <= 0) {
-      throw InputError("URDF '" + model->source() + "': link '" + links[static_cast<size_t>(g.root.value)].name +
-                       "' is moved by joint '" + j.name + "' but has no mass (Bullet needs mass on moving links)");
+      throw InputError("URDF '" + model->source() + "': link '" +
+                       links[static_cast<size_t>(g.root.value)].name + "' is moved by joint '" + j.name +
+                       "' but has no mass (Bullet needs mass on moving links)");
     }
     MbLinkDesc ld;
     ld.name = links[static_cast<size_t>(g.root.value)].name;
@@ -151,11 +155,13 @@ std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel
     const Joint& j = joints[ji];
     if (j.type != JointType::kPrismatic) continue;
     bool on_chain = false;
-    for (const ChainJoint& cj : robot->tcp_chain->joints()) on_chain |= cj.joint.value == static_cast<int>(ji);
+    for (const ChainJoint& cj : robot->tcp_chain->joints())
+      on_chain |= cj.joint.value == static_cast<int>(ji);
     if (!on_chain) fingers.push_back(JointIndex{static_cast<int>(ji)});
   }
   if (fingers.size() != 2) {
-    throw InputError("URDF '" + model->source() + "': expected 2 prismatic finger joints off the arm, found " +
+    throw InputError("URDF '" + model->source() +
+                     "': expected 2 prismatic finger joints off the arm, found " +
                      std::to_string(fingers.size()));
   }
   if (model->joint(fingers[0]).mimic) std::swap(fingers[0], fingers[1]);
@@ -167,7 +173,7 @@ std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel
     // soft pad contacts: a rigid squeeze between light links makes the solver creep or eject
     robot->data.colliders[static_cast<size_t>(mb_link + 1)]->setContactStiffnessAndDamping(
         btScalar(config.finger_contact_stiffness), btScalar(config.finger_contact_damping));
-      const double force = std::min(config.grasp_force_n, j.limits.effort);
+    const double force = std::min(config.grasp_force_n, j.limits.effort);
     auto motor = std::make_unique<btMultiBodyJointMotor>(mb, mb_link, 0.0F, btScalar(force * dt));
     motor->setRhsClamp(btScalar(j.limits.velocity));
     robot->finger_motors[f] = motor.get();
@@ -175,9 +181,9 @@ std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel
   }
   const Joint& f2 = model->joint(fingers[1]);
   const double multiplier = f2.mimic ? f2.mimic->multiplier : 1.0;
-  auto gear = std::make_unique<btMultiBodyGearConstraint>(mb, robot->finger_links[0], mb, robot->finger_links[1],
-                                                          btVector3(0, 0, 0), btVector3(0, 0, 0),
-                                                          btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
+  auto gear = std::make_unique<btMultiBodyGearConstraint>(
+      mb, robot->finger_links[0], mb, robot->finger_links[1], btVector3(0, 0, 0), btVector3(0, 0, 0),
+      btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
   gear->setGearRatio(btScalar(-multiplier));
   gear->setErp(1.0F);  // full position correction: anything less lets the fingers drift apart
   gear->setMaxAppliedImpulse(btScalar(200.0 * dt));

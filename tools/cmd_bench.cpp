@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "eval/machine.h"
+#include "sim/bench_motion.h"
 #include "sim/bench_physics.h"
 #include "tools/commands.h"
 
@@ -39,22 +40,64 @@ int run_bench_physics(const sim::PhysicsBenchOptions& options, bool json) {
   return 0;
 }
 
+int run_bench_motion(const sim::MotionBenchOptions& options, bool json) {
+  const sim::MotionBenchResult r = sim::bench_motion(options);
+  nlohmann::json j = {
+      {"benchmark", "motion"},
+      {"targets", r.targets},
+      {"reach_success", r.reach_success},
+      {"ms_per_action", r.ms_per_action},
+      {"p90_ms_per_action", r.p90_ms_per_action},
+      {"plan_ms_per_action", r.plan_ms_per_action},
+      {"ik_ms_per_action", r.ik_ms_per_action},
+      {"straight_fraction", r.straight_fraction},
+      {"sim_s_per_action", r.sim_s_per_action},
+      {"failures", r.failures},
+      {"machine", machine_json()},
+  };
+  if (json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "motion: " << r.targets << " random reachable targets from the ready pose\n"
+              << "  reached " << 100 * r.reach_success << " % within 5 mm and 3 deg\n"
+              << "  " << r.ms_per_action << " ms per action (median; p90 " << r.p90_ms_per_action
+              << "), planning " << r.plan_ms_per_action << " ms, IK " << r.ik_ms_per_action << " ms\n";
+    for (const auto& f : r.failures) std::cout << "  " << f << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 void add_bench_command(CLI::App& app, Action& action) {
   auto* bench = app.add_subcommand("bench", "performance of one layer (prints real figures)");
   bench->require_subcommand(1);
-  auto* physics = bench->add_subcommand("physics", "steps per second of the Panda with free boxes, harness vs raw Bullet");
+  auto* physics = bench->add_subcommand(
+      "physics", "steps per second of the Panda with free boxes, harness vs raw Bullet");
   auto opts = std::make_shared<sim::PhysicsBenchOptions>();
   auto json = std::make_shared<bool>(false);
   physics->add_flag("--json", *json, "print one JSON object");
   physics->add_option("--boxes", opts->boxes, "free boxes on the table")->check(CLI::Range(0, 200));
   physics->add_option("--steps", opts->steps, "timed steps per run")->check(CLI::Range(100, 10000000));
-  physics->add_option("--repeats", opts->repeats, "timed runs (the best is reported)")->check(CLI::Range(1, 100));
+  physics->add_option("--repeats", opts->repeats, "timed runs (the best is reported)")
+      ->check(CLI::Range(1, 100));
   physics->callback([&action, opts, json] {
     action = [opts, json] {
       opts->urdf = assets_dir() / "panda" / "panda.urdf";
       return run_bench_physics(*opts, *json);
+    };
+  });
+
+  auto* motion =
+      bench->add_subcommand("motion", "IK + planning + execution of seeded random reachable targets");
+  auto mopts = std::make_shared<sim::MotionBenchOptions>();
+  auto mjson = std::make_shared<bool>(false);
+  motion->add_flag("--json", *mjson, "print one JSON object");
+  motion->add_option("--targets", mopts->targets, "number of targets")->check(CLI::Range(1, 100000));
+  motion->callback([&action, mopts, mjson] {
+    action = [mopts, mjson] {
+      mopts->urdf = assets_dir() / "panda" / "panda.urdf";
+      return run_bench_motion(*mopts, *mjson);
     };
   });
 }

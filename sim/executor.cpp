@@ -1,0 +1,224 @@
+#include "sim/executor.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "sim/trajectory.h"
+
+namespace tudp::sim {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+// steps physics, runs the hooks each control period, and remembers a fault or a stop request
+class Stepper {
+ public:
+  Stepper(World& world, const MotionConfig& config, const ExecutionHooks& hooks, ActionResult& result)
+      : world_(world), config_(config), hooks_(hooks), result_(result) {}
+
+  // false when the action must end here (a fault or a stop request)
+  bool step() {
+    const StepResult s = world_.step();
+    ++result_.physics_steps;
+    if (!s.ok) {
+      fault_ = s.fault;
+      return false;
+    }
+    if (result_.physics_steps % config_.control_period_steps == 0) {
+      if (hooks_.on_control_step) hooks_.on_control_step(world_);
+      if (hooks_.stop && hooks_.stop(world_)) {
+        result_.stopped_early = true;
+        return false;
+      }
+    }
+    return true;
+  }
+  const std::string& fault() const { return fault_; }
+
+ private:
+  World& world_;
+  const MotionConfig& config_;
+  const ExecutionHooks& hooks_;
+  ActionResult& result_;
+  std::string fault_;
+};
+
+void measure_error(const World& world, const Pose& X_WT, const MotionConfig& config, ActionResult& r) {
+  const Pose X = world.tcp_pose();
+  r.position_error_m = (X.translation() - X_WT.translation()).norm();
+  r.rotation_error_rad = rotation_angle(X.linear(), X_WT.linear());
+  r.reached =
+      r.position_error_m <= config.reach_position_m && r.rotation_error_rad <= config.reach_rotation_rad;
+}
+
+}  // namespace
+
+const char* to_string(MotionFailure f) {
+  switch (f) {
+    case MotionFailure::kNone:
+      return "none";
+    case MotionFailure::kInvalidAction:
+      return "invalid_action";
+    case MotionFailure::kUnreachable:
+      return "unreachable";
+    case MotionFailure::kNoPath:
+      return "no_path";
+    case MotionFailure::kTimeout:
+      return "timeout";
+    case MotionFailure::kPhysicsFault:
+      return "physics_fault";
+  }
+  return "unknown";
+}
+
+ActionResult execute_action(World& world, const Action& action, const MotionConfig& config,
+                            const ExecutionHooks& hooks) {
+  ActionResult r;
+  if (auto why = validate_action(action, config.workspace)) {
+    r.failure = MotionFailure::kInvalidAction;
+    r.detail = *why;
+    return r;
+  }
+  const WorldState before = world.save_state();
+  const Chain& chain = world.tcp_chain();
+  const Pose X_WB = world.robot_config().X_WB;
+  const Pose X_WT = action.pose();
+  const VecX q0 = world.robot_state().q;
+  const double opening = world.gripper_opening();
+
+  // inverse kinematics: every solution found, the nearest to the arm first
+  auto t0 = Clock::now();
+  IkOptions ik = config.ik;
+  ik.pick_nearest = true;
+  if (ik.rest.size() != chain.dof())
+    ik.rest = world.robot_config().start_q.size() == chain.dof() ? world.robot_config().start_q
+                                                                 : panda_ready_pose();
+  const IkResult solution = solve_ik(chain, X_WB.inverse() * X_WT, q0, ik);
+  r.ik_ms = ms_since(t0);
+  if (!solution.success) {
+    r.failure = MotionFailure::kUnreachable;
+    r.detail = "no IK solution (best: " + std::to_string(solution.position_error * 1000) + " mm, " +
+               std::to_string(solution.rotation_error * 180 / std::numbers::pi) + " deg off)";
+    return r;
+  }
+
+  // planning: collision-aware unless ignored; the touched and held parts are left out of the scene
+  t0 = Clock::now();
+  PlanResult plan;
+  VecX goal = solution.solutions.front();
+  if (!action.ignores_collisions()) {
+    const CollisionChecker checker(world, world.parts_touching_robot(config.touch_tolerance_m),
+                                   config.collision);
+    bool free_goal = false;
+    for (const VecX& s : solution.solutions) {
+      if (!checker.in_collision(s, opening)) {
+        goal = s;
+        free_goal = true;
+        break;
+      }
+    }
+    if (free_goal) {
+      plan = plan_path(&checker, chain, q0, goal, opening, config.planner);
+    } else {
+      plan.detail =
+          "every IK solution is in collision: " + checker.first_collision(goal, opening).value_or("?");
+    }
+    r.collision_checked = plan.ok;
+  }
+  if (!plan.ok) {
+    if (!action.ignores_collisions() && !config.retry_without_collisions) {
+      r.failure = MotionFailure::kNoPath;
+      r.detail = plan.detail;
+      r.plan_ms = ms_since(t0);
+      return r;
+    }
+    r.fell_back = !action.ignores_collisions();
+    goal = solution.solutions.front();
+    plan = plan_path(nullptr, chain, q0, goal, opening, config.planner);
+  }
+  r.plan_ms = ms_since(t0);
+  r.straight = plan.straight;
+  r.path_waypoints = static_cast<int>(plan.path.size());
+
+  // execution: track the timed path, then hold the goal until the arm settles
+  t0 = Clock::now();
+  Stepper stepper(world, config, hooks, r);
+  auto end = [&](MotionFailure f, const std::string& detail) {
+    if (f == MotionFailure::kPhysicsFault) world.restore_state(before);
+    r.failure = f;
+    r.detail = detail;
+    measure_error(world, X_WT, config, r);
+    r.grasped.clear();
+    for (const Attachment& a : world.attachments()) r.grasped.push_back(a.part);
+    if (hooks.on_control_step) hooks.on_control_step(world);
+    r.execute_ms = ms_since(t0);
+    return r;
+  };
+  auto interrupted = [&]() {
+    return stepper.fault().empty() ? end(MotionFailure::kNone, "")
+                                   : end(MotionFailure::kPhysicsFault, stepper.fault());
+  };
+  const JointTrajectory trajectory(plan.path, chain.velocity_limits(),
+                                   VecX::Constant(chain.dof(), config.acceleration_limit),
+                                   config.velocity_scale);
+  const double dt = world.physics_config().time_step_s;
+  const int n = static_cast<int>(std::ceil(trajectory.duration() / dt));
+  VecX q, qd;
+  for (int k = 1; k <= n; ++k) {
+    trajectory.sample(k * dt, &q, &qd);
+    world.command_arm(q, qd);
+    if (!stepper.step()) return interrupted();
+  }
+  world.command_arm(goal);
+  bool settled = false;
+  const int settle_steps = static_cast<int>(std::ceil(config.settle_timeout_s / dt));
+  for (int k = 0; k < settle_steps && !settled; ++k) {
+    const RobotState s = world.robot_state();
+    settled = (s.q - goal).cwiseAbs().maxCoeff() <= config.settle_tolerance_rad &&
+              s.qd.cwiseAbs().maxCoeff() <= config.settle_speed;
+    if (!settled && !stepper.step()) return interrupted();
+  }
+
+  // the gripper, when its state changes
+  const bool was_open = world.commanded_opening() > 0.04;
+  const int gripper_steps = static_cast<int>(std::ceil(config.gripper_timeout_s / dt));
+  if (was_open && !action.open()) {
+    world.command_gripper(0.0);
+    int still = 0;
+    for (int k = 0; k < gripper_steps && still < 6; ++k) {
+      if (!stepper.step()) return interrupted();
+      const RobotState s = world.robot_state();
+      still = (std::abs(s.finger_qd[0]) < 1e-3 && std::abs(s.finger_qd[1]) < 1e-3) ? still + 1 : 0;
+    }
+    // RLBench's grasp: graspable parts touching both fingers are fixed to the hand
+    const auto left = world.parts_touching_finger(0, config.touch_tolerance_m);
+    const auto right = world.parts_touching_finger(1, config.touch_tolerance_m);
+    for (PartId p : left) {
+      if (world.part(p).graspable && std::find(right.begin(), right.end(), p) != right.end())
+        world.attach_to_hand(p);
+    }
+  } else if (!was_open && action.open()) {
+    world.detach_all();
+    world.command_gripper(0.08);
+    for (int k = 0; k < gripper_steps && world.gripper_opening() < 0.079; ++k) {
+      if (!stepper.step()) return interrupted();
+    }
+    const int release_steps = static_cast<int>(std::ceil(config.release_time_s / dt));
+    for (int k = 0; k < release_steps; ++k) {
+      if (!stepper.step()) return interrupted();
+    }
+  }
+  measure_error(world, X_WT, config, r);
+  if (!settled && !r.reached) {
+    return end(MotionFailure::kTimeout, "the arm did not settle at the target within " +
+                                            std::to_string(config.settle_timeout_s) + " s");
+  }
+  return end(MotionFailure::kNone, "");
+}
+
+}  // namespace tudp::sim

@@ -1,0 +1,74 @@
+// Executing one keyframe action in the physics world, as PerAct evaluates: check the target, solve
+// IK, plan (collision-aware unless the action ignores collisions; a failed collision-aware plan is
+// retried once without), time-parametrise, track the path with the joint servos at the simulation
+// rate until the arm settles or a timeout, then actuate the gripper if its state changes (close
+// attaches graspable parts touching both fingers; open releases them and lets them fall).
+//
+// The result says whether the TCP reached the target (position and rotation error) and, on failure,
+// why, from a closed list. A physics fault restores the world to its state before the action, so
+// the fault never propagates. Deterministic: the same world state and action give the same bytes.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sim/action.h"
+#include "sim/ik.h"
+#include "sim/planner.h"
+#include "sim/world.h"
+
+namespace tudp::sim {
+
+enum class MotionFailure { kNone, kInvalidAction, kUnreachable, kNoPath, kTimeout, kPhysicsFault };
+const char* to_string(MotionFailure f);
+
+struct MotionConfig {
+  Workspace workspace;
+  IkOptions ik;  // pick_nearest is forced on: the solution nearest the arm is preferred
+  PlannerOptions planner;
+  CollisionOptions collision;
+  double velocity_scale = 0.8;           // of the URDF velocity limits
+  double acceleration_limit = 8.0;       // rad/s^2, every arm joint
+  bool retry_without_collisions = true;  // PerAct: a failed collision-aware plan is retried without
+  // settling after the path: every joint within this of the target and slower than settle_speed
+  double settle_tolerance_rad = 1e-3;
+  double settle_speed = 0.02;  // rad/s
+  double settle_timeout_s = 1.0;
+  double gripper_timeout_s = 1.0;
+  double release_time_s = 0.2;      // physics after opening, so released parts drop
+  double touch_tolerance_m = 2e-3;  // contact distance counted as touching (grasp, exclusions)
+  int control_period_steps = 12;    // hooks run every this many physics steps (20 Hz at 240 Hz)
+  // "reached": the TCP within these of the target after settling
+  double reach_position_m = 5e-3;
+  double reach_rotation_rad = 0.05236;  // 3 degrees
+};
+
+struct ActionResult {
+  MotionFailure failure = MotionFailure::kNone;
+  std::string detail;    // the reason, for a failure
+  bool reached = false;  // TCP within the reach tolerances of the target
+  double position_error_m = 0.0;
+  double rotation_error_rad = 0.0;
+  bool collision_checked = false;  // the executed path was planned with collision checks
+  bool fell_back = false;          // the collision-aware plan failed and the unchecked one ran
+  bool straight = false;           // the path was the straight joint-space segment
+  bool stopped_early = false;      // a hook asked to stop (task success)
+  int path_waypoints = 0;
+  std::int64_t physics_steps = 0;
+  double ik_ms = 0.0, plan_ms = 0.0, execute_ms = 0.0;
+  std::vector<PartId> grasped;  // attached to the hand after the action
+  bool ok() const { return failure == MotionFailure::kNone; }
+};
+
+struct ExecutionHooks {
+  // called every control period (and once when the action ends) with the world as it is
+  std::function<void(const World&)> on_control_step;
+  // asked every control period; true stops the action where it is (e.g. the task succeeded)
+  std::function<bool(const World&)> stop;
+};
+
+ActionResult execute_action(World& world, const Action& action, const MotionConfig& config = {},
+                            const ExecutionHooks& hooks = {});
+
+}  // namespace tudp::sim

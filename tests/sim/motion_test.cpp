@@ -1,0 +1,252 @@
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <numbers>
+
+#include "sim/bench_motion.h"
+#include "sim/collision.h"
+#include "sim/executor.h"
+#include "sim/planner.h"
+#include "sim/trajectory.h"
+#include "tests/sim/test_assets.h"
+
+namespace tudp::sim {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+const Mat3 kDown = Vec3(1, -1, -1).asDiagonal();  // tool z pointing down
+
+std::shared_ptr<const RobotModel> panda() {
+  static const auto model =
+      std::make_shared<const RobotModel>(RobotModel::from_urdf_file(testing::panda_urdf()));
+  return model;
+}
+
+std::unique_ptr<World> make_world() {
+  return std::make_unique<World>(PhysicsConfig{}, TableConfig{}, panda());
+}
+
+BodySpec block(const std::string& name, const Vec3& p, const Vec3& half, double mass, bool graspable) {
+  BodySpec b;
+  b.name = name;
+  b.shapes.push_back(ShapeInstance{Box{half}, Pose::Identity(), Rgba{0.9F, 0.2F, 0.2F, 1}});
+  b.mass_kg = mass;
+  b.X_W = make_pose(p);
+  b.graspable = graspable;
+  return b;
+}
+
+Action move_to(const Vec3& p, bool open, bool ignore = false, const Mat3& R = kDown) {
+  return Action::from_pose(make_pose(p, Quat(R)), open, ignore);
+}
+
+// puts the arm with its TCP at p pointing down (teleported)
+void place_arm(World& world, const Vec3& p) {
+  IkOptions o;
+  o.rest = panda_ready_pose();
+  const IkResult r =
+      solve_ik(world.tcp_chain(), world.robot_config().X_WB.inverse() * make_pose(p, Quat(kDown)),
+               panda_ready_pose(), o);
+  ASSERT_TRUE(r.success);
+  world.set_robot_configuration(r.q, 0.08);
+}
+
+TEST(TrajectoryTest, RespectsVelocityLimitsAndEndsAtWaypoints) {
+  const VecX v = VecX::Constant(7, 2.0), a = VecX::Constant(7, 8.0);
+  const VecX q0 = panda_ready_pose();
+  const VecX q1 = q0 + 1.5 * VecX::Unit(7, 0);
+  const VecX q2 = q1 + 0.7 * VecX::Unit(7, 3);
+  const JointTrajectory t({q0, q1, q2}, v, a, 0.8);
+  VecX q, qd;
+  double peak = 0;
+  for (double s = 0; s <= t.duration(); s += 1e-3) {
+    t.sample(s, &q, &qd);
+    peak = std::max(peak, qd.cwiseAbs().maxCoeff());
+  }
+  EXPECT_LE(peak, 0.8 * 2.0 + 1e-9);
+  EXPECT_GT(peak, 0.8 * 2.0 * 0.95) << "the long segment runs at the limit";
+  t.sample(t.times()[1], &q, &qd);
+  EXPECT_LT((q - q1).norm(), 1e-9);
+  EXPECT_LT(qd.norm(), 1e-9);
+  t.sample(t.duration() + 1, &q, &qd);
+  EXPECT_EQ(q, q2);
+}
+
+TEST(CollisionTest, ReadyPoseIsFreeAndTheTableIsNot) {
+  auto world = make_world();
+  const CollisionChecker checker(*world, {});
+  EXPECT_FALSE(checker.in_collision(panda_ready_pose(), 0.08))
+      << checker.first_collision(panda_ready_pose(), 0.08).value_or("");
+  // the hand pushed 5 cm into the table top
+  IkOptions o;
+  o.rest = panda_ready_pose();
+  const IkResult r = solve_ik(
+      world->tcp_chain(), world->robot_config().X_WB.inverse() * make_pose(Vec3(0.3, 0, 0.70), Quat(kDown)),
+      panda_ready_pose(), o);
+  ASSERT_TRUE(r.success);
+  const auto hit = checker.first_collision(r.q, 0.08);
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NE(hit->find("table"), std::string::npos) << *hit;
+}
+
+TEST(ActionTest, ValidationNamesTheProblem) {
+  const Workspace w;
+  EXPECT_FALSE(validate_action(move_to(Vec3(0.3, 0, 1.0), true), w).has_value());
+  Action nan = move_to(Vec3(0.3, 0, 1.0), true);
+  nan.position.y() = std::nan("");
+  EXPECT_NE(validate_action(nan, w).value_or("").find("y is not finite"), std::string::npos);
+  Action q = move_to(Vec3(0.3, 0, 1.0), true);
+  q.quat_xyzw = {0, 0, 0, 2};
+  EXPECT_NE(validate_action(q, w).value_or("").find("norm 2"), std::string::npos);
+  EXPECT_NE(validate_action(move_to(Vec3(0.3, 0, 2.5), true), w).value_or("").find("outside the workspace"),
+            std::string::npos);
+  // the array form is xyzw
+  const auto arr = move_to(Vec3(0.1, 0.2, 0.9), false, true).to_array();
+  EXPECT_DOUBLE_EQ(arr[7], 0.0);
+  EXPECT_DOUBLE_EQ(arr[8], 1.0);
+  EXPECT_NEAR(std::abs(arr[3]), 1.0, 1e-12) << "diag(1,-1,-1) is a half turn about x: qx = +-1";
+}
+
+// 100 seeded random reachable, collision-free targets in the workspace, each from the ready pose
+TEST(MotionTest, ReachesRandomTargetsWithin5mmAnd3Degrees) {
+  auto world = make_world();
+  const std::vector<Pose> targets = random_reachable_targets(*world, 100, Seed{404});
+  int reached = 0;
+  for (size_t i = 0; i < targets.size(); ++i) {
+    world->reset();
+    const ActionResult r = execute_action(*world, Action::from_pose(targets[i], true, false));
+    if (r.ok() && r.reached) {
+      ++reached;
+    } else {
+      ADD_FAILURE() << "target " << i << ": " << to_string(r.failure) << " " << r.detail << ", error "
+                    << r.position_error_m * 1000 << " mm " << r.rotation_error_rad * 180 / kPi << " deg";
+    }
+  }
+  EXPECT_EQ(reached, 100);
+}
+
+class ObstacleTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    world_ = make_world();
+    // a wall 30 cm tall between the start and the target
+    wall_ =
+        world_->add_body(block("wall", Vec3(0.35, 0.0, 0.752 + 0.15), Vec3(0.08, 0.02, 0.15), 0.0, false));
+    world_->reset();
+    place_arm(*world_, Vec3(0.35, -0.25, 0.85));
+    world_->step(24);
+  }
+  std::unique_ptr<World> world_;
+  BodyId wall_;
+};
+
+TEST_F(ObstacleTest, CollisionAwarePathGoesAround) {
+  const PartId wall = world_->body_part(wall_);
+  bool touched = false;
+  ExecutionHooks hooks;
+  hooks.on_control_step = [&](const World& w) {
+    for (PartId p : w.parts_touching_robot(0.0)) touched |= p == wall;
+  };
+  const ActionResult r =
+      execute_action(*world_, move_to(Vec3(0.35, 0.25, 0.85), true), MotionConfig{}, hooks);
+  ASSERT_TRUE(r.ok()) << r.detail;
+  EXPECT_TRUE(r.reached);
+  EXPECT_TRUE(r.collision_checked);
+  EXPECT_FALSE(r.straight) << "the straight segment goes through the wall";
+  EXPECT_FALSE(touched) << "the executed path touched the wall";
+}
+
+TEST_F(ObstacleTest, IgnoringCollisionsTakesTheStraightPath) {
+  const ActionResult r = execute_action(*world_, move_to(Vec3(0.35, 0.25, 0.85), true, true));
+  EXPECT_TRUE(r.straight);
+  EXPECT_EQ(r.path_waypoints, 2);
+  EXPECT_FALSE(r.collision_checked);
+}
+
+TEST_F(ObstacleTest, PlanningIsDeterministic) {
+  const CollisionChecker checker(*world_, {});
+  IkOptions o;
+  o.rest = panda_ready_pose();
+  const IkResult goal =
+      solve_ik(world_->tcp_chain(),
+               world_->robot_config().X_WB.inverse() * make_pose(Vec3(0.35, 0.25, 0.85), Quat(kDown)),
+               world_->robot_state().q, o);
+  ASSERT_TRUE(goal.success);
+  const PlanResult a = plan_path(&checker, world_->tcp_chain(), world_->robot_state().q, goal.q, 0.08);
+  const PlanResult b = plan_path(&checker, world_->tcp_chain(), world_->robot_state().q, goal.q, 0.08);
+  ASSERT_TRUE(a.ok) << a.detail;
+  EXPECT_FALSE(a.straight);
+  ASSERT_EQ(a.path.size(), b.path.size());
+  for (size_t i = 0; i < a.path.size(); ++i) EXPECT_EQ(a.path[i], b.path[i]);
+  for (size_t i = 1; i < a.path.size(); ++i)
+    EXPECT_TRUE(checker.segment_free(a.path[i - 1], a.path[i], 0.08, 0.01));
+}
+
+// pick a 5 cm block, lift it, carry it 0.2 m, put it down and let go
+TEST(MotionTest, PickAndPlaceLandsWithin1cm) {
+  auto world = make_world();
+  const Vec3 p(0.30, -0.10, 0.752 + 0.025);
+  const BodyId b = world->add_body(block("block", p, Vec3::Constant(0.025), 0.1, true));
+  world->reset();
+  world->step(48);
+  const Vec3 target = p + Vec3(0, 0.2, 0);
+  const std::vector<Action> plan = {
+      move_to(p + Vec3(0, 0, 0.10), true),
+      move_to(p, false, true),  // descend around the block, then close
+      move_to(p + Vec3(0, 0, 0.20), false),
+      move_to(target + Vec3(0, 0, 0.20), false),
+      move_to(target + Vec3(0, 0, 0.005), false, true),
+      move_to(target + Vec3(0, 0, 0.005), true, true),  // let go
+  };
+  for (size_t i = 0; i < plan.size(); ++i) {
+    const ActionResult r = execute_action(*world, plan[i]);
+    ASSERT_TRUE(r.ok()) << "action " << i << ": " << to_string(r.failure) << " " << r.detail;
+    if (i == 1) {
+      ASSERT_EQ(r.grasped.size(), 1U) << "the block is grasped";
+    }
+    if (i == 2) {
+      EXPECT_GT(world->body_pose(b).translation().z(), p.z() + 0.19) << "lifted with the hand";
+    }
+  }
+  world->step(120);
+  const Vec3 landed = world->body_pose(b).translation();
+  EXPECT_LT((landed.head<2>() - target.head<2>()).norm(), 0.01) << landed.transpose();
+  EXPECT_NEAR(landed.z(), p.z(), 3e-3);
+  EXPECT_TRUE(world->attachments().empty());
+}
+
+TEST(MotionTest, BadActionsFailWithTheRightReasonAndLeaveTheWorldUsable) {
+  auto world = make_world();
+  const WorldState s0 = world->save_state();
+  Action nan = move_to(Vec3(0.3, 0, 1.0), true);
+  nan.quat_xyzw[2] = std::nan("");
+  EXPECT_EQ(execute_action(*world, nan).failure, MotionFailure::kInvalidAction);
+  EXPECT_EQ(execute_action(*world, move_to(Vec3(0.3, 0, 2.2), true)).failure, MotionFailure::kInvalidAction);
+  // in the workspace but 1.17 m from the base: beyond the arm's reach
+  const ActionResult far = execute_action(*world, move_to(Vec3(0.7, 0.6, 0.8), true));
+  EXPECT_EQ(far.failure, MotionFailure::kUnreachable) << far.detail;
+  EXPECT_EQ(world->save_state(), s0) << "failed actions did not move anything";
+  const ActionResult ok = execute_action(*world, move_to(Vec3(0.3, 0.1, 1.0), true));
+  EXPECT_TRUE(ok.ok() && ok.reached) << ok.detail;
+}
+
+TEST(MotionTest, SameActionsGiveBitIdenticalStates) {
+  auto run = [] {
+    auto world = make_world();
+    world->add_body(block("block", Vec3(0.3, 0.0, 0.777), Vec3::Constant(0.025), 0.1, true));
+    world->reset();
+    for (const Action& a : {move_to(Vec3(0.3, 0, 0.9), true), move_to(Vec3(0.3, 0, 0.777), false, true),
+                            move_to(Vec3(0.2, 0.2, 1.0), false)}) {
+      execute_action(*world, a);
+    }
+    return world->save_state();
+  };
+  const WorldState a = run(), b = run();
+  ASSERT_EQ(a.values.size(), b.values.size());
+  EXPECT_EQ(0, std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(double)));
+  EXPECT_EQ(a.attachments, b.attachments);
+  EXPECT_EQ(a.attachments.size(), 1U);
+}
+
+}  // namespace
+}  // namespace tudp::sim
