@@ -44,6 +44,10 @@ class CollisionChecker {
   std::unique_ptr<Impl> impl_;
 };
 
+// Does any shape of `part`, where it is now, overlap the box at X_WV with these half extents?
+// (RLBench's proximity-sensor success volumes.)
+bool part_overlaps_box(const World& world, PartId part, const Pose& X_WV, const Vec3& half_extents);
+
 // every link pose of the model in the root frame for joint values indexed by JointIndex (fixed
 // joints ignored); mimic joints follow their leader.
 std::vector<Pose> link_poses(const RobotModel& model, const VecX& joint_values);

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include "sim/trajectory.h"
 
@@ -56,6 +57,33 @@ void measure_error(const World& world, const Pose& X_WT, const MotionConfig& con
       r.position_error_m <= config.reach_position_m && r.rotation_error_rad <= config.reach_rotation_rad;
 }
 
+// IK along the straight line from the TCP's pose at q0 to X_WT, each point seeded by the last; empty
+// when a point has no solution near its predecessor
+std::vector<VecX> cartesian_line(const Chain& chain, const Pose& X_WB, const VecX& q0, const Pose& X_WT,
+                                 const MoveOptions& move, const IkOptions& base) {
+  const Pose X_B0 = forward_kinematics(chain, q0);
+  const Pose X_B1 = X_WB.inverse() * X_WT;
+  const double dist = (X_B1.translation() - X_B0.translation()).norm();
+  const double angle = rotation_angle(X_B0.linear(), X_B1.linear());
+  const int n = std::max(
+      1, static_cast<int>(std::ceil(std::max(dist / move.linear_step_m, angle / move.linear_step_rad))));
+  const Quat r0(X_B0.linear()), r1(X_B1.linear());
+  IkOptions ik = base;
+  ik.restarts = 0;
+  ik.pick_nearest = false;
+  std::vector<VecX> path = {q0};
+  for (int k = 1; k <= n; ++k) {
+    const double u = static_cast<double>(k) / n;
+    const Pose X =
+        make_pose(X_B0.translation() + u * (X_B1.translation() - X_B0.translation()), r0.slerp(u, r1));
+    ik.rest = path.back();
+    const IkResult r = solve_ik(chain, X, path.back(), ik);
+    if (!r.success || (r.q - path.back()).cwiseAbs().maxCoeff() > 0.25) return {};
+    path.push_back(r.q);
+  }
+  return path;
+}
+
 }  // namespace
 
 const char* to_string(MotionFailure f) {
@@ -77,7 +105,7 @@ const char* to_string(MotionFailure f) {
 }
 
 ActionResult execute_action(World& world, const Action& action, const MotionConfig& config,
-                            const ExecutionHooks& hooks) {
+                            const ExecutionHooks& hooks, const MoveOptions& move) {
   ActionResult r;
   if (auto why = validate_action(action, config.workspace)) {
     r.failure = MotionFailure::kInvalidAction;
@@ -95,9 +123,10 @@ ActionResult execute_action(World& world, const Action& action, const MotionConf
   auto t0 = Clock::now();
   IkOptions ik = config.ik;
   ik.pick_nearest = true;
-  if (ik.rest.size() != chain.dof())
-    ik.rest = world.robot_config().start_q.size() == chain.dof() ? world.robot_config().start_q
-                                                                 : panda_ready_pose();
+  if (ik.rest.size() != chain.dof()) {
+    const VecX& start = world.robot_config().start_q;
+    ik.rest = start.size() == chain.dof() ? start : panda_ready_pose();
+  }
   const IkResult solution = solve_ik(chain, X_WB.inverse() * X_WT, q0, ik);
   r.ik_ms = ms_since(t0);
   if (!solution.success) {
@@ -109,40 +138,56 @@ ActionResult execute_action(World& world, const Action& action, const MotionConf
 
   // planning: collision-aware unless ignored; the touched and held parts are left out of the scene
   t0 = Clock::now();
+  std::optional<CollisionChecker> checker;
+  if (!action.ignores_collisions()) {
+    checker.emplace(world, world.parts_touching_robot(config.touch_tolerance_m), config.collision);
+  }
   PlanResult plan;
   VecX goal = solution.solutions.front();
-  if (!action.ignores_collisions()) {
-    const CollisionChecker checker(world, world.parts_touching_robot(config.touch_tolerance_m),
-                                   config.collision);
+  if (move.linear) {
+    std::vector<VecX> line = cartesian_line(chain, X_WB, q0, X_WT, move, ik);
+    bool free = !line.empty();
+    for (size_t i = 1; free && checker && i < line.size(); ++i) {
+      free = checker->segment_free(line[i - 1], line[i], opening, config.planner.resolution_rad);
+    }
+    if (free) {
+      plan.ok = true;
+      plan.path = std::move(line);
+      goal = plan.path.back();
+      r.linear = true;
+      r.collision_checked = checker.has_value();
+    }
+  }
+  if (!plan.ok && checker) {
     bool free_goal = false;
     for (const VecX& s : solution.solutions) {
-      if (!checker.in_collision(s, opening)) {
+      if (!checker->in_collision(s, opening)) {
         goal = s;
         free_goal = true;
         break;
       }
     }
     if (free_goal) {
-      plan = plan_path(&checker, chain, q0, goal, opening, config.planner);
+      plan = plan_path(&*checker, chain, q0, goal, opening, config.planner);
     } else {
       plan.detail =
-          "every IK solution is in collision: " + checker.first_collision(goal, opening).value_or("?");
+          "every IK solution is in collision: " + checker->first_collision(goal, opening).value_or("?");
     }
     r.collision_checked = plan.ok;
   }
   if (!plan.ok) {
-    if (!action.ignores_collisions() && !config.retry_without_collisions) {
+    if (checker && !config.retry_without_collisions) {
       r.failure = MotionFailure::kNoPath;
       r.detail = plan.detail;
       r.plan_ms = ms_since(t0);
       return r;
     }
-    r.fell_back = !action.ignores_collisions();
+    r.fell_back = checker.has_value();
     goal = solution.solutions.front();
     plan = plan_path(nullptr, chain, q0, goal, opening, config.planner);
   }
   r.plan_ms = ms_since(t0);
-  r.straight = plan.straight;
+  r.straight = plan.straight && !r.linear;
   r.path_waypoints = static_cast<int>(plan.path.size());
 
   // execution: track the timed path, then hold the goal until the arm settles
@@ -163,9 +208,10 @@ ActionResult execute_action(World& world, const Action& action, const MotionConf
     return stepper.fault().empty() ? end(MotionFailure::kNone, "")
                                    : end(MotionFailure::kPhysicsFault, stepper.fault());
   };
-  const JointTrajectory trajectory(plan.path, chain.velocity_limits(),
-                                   VecX::Constant(chain.dof(), config.acceleration_limit),
-                                   config.velocity_scale);
+  const VecX accel = VecX::Constant(chain.dof(), config.acceleration_limit);
+  const JointTrajectory trajectory =
+      r.linear ? JointTrajectory::continuous(plan.path, chain.velocity_limits(), accel, config.velocity_scale)
+               : JointTrajectory(plan.path, chain.velocity_limits(), accel, config.velocity_scale);
   const double dt = world.physics_config().time_step_s;
   const int n = static_cast<int>(std::ceil(trajectory.duration() / dt));
   VecX q, qd;

@@ -53,6 +53,7 @@ struct ActionResult {
   bool collision_checked = false;  // the executed path was planned with collision checks
   bool fell_back = false;          // the collision-aware plan failed and the unchecked one ran
   bool straight = false;           // the path was the straight joint-space segment
+  bool linear = false;             // the path followed the straight Cartesian line
   bool stopped_early = false;      // a hook asked to stop (task success)
   int path_waypoints = 0;
   std::int64_t physics_steps = 0;
@@ -68,7 +69,16 @@ struct ExecutionHooks {
   std::function<bool(const World&)> stop;
 };
 
+// How to move, beyond what an Action says (scripted demos use this; policies do not).
+struct MoveOptions {
+  // follow the straight Cartesian line to the target (RLBench's "linear" waypoints: pulling a drawer,
+  // pushing a block), falling back to normal planning when IK fails along the line
+  bool linear = false;
+  double linear_step_m = 0.01;
+  double linear_step_rad = 0.05;
+};
+
 ActionResult execute_action(World& world, const Action& action, const MotionConfig& config = {},
-                            const ExecutionHooks& hooks = {});
+                            const ExecutionHooks& hooks = {}, const MoveOptions& move = {});
 
 }  // namespace tudp::sim

@@ -18,6 +18,11 @@ class JointTrajectory {
   JointTrajectory(std::vector<VecX> path, const VecX& velocity_limits, const VecX& acceleration_limits,
                   double velocity_scale);
 
+  // One quintic time scaling over the whole path instead of one per segment: the arm does not stop
+  // at the waypoints (for dense paths, such as a straight Cartesian line sampled every centimetre).
+  static JointTrajectory continuous(std::vector<VecX> path, const VecX& velocity_limits,
+                                    const VecX& acceleration_limits, double velocity_scale);
+
   double duration() const { return times_.empty() ? 0.0 : times_.back(); }
   const std::vector<VecX>& waypoints() const { return path_; }
   const std::vector<double>& times() const { return times_; }
@@ -27,6 +32,10 @@ class JointTrajectory {
  private:
   std::vector<VecX> path_;
   std::vector<double> times_;  // cumulative, times_[0] = 0
+  // continuous mode: the path parameter at each waypoint (seconds at full speed), and the total time
+  bool continuous_ = false;
+  std::vector<double> sigma_;
+  double total_ = 0.0;
 };
 
 }  // namespace tudp::sim

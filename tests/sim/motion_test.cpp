@@ -248,5 +248,27 @@ TEST(MotionTest, SameActionsGiveBitIdenticalStates) {
   EXPECT_EQ(a.attachments.size(), 1U);
 }
 
+// a linear move follows the straight Cartesian line (drawer pulls, pushes)
+TEST(MotionTest, LinearMoveStaysOnTheLine) {
+  auto world = make_world();
+  const Vec3 a(0.25, -0.2, 0.95), b(0.45, 0.15, 0.90);
+  place_arm(*world, a);
+  world->step(24);
+  double worst = 0;
+  ExecutionHooks hooks;
+  hooks.on_control_step = [&](const World& w) {
+    const Vec3 p = w.tcp_pose().translation();
+    const Vec3 d = (b - a).normalized();
+    worst = std::max(worst, ((p - a) - d * (p - a).dot(d)).norm());
+  };
+  MoveOptions linear;
+  linear.linear = true;
+  const ActionResult r = execute_action(*world, move_to(b, true), MotionConfig{}, hooks, linear);
+  ASSERT_TRUE(r.ok()) << r.detail;
+  EXPECT_TRUE(r.linear);
+  EXPECT_TRUE(r.reached);
+  EXPECT_LT(worst, 3e-3) << "largest distance from the line";
+}
+
 }  // namespace
 }  // namespace tudp::sim
