@@ -7,6 +7,7 @@
 #include "sim/collision.h"
 #include "sim/executor.h"
 #include "sim/planner.h"
+#include "sim/recording.h"
 #include "sim/trajectory.h"
 #include "tests/sim/test_assets.h"
 
@@ -268,6 +269,22 @@ TEST(MotionTest, LinearMoveStaysOnTheLine) {
   EXPECT_TRUE(r.linear);
   EXPECT_TRUE(r.reached);
   EXPECT_LT(worst, 3e-3) << "largest distance from the line";
+}
+
+
+// frames are recorded at the control rate (20 Hz at 240 Hz physics), with the gripper state
+TEST(MotionTest, RecordsFramesAtTheControlRate) {
+  auto world = make_world();
+  FrameRecorder rec;
+  const ActionResult r = execute_action(*world, move_to(Vec3(0.3, 0.1, 1.0), false), MotionConfig{}, rec.hooks());
+  ASSERT_TRUE(r.ok()) << r.detail;
+  const auto& f = rec.frames();
+  // one frame per 12 physics steps, plus the final one
+  EXPECT_EQ(static_cast<long>(f.size()), r.physics_steps / 12 + 1);
+  for (size_t i = 1; i + 1 < f.size(); ++i) EXPECT_NEAR(f[i].time_s - f[i - 1].time_s, 12.0 / 240.0, 1e-9);
+  EXPECT_TRUE(f.front().gripper_open);
+  EXPECT_FALSE(f.back().gripper_open) << "the gripper closed at the end";
+  EXPECT_LT((f.back().X_WT.translation() - Vec3(0.3, 0.1, 1.0)).norm(), 5e-3);
 }
 
 }  // namespace
