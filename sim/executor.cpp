@@ -22,16 +22,17 @@ class Stepper {
   Stepper(World& world, const MotionConfig& config, const ExecutionHooks& hooks, ActionResult& result)
       : world_(world), config_(config), hooks_(hooks), result_(result) {}
 
-  // false when the action must end here (a fault or a stop request)
-  bool step() {
+  // false when the action must end here (a fault or a stop request); `on_path` steps are recorded
+  bool step(bool on_path = false) {
     const StepResult s = world_.step();
     ++result_.physics_steps;
+    if (on_path) ++result_.path_steps;
     if (!s.ok) {
       fault_ = s.fault;
       return false;
     }
     if (result_.physics_steps % config_.control_period_steps == 0) {
-      if (hooks_.on_control_step) hooks_.on_control_step(world_);
+      if (on_path && hooks_.on_control_step) hooks_.on_control_step(world_);
       if (hooks_.stop && hooks_.stop(world_)) {
         result_.stopped_early = true;
         return false;
@@ -218,7 +219,7 @@ ActionResult execute_action(World& world, const Action& action, const MotionConf
   for (int k = 1; k <= n; ++k) {
     trajectory.sample(k * dt, &q, &qd);
     world.command_arm(q, qd);
-    if (!stepper.step()) return interrupted();
+    if (!stepper.step(true)) return interrupted();
   }
   world.command_arm(goal);
   bool settled = false;

@@ -57,15 +57,18 @@ struct ActionResult {
   bool stopped_early = false;      // a hook asked to stop (task success)
   int path_waypoints = 0;
   std::int64_t physics_steps = 0;
+  std::int64_t path_steps = 0;  // physics steps spent following the path
   double ik_ms = 0.0, plan_ms = 0.0, execute_ms = 0.0;
   std::vector<PartId> grasped;  // attached to the hand after the action
   bool ok() const { return failure == MotionFailure::kNone; }
 };
 
 struct ExecutionHooks {
-  // called every control period (and once when the action ends) with the world as it is
+  // called every control period while the arm follows its path, and once when the action ends
+  // (after settling and the gripper): the frames a demo records. Settling and gripper motion are
+  // not sampled, so the arm is slow in a recorded frame only where it stops (PerAct's keyframe rule).
   std::function<void(const World&)> on_control_step;
-  // asked every control period; true stops the action where it is (e.g. the task succeeded)
+  // asked every control period of every phase; true stops the action where it is (task success)
   std::function<bool(const World&)> stop;
 };
 

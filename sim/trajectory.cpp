@@ -6,13 +6,43 @@
 #include "sim/error.h"
 
 namespace tudp::sim {
-namespace {
 
-// quintic s(u) = 10u^3 - 15u^4 + 6u^5 peaks at 15/8 in velocity and 10/sqrt(3) in acceleration
-constexpr double kPeakVelocity = 1.875;
-constexpr double kPeakAcceleration = 5.773502691896258;
+Trapezoid::Trapezoid(double length_, double v_, double a_) : length(length_), v(v_), a(a_) {
+  TUDP_DEMAND(length >= 0 && v > 0 && a > 0, "a trapezoid needs length >= 0, v > 0, a > 0");
+  t_ramp = v / a;
+  if (a * t_ramp * t_ramp >= length) {
+    // too short to reach the peak rate: a triangle
+    t_ramp = std::sqrt(length / a);
+    v = a * t_ramp;
+    duration = 2 * t_ramp;
+  } else {
+    duration = 2 * t_ramp + (length - a * t_ramp * t_ramp) / v;
+  }
+}
 
-}  // namespace
+void Trapezoid::eval(double t, double* s, double* ds) const {
+  if (t <= 0 || duration <= 0) {
+    *s = t <= 0 ? 0.0 : length;
+    *ds = 0.0;
+    return;
+  }
+  if (t >= duration) {
+    *s = length;
+    *ds = 0.0;
+    return;
+  }
+  if (t < t_ramp) {
+    *s = 0.5 * a * t * t;
+    *ds = a * t;
+  } else if (t <= duration - t_ramp) {
+    *s = 0.5 * a * t_ramp * t_ramp + v * (t - t_ramp);
+    *ds = v;
+  } else {
+    const double r = duration - t;
+    *s = length - 0.5 * a * r * r;
+    *ds = a * r;
+  }
+}
 
 JointTrajectory::JointTrajectory(std::vector<VecX> path, const VecX& velocity_limits,
                                  const VecX& acceleration_limits, double velocity_scale)
@@ -21,13 +51,16 @@ JointTrajectory::JointTrajectory(std::vector<VecX> path, const VecX& velocity_li
   TUDP_DEMAND(velocity_scale > 0 && velocity_scale <= 1, "velocity scale must be in (0, 1]");
   times_.push_back(0.0);
   for (size_t i = 1; i < path_.size(); ++i) {
+    // the normalised profile s in [0, 1]: its rate and acceleration bound every joint's
     const VecX d = (path_[i] - path_[i - 1]).cwiseAbs();
-    double T = 0.0;
+    double v = 1e9, a = 1e9;
     for (Eigen::Index j = 0; j < d.size(); ++j) {
-      T = std::max(T, kPeakVelocity * d[j] / (velocity_scale * velocity_limits[j]));
-      T = std::max(T, std::sqrt(kPeakAcceleration * d[j] / acceleration_limits[j]));
+      if (d[j] <= 0) continue;
+      v = std::min(v, velocity_scale * velocity_limits[j] / d[j]);
+      a = std::min(a, acceleration_limits[j] / d[j]);
     }
-    times_.push_back(times_.back() + T);
+    profiles_.emplace_back(d.maxCoeff() > 0 ? 1.0 : 0.0, v, a);
+    times_.push_back(times_.back() + profiles_.back().duration);
   }
 }
 
@@ -43,59 +76,40 @@ JointTrajectory JointTrajectory::continuous(std::vector<VecX> path, const VecX& 
     const VecX d = (t.path_[i] - t.path_[i - 1]).cwiseAbs();
     t.sigma_.push_back(t.sigma_.back() + d.cwiseQuotient(velocity_limits).maxCoeff());
   }
-  const double C = t.sigma_.back();
-  // sigma runs at most at rate velocity_scale (every joint within its limit), and accelerates within
-  // the tightest acceleration limit
-  const double a_ratio = velocity_limits.cwiseQuotient(acceleration_limits).maxCoeff();
-  t.total_ = std::max(kPeakVelocity * C / velocity_scale, std::sqrt(kPeakAcceleration * C * a_ratio));
-  t.times_ = {0.0, t.total_};
+  // at sigma rate 1 the fastest joint of each segment runs at its limit; its acceleration is then
+  // at most v * d2sigma, so d2sigma is bounded by the tightest a / v
+  const double a_sigma = acceleration_limits.cwiseQuotient(velocity_limits).minCoeff();
+  t.sigma_profile_ = Trapezoid(t.sigma_.back(), velocity_scale, a_sigma);
+  t.times_ = {0.0, t.sigma_profile_.duration};
   return t;
 }
 
 void JointTrajectory::sample(double t, VecX* q, VecX* qd) const {
+  const auto n = path_.front().size();
+  if (path_.size() == 1 || t <= 0) {
+    *q = path_.front();
+    *qd = VecX::Zero(n);
+    return;
+  }
+  if (t >= duration()) {
+    *q = path_.back();
+    *qd = VecX::Zero(n);
+    return;
+  }
   if (continuous_) {
-    if (path_.size() == 1 || total_ <= 0 || t <= 0) {
-      *q = path_.front();
-      *qd = VecX::Zero(path_.front().size());
-      return;
-    }
-    if (t >= total_) {
-      *q = path_.back();
-      *qd = VecX::Zero(path_.back().size());
-      return;
-    }
-    const double u = t / total_;
-    const double sigma = sigma_.back() * u * u * u * (10 - 15 * u + 6 * u * u);
-    const double dsigma = sigma_.back() * 30 * u * u * (1 - 2 * u + u * u) / total_;
+    double sigma = 0, dsigma = 0;
+    sigma_profile_.eval(t, &sigma, &dsigma);
     size_t i = static_cast<size_t>(std::upper_bound(sigma_.begin(), sigma_.end(), sigma) - sigma_.begin());
     i = std::clamp<size_t>(i, 1, path_.size() - 1);
     const double c = sigma_[i] - sigma_[i - 1];
     const double w = c > 0 ? (sigma - sigma_[i - 1]) / c : 1.0;
     *q = path_[i - 1] + w * (path_[i] - path_[i - 1]);
-    *qd = c > 0 ? VecX((path_[i] - path_[i - 1]) * (dsigma / c)) : VecX::Zero(q->size());
+    *qd = c > 0 ? VecX((path_[i] - path_[i - 1]) * (dsigma / c)) : VecX::Zero(n);
     return;
   }
-  if (t <= 0.0 || path_.size() == 1) {
-    *q = path_.front();
-    *qd = VecX::Zero(q->size());
-    if (path_.size() == 1 || t <= 0.0) return;
-  }
-  if (t >= duration()) {
-    *q = path_.back();
-    *qd = VecX::Zero(path_.back().size());
-    return;
-  }
-  const auto it = std::upper_bound(times_.begin(), times_.end(), t);
-  const size_t i = static_cast<size_t>(it - times_.begin());  // segment i-1 -> i
-  const double T = times_[i] - times_[i - 1];
-  if (T <= 0) {
-    *q = path_[i];
-    *qd = VecX::Zero(q->size());
-    return;
-  }
-  const double u = (t - times_[i - 1]) / T;
-  const double s = u * u * u * (10 - 15 * u + 6 * u * u);
-  const double ds = 30 * u * u * (1 - 2 * u + u * u) / T;
+  const size_t i = static_cast<size_t>(std::upper_bound(times_.begin(), times_.end(), t) - times_.begin());
+  double s = 0, ds = 0;
+  profiles_[i - 1].eval(t - times_[i - 1], &s, &ds);
   *q = path_[i - 1] + s * (path_[i] - path_[i - 1]);
   *qd = ds * (path_[i] - path_[i - 1]);
 }

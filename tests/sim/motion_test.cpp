@@ -52,25 +52,48 @@ void place_arm(World& world, const Vec3& p) {
   world.set_robot_configuration(r.q, 0.08);
 }
 
-TEST(TrajectoryTest, RespectsVelocityLimitsAndEndsAtWaypoints) {
+TEST(TrajectoryTest, RespectsVelocityAndAccelerationLimitsAndEndsAtWaypoints) {
   const VecX v = VecX::Constant(7, 2.0), a = VecX::Constant(7, 8.0);
   const VecX q0 = panda_ready_pose();
   const VecX q1 = q0 + 1.5 * VecX::Unit(7, 0);
   const VecX q2 = q1 + 0.7 * VecX::Unit(7, 3);
   const JointTrajectory t({q0, q1, q2}, v, a, 0.8);
-  VecX q, qd;
-  double peak = 0;
-  for (double s = 0; s <= t.duration(); s += 1e-3) {
+  VecX q, qd, qd_prev = VecX::Zero(7);
+  double peak_v = 0, peak_a = 0;
+  const double h = 1e-4;
+  for (double s = 0; s <= t.duration(); s += h) {
     t.sample(s, &q, &qd);
-    peak = std::max(peak, qd.cwiseAbs().maxCoeff());
+    peak_v = std::max(peak_v, qd.cwiseAbs().maxCoeff());
+    peak_a = std::max(peak_a, ((qd - qd_prev) / h).cwiseAbs().maxCoeff());
+    qd_prev = qd;
   }
-  EXPECT_LE(peak, 0.8 * 2.0 + 1e-9);
-  EXPECT_GT(peak, 0.8 * 2.0 * 0.95) << "the long segment runs at the limit";
+  EXPECT_LE(peak_v, 0.8 * 2.0 + 1e-9);
+  EXPECT_GT(peak_v, 0.8 * 2.0 * 0.99) << "the long segment cruises at the limit";
+  EXPECT_LE(peak_a, 8.0 * 1.01);
   t.sample(t.times()[1], &q, &qd);
   EXPECT_LT((q - q1).norm(), 1e-9);
   EXPECT_LT(qd.norm(), 1e-9);
   t.sample(t.duration() + 1, &q, &qd);
   EXPECT_EQ(q, q2);
+  // the arm is slow (every joint under 0.1 rad/s) only within ~13 ms of each stop
+  double slow = 0;
+  for (double s = 0; s <= t.duration(); s += h) {
+    t.sample(s, &q, &qd);
+    if (qd.cwiseAbs().maxCoeff() <= 0.1) slow += h;
+  }
+  EXPECT_LT(slow, 4 * 0.0126);
+}
+
+TEST(TrajectoryTest, ContinuousProfileDoesNotStopAtWaypoints) {
+  const VecX v = VecX::Constant(7, 2.0), a = VecX::Constant(7, 8.0);
+  std::vector<VecX> path;
+  for (int i = 0; i <= 10; ++i) path.push_back(panda_ready_pose() + 0.05 * i * VecX::Ones(7));
+  const JointTrajectory t = JointTrajectory::continuous(path, v, a, 0.5);
+  VecX q, qd;
+  t.sample(t.duration() / 2, &q, &qd);
+  EXPECT_NEAR(qd.cwiseAbs().maxCoeff(), 0.5 * 2.0, 1e-9) << "mid-path it cruises";
+  t.sample(t.duration(), &q, &qd);
+  EXPECT_EQ(q, path.back());
 }
 
 TEST(CollisionTest, ReadyPoseIsFreeAndTheTableIsNot) {
@@ -271,16 +294,17 @@ TEST(MotionTest, LinearMoveStaysOnTheLine) {
   EXPECT_LT(worst, 3e-3) << "largest distance from the line";
 }
 
-
 // frames are recorded at the control rate (20 Hz at 240 Hz physics), with the gripper state
 TEST(MotionTest, RecordsFramesAtTheControlRate) {
   auto world = make_world();
   FrameRecorder rec;
-  const ActionResult r = execute_action(*world, move_to(Vec3(0.3, 0.1, 1.0), false), MotionConfig{}, rec.hooks());
+  const ActionResult r =
+      execute_action(*world, move_to(Vec3(0.3, 0.1, 1.0), false), MotionConfig{}, rec.hooks());
   ASSERT_TRUE(r.ok()) << r.detail;
   const auto& f = rec.frames();
-  // one frame per 12 physics steps, plus the final one
-  EXPECT_EQ(static_cast<long>(f.size()), r.physics_steps / 12 + 1);
+  // one frame per 12 physics steps along the path, plus the final one after the gripper closed
+  EXPECT_GT(r.physics_steps, r.path_steps) << "settling and the gripper took steps of their own";
+  EXPECT_EQ(static_cast<long>(f.size()), r.path_steps / 12 + 1);
   for (size_t i = 1; i + 1 < f.size(); ++i) EXPECT_NEAR(f[i].time_s - f[i - 1].time_s, 12.0 / 240.0, 1e-9);
   EXPECT_TRUE(f.front().gripper_open);
   EXPECT_FALSE(f.back().gripper_open) << "the gripper closed at the end";
