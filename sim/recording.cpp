@@ -17,6 +17,11 @@ RobotFrame capture_frame(const World& world) {
   return f;
 }
 
+void FrameRecorder::record(const World& world) {
+  if (!frames_.empty() && frames_.back().time_s == world.time_s()) return;
+  frames_.push_back(capture_frame(world));
+}
+
 ExecutionHooks FrameRecorder::hooks(std::function<bool(const World&)> stop) {
   ExecutionHooks h;
   h.on_control_step = [this](const World& w) { record(w); };

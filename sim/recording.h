@@ -23,7 +23,8 @@ RobotFrame capture_frame(const World& world);
 
 class FrameRecorder {
  public:
-  void record(const World& world) { frames_.push_back(capture_frame(world)); }
+  // records the world's robot unless the last frame is of the same instant (an action that took no step)
+  void record(const World& world);
   // hooks that record every control step; `stop` is passed through
   ExecutionHooks hooks(std::function<bool(const World&)> stop = nullptr);
   const std::vector<RobotFrame>& frames() const { return frames_; }
