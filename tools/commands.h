@@ -13,6 +13,9 @@ using Action = std::function<int()>;
 void add_info_command(CLI::App& app, Action& action);
 void add_bench_command(CLI::App& app, Action& action);
 void add_run_command(CLI::App& app, Action& action);
+void add_render_command(CLI::App& app, Action& action);
+// `bench render`, registered under `bench` by add_bench_command
+void add_bench_render(CLI::App* bench, Action& action);
 
 // the project's assets: $TUDP_ASSETS if set, else the source tree's assets/ this binary was built from.
 std::filesystem::path assets_dir();

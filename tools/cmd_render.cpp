@@ -1,0 +1,111 @@
+// `tudp-bench render --out DIR [--size N] [--cameras a,b,...]`: the robot at its start pose over the
+// table with a few coloured objects, rendered by each camera of the rig; see tools/render_files.h
+// for the files. Everything is rendered and written into a temporary folder inside DIR first and
+// moved into place only when all files exist, so a failure leaves nothing half-written.
+#include <unistd.h>
+
+#include <iostream>
+#include <sstream>
+
+#include "sim/demo_scene.h"
+#include "sim/error.h"
+#include "sim/renderer.h"
+#include "sim/world.h"
+#include "tools/commands.h"
+#include "tools/egl_env.h"
+#include "tools/render_files.h"
+
+namespace tudp::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct RenderArgs {
+  std::string out;
+  int size = 128;
+  std::string cameras;  // comma-separated; empty = the four of the multi-view setting
+};
+
+std::vector<std::string> split_names(const std::string& list) {
+  std::vector<std::string> names;
+  std::istringstream in(list);
+  std::string name;
+  while (std::getline(in, name, ',')) {
+    if (name.empty()) throw InputError("--cameras '" + list + "' has an empty camera name");
+    names.push_back(name);
+  }
+  return names;
+}
+
+// creates `dir` (and parents) and a fresh temporary folder inside it
+fs::path make_staging_dir(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir)) {
+    throw InputError("--out '" + dir.string() + "': cannot create the output directory" +
+                     (ec ? " (" + ec.message() + ")" : std::string(" (a file is in the way)")));
+  }
+  const fs::path staging = dir / (".render-tmp-" + std::to_string(::getpid()));
+  fs::remove_all(staging, ec);
+  if (!fs::create_directory(staging, ec) || ec) {
+    throw InputError("--out '" + dir.string() + "': the directory is not writable" +
+                     (ec ? " (" + ec.message() + ")" : ""));
+  }
+  return staging;
+}
+
+int run_render(const RenderArgs& args) {
+  // check every input before touching the disk or the GPU
+  const std::vector<std::string> names =
+      args.cameras.empty() ? sim::default_camera_names() : split_names(args.cameras);
+  const sim::CameraRig rig = sim::make_camera_rig(names, args.size);
+  const sim::EglOptions egl = egl_options_from_env();
+
+  // the scene: the robot at its start pose, the table, five objects
+  const auto robot = std::make_shared<const sim::RobotModel>(
+      sim::RobotModel::from_urdf_file(assets_dir() / "panda" / "panda.urdf"));
+  const sim::TableConfig table;
+  sim::World world(sim::PhysicsConfig{}, table, robot);
+  sim::add_demo_objects(world, table, 5);
+
+  sim::RenderOptions options;
+  options.egl = egl;
+  sim::Renderer renderer(options);
+  renderer.load(world);
+  std::vector<sim::CameraFrame> frames;
+  renderer.render(world, rig, frames);
+
+  // write into the staging folder, then move every file into place
+  const fs::path dir(args.out);
+  const fs::path staging = make_staging_dir(dir);
+  try {
+    for (size_t i = 0; i < frames.size(); ++i) write_camera_files(staging, rig.cameras[i], frames[i], world);
+    for (const auto& entry : fs::directory_iterator(staging))
+      fs::rename(entry.path(), dir / entry.path().filename());
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    fs::remove_all(staging, ec);
+    throw InputError("--out '" + dir.string() + "': " + e.what());
+  }
+  fs::remove(staging);
+  std::cout << "rendered " << frames.size() << " camera(s) at " << rig.size << "x" << rig.size << " with "
+            << renderer.egl_info().gl_renderer << " (EGL " << renderer.egl_info().platform << ") into "
+            << dir.string() << "\n";
+  return 0;
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app, Action& action) {
+  auto* cmd =
+      app.add_subcommand("render", "render the robot, table and objects from each camera to PNG + JSON");
+  auto args = std::make_shared<RenderArgs>();
+  cmd->add_option("--out", args->out, "output directory")->required();
+  cmd->add_option("--size", args->size, "image width = height in pixels (128; 256 is the paper's)");
+  cmd->add_option("--cameras", args->cameras,
+                  "comma-separated cameras: front, left_shoulder, right_shoulder, wrist, overhead "
+                  "(default: the first four)");
+  cmd->callback([&action, args] { action = [args] { return run_render(*args); }; });
+}
+
+}  // namespace tudp::tools

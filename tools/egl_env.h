@@ -1,0 +1,16 @@
+// The EGL choices a command takes from its environment, for machines (and tests) where the default
+// does not work:
+//   TUDP_EGL_PLATFORMS  comma-separated platforms to try in order: device, surfaceless; "none" tries
+//                       nothing (to see the failure message); unset = device,surfaceless
+//   TUDP_EGL_LIBRARY    the EGL library to load; unset = libEGL.so.1
+// `render` and `bench render` honour them.
+#pragma once
+
+#include "sim/egl_context.h"
+
+namespace tudp::tools {
+
+// Throws InputError naming the variable and the expected values for an unknown platform.
+sim::EglOptions egl_options_from_env();
+
+}  // namespace tudp::tools
