@@ -83,6 +83,7 @@ function(tudp_add_test name)
 endfunction()
 
 add_subdirectory(sim)
+add_subdirectory(tasks)
 add_subdirectory(policy)
 add_subdirectory(eval)
 add_subdirectory(tools)

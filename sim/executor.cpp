@@ -211,7 +211,8 @@ ActionResult execute_action(World& world, const Action& action, const MotionConf
   };
   const VecX accel = VecX::Constant(chain.dof(), config.acceleration_limit);
   const JointTrajectory trajectory =
-      r.linear ? JointTrajectory::continuous(plan.path, chain.velocity_limits(), accel, config.velocity_scale)
+      (r.linear || plan.dense)
+          ? JointTrajectory::continuous(plan.path, chain.velocity_limits(), accel, config.velocity_scale)
                : JointTrajectory(plan.path, chain.velocity_limits(), accel, config.velocity_scale);
   const double dt = world.physics_config().time_step_s;
   const int n = static_cast<int>(std::ceil(trajectory.duration() / dt));

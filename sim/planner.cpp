@@ -124,10 +124,29 @@ PlanResult plan_path(const CollisionChecker* checker, const Chain& chain, const 
     simplifier.reduceVertices(path);
     simplifier.shortcutPath(path);
   }
+  auto states = [&](const og::PathGeometric& p) {
+    std::vector<VecX> out;
+    for (size_t i = 0; i < p.getStateCount(); ++i) out.push_back(to_vec(p.getState(i)));
+    out.front() = start;
+    out.back() = goal;
+    return out;
+  };
   r.ok = true;
-  for (size_t i = 0; i < path.getStateCount(); ++i) r.path.push_back(to_vec(path.getState(i)));
-  r.path.front() = start;
-  r.path.back() = goal;
+  r.path = states(path);
+  // round the corners and sample densely, so the arm flows through the path without stopping; kept
+  // only if every segment is free at half the planning resolution
+  og::PathGeometric smooth(path);
+  simplifier.smoothBSpline(smooth, static_cast<unsigned>(options.smooth_passes));
+  smooth.interpolate();
+  std::vector<VecX> dense = states(smooth);
+  bool free = true;
+  for (size_t i = 1; free && i < dense.size(); ++i) {
+    free = checker->segment_free(dense[i - 1], dense[i], opening, options.resolution_rad / 2);
+  }
+  if (free) {
+    r.path = std::move(dense);
+    r.dense = true;
+  }
   return finish(r);
 }
 

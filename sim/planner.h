@@ -17,6 +17,7 @@ struct PlannerOptions {
   int max_iterations = 4000;     // RRT-Connect iterations before giving up
   double range_rad = 0.6;        // RRT-Connect's largest step
   int simplify_passes = 2;
+  int smooth_passes = 3;  // B-spline smoothing of a planned path (validity kept)
   Seed seed{0x5EED0F0AA7};
 };
 
@@ -24,8 +25,11 @@ struct PlanResult {
   bool ok = false;
   std::vector<VecX> path;  // start ... goal
   bool straight = false;   // the direct segment was free
-  std::string detail;      // why not, when !ok
-  long checks = 0;         // configurations checked
+  // a planned path, smoothed and densely sampled: it is meant to be followed without stopping at
+  // its points (JointTrajectory::continuous)
+  bool dense = false;
+  std::string detail;  // why not, when !ok
+  long checks = 0;     // configurations checked
 };
 
 // A collision-free path from start to goal at the given finger opening. `checker` may be null: then

@@ -383,6 +383,15 @@ std::optional<PartId> World::find_part(const std::string& name) const {
   return std::nullopt;
 }
 
+void World::set_part_color(PartId p, const Rgba& color) {
+  for (auto& s : impl_->parts.at(static_cast<size_t>(p.value)).info.shapes) s.color = color;
+  ++impl_->appearance_version;
+}
+
+std::uint64_t World::appearance_version() const {
+  return impl_->appearance_version;
+}
+
 // ---------------------------------------------------------------------------------------------------
 // bodies
 

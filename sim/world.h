@@ -199,6 +199,10 @@ class World {
   PartId body_part(BodyId b) const;
   PartId articulation_part(ArticulationId a, int link) const;  // link -1 = base
   std::optional<PartId> find_part(const std::string& name) const;
+  // recolours every shape of a part (task variations colour their objects); renderers reload the
+  // world's appearance when appearance_version() changes.
+  void set_part_color(PartId p, const Rgba& color);
+  std::uint64_t appearance_version() const;
 
   // ---- bodies ----
   int num_bodies() const;

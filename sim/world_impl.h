@@ -112,6 +112,7 @@ struct World::Impl {
   std::unordered_map<const btCollisionObject*, PartId> collider_part;  // non-robot colliders
 
   WorldState initial;
+  std::uint64_t appearance_version = 0;
   double time_s = 0.0;
   std::int64_t steps = 0;
   btAlignedObjectArray<btQuaternion> scratch_q;

@@ -1,0 +1,45 @@
+// Scripted demonstrations: the task's waypoints executed through the motion layer, the robot
+// recorded at the control rate (with the world state of every frame, so that observations can be
+// rendered afterwards at the frames that turn out to be keyframes), keyframes found by PerAct's rule
+// and checked against the waypoint boundaries.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "tasks/env.h"
+#include "tasks/keyframes.h"
+
+namespace tudp::tasks {
+
+struct DemoOptions {
+  int max_tries = 10;   // a failed demo is retried with a new sub-seed this many times in all
+  double tail_s = 1.0;  // physics after the last waypoint when the task is not yet solved
+};
+
+struct Demo {
+  EpisodeInfo episode;                // the episode that succeeded (its seed is the sub-seed used)
+  int tries = 0;                      // demos run, failed ones included
+  std::vector<std::string> failures;  // why each failed try failed
+  std::vector<sim::RobotFrame> frames;
+  std::vector<sim::WorldState> states;  // the world at every frame
+  std::vector<std::string> waypoint_names;
+  std::vector<bool> waypoint_ignore_collisions;
+  std::vector<int> boundaries;  // the frame where each waypoint ended (PerAct's end rule applied)
+  std::vector<int> keyframes;   // PerAct's heuristic over the frames
+  std::vector<sim::Action> keyframe_actions;  // TCP pose, gripper open, ignore-collisions at each keyframe
+  Success success;
+  // keyframes and boundaries agree: the same count, each keyframe within one frame of its boundary
+  bool keyframes_match_boundaries() const;
+};
+
+// The sub-seed of try t of an episode (t = 0 is the episode seed itself).
+Seed demo_try_seed(Seed episode_seed, int t);
+
+// Runs the scripted demo of (variation, seed), retrying failed ones; nothing when every try failed
+// (`failures` then says why each did).
+std::optional<Demo> record_demo(TaskEnv& env, int variation, Seed seed, const DemoOptions& options = {},
+                                std::vector<std::string>* failures = nullptr);
+
+}  // namespace tudp::tasks

@@ -1,0 +1,55 @@
+#include "tasks/registry.h"
+
+#include <memory>
+#include <sstream>
+
+#include "sim/error.h"
+
+namespace tudp::tasks {
+
+// the factories, one per task file
+std::unique_ptr<Task> make_open_drawer();
+
+namespace {
+
+std::vector<std::unique_ptr<Task>> make_all() {
+  std::vector<std::unique_ptr<Task>> v;
+  v.push_back(make_open_drawer());
+  return v;
+}
+
+}  // namespace
+
+const std::vector<const Task*>& all_tasks() {
+  static const std::vector<std::unique_ptr<Task>> owned = make_all();
+  static const std::vector<const Task*> view = [] {
+    std::vector<const Task*> v;
+    for (const auto& t : owned) v.push_back(t.get());
+    return v;
+  }();
+  return view;
+}
+
+const Task& find_task(const std::string& name) {
+  std::string known;
+  for (const Task* t : all_tasks()) {
+    if (t->name() == name) return *t;
+    known += (known.empty() ? "" : ", ") + t->name();
+  }
+  throw InputError("unknown task '" + name + "' (known: " + known + ")");
+}
+
+std::vector<const Task*> select_tasks(const std::string& list) {
+  if (list == "all") return all_tasks();
+  std::vector<const Task*> out;
+  std::stringstream ss(list);
+  std::string name;
+  while (std::getline(ss, name, ',')) {
+    if (name.empty()) throw InputError("empty task name in '" + list + "' (expected a,b,c or all)");
+    out.push_back(&find_task(name));
+  }
+  if (out.empty()) throw InputError("no tasks given (expected a,b,c or all)");
+  return out;
+}
+
+}  // namespace tudp::tasks
