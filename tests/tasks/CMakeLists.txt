@@ -1,0 +1,1 @@
+tudp_add_test(tasks_task_test SOURCES task_test.cpp DEPS tudp_tasks TIMEOUT 600)
