@@ -5,6 +5,7 @@
 
 #include "eval/machine.h"
 #include "sim/bench_render.h"
+#include "sim/error.h"
 #include "tools/commands.h"
 #include "tools/egl_env.h"
 
@@ -14,7 +15,14 @@ namespace {
 int run_bench_render(sim::RenderBenchOptions options, bool json) {
   options.urdf = assets_dir() / "panda" / "panda.urdf";
   options.egl = egl_options_from_env();
-  const sim::RenderBenchResult r = sim::bench_render(options);
+  sim::RenderBenchResult r;
+  try {
+    r = sim::bench_render(options);
+  } catch (const InputError& e) {
+    const std::string note = egl_env_note();
+    throw InputError(std::string(e.what()) +
+                     (note.empty() ? "" : "\n(set in the environment: " + note + ")"));
+  }
   const eval::Machine m = eval::describe_machine();
   const nlohmann::json j = {
       {"benchmark", "render"},

@@ -31,7 +31,7 @@ std::vector<std::string> split_names(const std::string& list) {
   std::istringstream in(list);
   std::string name;
   while (std::getline(in, name, ',')) {
-    if (name.empty()) throw InputError("--cameras '" + list + "' has an empty camera name");
+    if (name.empty()) throw InputError("an empty camera name");
     names.push_back(name);
   }
   return names;
@@ -56,9 +56,18 @@ fs::path make_staging_dir(const fs::path& dir) {
 
 int run_render(const RenderArgs& args) {
   // check every input before touching the disk or the GPU
-  const std::vector<std::string> names =
-      args.cameras.empty() ? sim::default_camera_names() : split_names(args.cameras);
-  const sim::CameraRig rig = sim::make_camera_rig(names, args.size);
+  if (args.size < sim::kMinImageSize || args.size > sim::kMaxImageSize) {
+    throw InputError("--size " + std::to_string(args.size) + ": expected an image size from " +
+                     std::to_string(sim::kMinImageSize) + " to " + std::to_string(sim::kMaxImageSize) +
+                     " px");
+  }
+  sim::CameraRig rig;
+  try {
+    rig = sim::make_camera_rig(args.cameras.empty() ? sim::default_camera_names() : split_names(args.cameras),
+                               args.size);
+  } catch (const InputError& e) {
+    throw InputError("--cameras '" + args.cameras + "': " + e.what());
+  }
   const sim::EglOptions egl = egl_options_from_env();
 
   // the scene: the robot at its start pose, the table, five objects
@@ -70,7 +79,15 @@ int run_render(const RenderArgs& args) {
 
   sim::RenderOptions options;
   options.egl = egl;
-  sim::Renderer renderer(options);
+  std::unique_ptr<sim::Renderer> made;
+  try {
+    made = std::make_unique<sim::Renderer>(options);
+  } catch (const InputError& e) {
+    const std::string note = egl_env_note();
+    throw InputError(std::string(e.what()) +
+                     (note.empty() ? "" : "\n(set in the environment: " + note + ")"));
+  }
+  sim::Renderer& renderer = *made;
   renderer.load(world);
   std::vector<sim::CameraFrame> frames;
   renderer.render(world, rig, frames);

@@ -32,4 +32,14 @@ sim::EglOptions egl_options_from_env() {
   return options;
 }
 
+std::string egl_env_note() {
+  std::string note;
+  for (const char* name : {"TUDP_EGL_PLATFORMS", "TUDP_EGL_LIBRARY"}) {
+    const char* v = std::getenv(name);
+    if (v == nullptr || *v == '\0') continue;
+    note += (note.empty() ? "" : ", ") + std::string(name) + "=" + v;
+  }
+  return note;
+}
+
 }  // namespace tudp::tools

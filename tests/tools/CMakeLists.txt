@@ -14,3 +14,23 @@ tudp_cli_test(cli_info_json_has_renderer_and_versions
   "${TUDP_BIN} info --json > info.json && grep -q '\"gl_renderer\"' info.json && grep -q '\"bullet\": \"3.24' info.json")
 tudp_cli_test(cli_missing_assets_is_an_error_naming_the_file
   "TUDP_ASSETS=/nonexistent ${TUDP_BIN} bench physics --steps 100 2>err.txt; test $? -eq 1 && grep -q '/nonexistent/panda/panda.urdf' err.txt")
+
+# render: the files per camera, and clear failures that leave nothing behind
+tudp_cli_test(cli_render_writes_png_and_json_per_camera
+  "rm -rf r_out && ${TUDP_BIN} render --out r_out --size 64 --cameras front,wrist >/dev/null && for c in front wrist; do for f in rgb.png depth.png mask.png camera.json; do test -s r_out/\${c}_$f || exit 1; done; done && test $(od -An -tu1 -j24 -N1 r_out/front_depth.png) -eq 16 && grep -q '\"fx\": 87.9' r_out/front_camera.json && test $(ls -A r_out | wc -l) -eq 8")
+tudp_cli_test(cli_render_surfaceless_platform_works
+  "rm -rf r_sl && TUDP_EGL_PLATFORMS=surfaceless ${TUDP_BIN} render --out r_sl --size 32 --cameras overhead | grep -q 'EGL surfaceless' && test -s r_sl/overhead_rgb.png")
+tudp_cli_test(cli_render_unknown_camera_exits_1_naming_it
+  "rm -rf r_bad; ${TUDP_BIN} render --out r_bad --cameras front,fisheye 2>err_cam.txt; test $? -eq 1 && grep -q \"cameras 'front,fisheye': unknown camera 'fisheye'\" err_cam.txt && grep -q left_shoulder err_cam.txt && test ! -e r_bad")
+tudp_cli_test(cli_render_bad_size_exits_1_naming_it
+  "rm -rf r_bad; ${TUDP_BIN} render --out r_bad --size 8 2>err_size.txt; test $? -eq 1 && grep -q -- '--size 8: expected an image size from 16 to 2048' err_size.txt && test ! -e r_bad")
+tudp_cli_test(cli_render_unwritable_out_exits_1_naming_it
+  "rm -rf r_file && touch r_file && ${TUDP_BIN} render --out r_file/sub --size 32 2>err_out.txt; test $? -eq 1 && grep -q 'r_file/sub' err_out.txt")
+tudp_cli_test(cli_render_without_egl_display_says_what_was_tried
+  "rm -rf r_noegl; TUDP_EGL_PLATFORMS=none ${TUDP_BIN} render --out r_noegl 2>err_egl.txt; test $? -eq 1 && grep -q Tried err_egl.txt && grep -q libegl-mesa0 err_egl.txt && grep -q 'TUDP_EGL_PLATFORMS=none' err_egl.txt && test ! -e r_noegl")
+tudp_cli_test(cli_render_without_egl_library_names_it
+  "rm -rf r_noegl; TUDP_EGL_LIBRARY=libEGL_missing.so.1 ${TUDP_BIN} render --out r_noegl 2>err_lib.txt; test $? -eq 1 && grep -q libEGL_missing.so.1 err_lib.txt && grep -q libgl1-mesa-dri err_lib.txt && test ! -e r_noegl")
+tudp_cli_test(cli_render_unknown_egl_platform_exits_1
+  "TUDP_EGL_PLATFORMS=x11 ${TUDP_BIN} render --out r_x11 2>err_pl.txt; test $? -eq 1 && grep -q 'TUDP_EGL_PLATFORMS' err_pl.txt")
+tudp_cli_test(cli_bench_render_json_has_the_figures
+  "${TUDP_BIN} bench render --json --rounds 1 --seconds 0.05 > br.json && grep -q '\"sets_per_s_128\"' br.json && grep -q '\"sets_per_s_256\"' br.json && grep -q '\"frames_per_s_raw_128\"' br.json && grep -q '\"gl_renderer\"' br.json")
