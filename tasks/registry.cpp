@@ -9,12 +9,14 @@ namespace tudp::tasks {
 
 // the factories, one per task file
 std::unique_ptr<Task> make_open_drawer();
+std::unique_ptr<Task> make_turn_tap();
 
 namespace {
 
 std::vector<std::unique_ptr<Task>> make_all() {
   std::vector<std::unique_ptr<Task>> v;
   v.push_back(make_open_drawer());
+  v.push_back(make_turn_tap());
   return v;
 }
 
