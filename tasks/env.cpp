@@ -87,7 +87,7 @@ sim::ActionResult TaskEnv::step(const sim::Action& action, const sim::ExecutionH
                                 const sim::MoveOptions& move, bool stop_on_success) {
   sim::ExecutionHooks h = hooks;
   h.stop = [this, stop_on_success, outer = hooks.stop](const sim::World& w) {
-    task_.update(w, *scene_);
+    task_.update(*world_, *scene_);
     if (outer && outer(w)) return true;
     return stop_on_success && task_.evaluate(w, *scene_).success;
   };

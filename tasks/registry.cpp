@@ -10,6 +10,7 @@ namespace tudp::tasks {
 // the factories, one per task file
 std::unique_ptr<Task> make_open_drawer();
 std::unique_ptr<Task> make_turn_tap();
+std::unique_ptr<Task> make_push_buttons();
 
 namespace {
 
@@ -17,6 +18,7 @@ std::vector<std::unique_ptr<Task>> make_all() {
   std::vector<std::unique_ptr<Task>> v;
   v.push_back(make_open_drawer());
   v.push_back(make_turn_tap());
+  v.push_back(make_push_buttons());
   return v;
 }
 

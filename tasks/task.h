@@ -80,7 +80,8 @@ class Task {
   virtual void init_episode(sim::World& world, TaskScene& scene, int variation, const Pose& X_WF,
                             Rng& rng) const = 0;
   virtual std::vector<Waypoint> waypoints(const sim::World& world, const TaskScene& scene) const = 0;
-  virtual void update(const sim::World& /*world*/, TaskScene& /*scene*/) const {}
+  // runs every control step: latched and ordered conditions, state shown by colour (a pressed button)
+  virtual void update(sim::World& /*world*/, TaskScene& /*scene*/) const {}
   virtual Success evaluate(const sim::World& world, const TaskScene& scene) const = 0;
 };
 
