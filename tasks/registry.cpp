@@ -11,6 +11,7 @@ namespace tudp::tasks {
 std::unique_ptr<Task> make_open_drawer();
 std::unique_ptr<Task> make_turn_tap();
 std::unique_ptr<Task> make_push_buttons();
+std::unique_ptr<Task> make_slide_block_to_color_target();
 
 namespace {
 
@@ -19,6 +20,7 @@ std::vector<std::unique_ptr<Task>> make_all() {
   v.push_back(make_open_drawer());
   v.push_back(make_turn_tap());
   v.push_back(make_push_buttons());
+  v.push_back(make_slide_block_to_color_target());
   return v;
 }
 
