@@ -1,5 +1,6 @@
 #include "sim/tessellate.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -45,7 +46,7 @@ void box(const Box& b, DrawMesh& m) {
 }
 
 void sphere(const Sphere& sp, const TessellationOptions& o, DrawMesh& m) {
-  const int segs = o.sphere_segments, rings = o.sphere_rings;
+  const int segs = sphere_segments(sp.radius, o), rings = std::max(2, (segs + 1) / 2);
   const auto r = static_cast<float>(sp.radius);
   const auto first = static_cast<std::uint32_t>(m.positions.size());
   // (rings + 1) x (segs + 1) vertices; theta from the +z pole, phi around z
@@ -69,7 +70,7 @@ void sphere(const Sphere& sp, const TessellationOptions& o, DrawMesh& m) {
 }
 
 void cylinder(const Cylinder& c, const TessellationOptions& o, DrawMesh& m) {
-  const int segs = o.cylinder_segments;
+  const int segs = cylinder_segments(c.radius, o);
   const auto r = static_cast<float>(c.radius);
   const auto hz = static_cast<float>(c.length / 2);
   std::vector<V3> dir;
@@ -123,9 +124,26 @@ void mesh(const Mesh& me, DrawMesh& m) {
 
 }  // namespace
 
+int sphere_segments(double radius, const TessellationOptions& o) {
+  // a face spanning 2 pi / n in both directions sags by about r sin^2(pi / n) at its centre
+  const double ratio = std::clamp(o.max_deviation_m / radius, 1e-9, 1.0);
+  const double n = std::ceil(std::numbers::pi / std::asin(std::sqrt(ratio)));
+  return static_cast<int>(
+      std::clamp(n, static_cast<double>(o.min_segments), static_cast<double>(o.max_segments)));
+}
+
+int cylinder_segments(double radius, const TessellationOptions& o) {
+  // a chord over 2 pi / n sags by r (1 - cos(pi / n)); the side is exact along the axis
+  const double ratio = std::clamp(o.max_deviation_m / radius, 1e-9, 1.0);
+  const double n = std::ceil(std::numbers::pi / std::acos(1.0 - ratio));
+  return static_cast<int>(
+      std::clamp(n, static_cast<double>(o.min_segments), static_cast<double>(o.max_segments)));
+}
+
 void tessellate(const Shape& shape, const TessellationOptions& options, DrawMesh& out) {
-  TUDP_DEMAND(options.sphere_segments >= 3 && options.sphere_rings >= 2 && options.cylinder_segments >= 3,
-              "tessellation needs at least 3 segments and 2 rings");
+  TUDP_DEMAND(options.max_deviation_m > 0 && options.min_segments >= 3 &&
+                  options.max_segments >= options.min_segments,
+              "tessellation needs a positive deviation and at least 3 segments");
   std::visit(Overloaded{
                  [&](const Box& b) { box(b, out); },
                  [&](const Sphere& s) { sphere(s, options, out); },

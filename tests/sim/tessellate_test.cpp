@@ -54,11 +54,49 @@ TEST(TessellateTest, SphereVerticesLieOnTheSurface) {
     EXPECT_NEAR(m.positions[i].norm(), 0.05F, 1e-6F);
     EXPECT_LT((m.normals[i] - m.positions[i] / 0.05F).norm(), 1e-5F);
   }
-  // the polyhedron is inside the sphere, within the tessellation's bound
-  const double v = 4.0 / 3.0 * M_PI * std::pow(0.05, 3);
-  EXPECT_LT(signed_volume(m), v);
-  EXPECT_GT(signed_volume(m), 0.95 * v);
-  EXPECT_EQ(m.indices.size() / 3, static_cast<size_t>(2 * o.sphere_segments * (o.sphere_rings - 1)));
+  // the polyhedron is inside the sphere and outside the one shrunk by the deviation bound
+  EXPECT_LT(signed_volume(m), 4.0 / 3.0 * M_PI * std::pow(0.05, 3));
+  EXPECT_GT(signed_volume(m), 4.0 / 3.0 * M_PI * std::pow(0.05 - o.max_deviation_m, 3));
+  const int n = sphere_segments(0.05, o), rings = (n + 1) / 2;
+  EXPECT_EQ(m.indices.size() / 3, static_cast<size_t>(2 * n * (rings - 1)));
+}
+
+// no point of a face (its centroid and edge midpoints, where the sag is largest) is farther from the
+// true surface than the tolerance; bigger shapes get more segments
+TEST(TessellateTest, FacesStayWithinTheDeviationBound) {
+  for (double tol : {0.5e-3, 1.5e-3}) {
+    TessellationOptions o;
+    o.max_deviation_m = tol;
+    for (double r : {0.02, 0.06, 0.15}) {
+      DrawMesh sphere_mesh, cyl_mesh;
+      tessellate(Sphere{r}, o, sphere_mesh);
+      tessellate(Cylinder{r, 0.1}, o, cyl_mesh);
+      double worst_sphere = 0, worst_cyl = 0;
+      for (size_t i = 0; i < sphere_mesh.indices.size(); i += 3) {
+        const Eigen::Vector3f a = sphere_mesh.positions[sphere_mesh.indices[i]];
+        const Eigen::Vector3f b = sphere_mesh.positions[sphere_mesh.indices[i + 1]];
+        const Eigen::Vector3f c = sphere_mesh.positions[sphere_mesh.indices[i + 2]];
+        for (const Eigen::Vector3f& p : {Eigen::Vector3f((a + b + c) / 3), Eigen::Vector3f((a + b) / 2)}) {
+          worst_sphere = std::max(worst_sphere, r - p.cast<double>().norm());
+        }
+      }
+      for (size_t i = 0; i < cyl_mesh.indices.size(); i += 3) {
+        const Eigen::Vector3f a = cyl_mesh.positions[cyl_mesh.indices[i]];
+        const Eigen::Vector3f b = cyl_mesh.positions[cyl_mesh.indices[i + 1]];
+        const Eigen::Vector3f mid = (a + b) / 2;
+        if (std::abs(std::hypot(a.x(), a.y()) - r) < 1e-6 && std::abs(std::hypot(b.x(), b.y()) - r) < 1e-6) {
+          worst_cyl =
+              std::max(worst_cyl, r - std::hypot(static_cast<double>(mid.x()), static_cast<double>(mid.y())));
+        }
+      }
+      EXPECT_LE(worst_sphere, tol * 1.001) << "r " << r << " tol " << tol;
+      EXPECT_LE(worst_cyl, tol * 1.001) << "r " << r << " tol " << tol;
+      EXPECT_GT(worst_sphere, 0.2 * tol) << "r " << r << ": needlessly fine";
+    }
+    EXPECT_LT(sphere_segments(0.02, o), sphere_segments(0.15, o));
+  }
+  EXPECT_EQ(sphere_segments(1e-4, TessellationOptions{}), TessellationOptions{}.min_segments);
+  EXPECT_EQ(cylinder_segments(100.0, TessellationOptions{}), TessellationOptions{}.max_segments);
 }
 
 TEST(TessellateTest, CylinderIsClosedAndOutward) {
@@ -71,9 +109,10 @@ TEST(TessellateTest, CylinderIsClosedAndOutward) {
     const bool on_cap = r <= 0.03F + 1e-6F && std::abs(std::abs(p.z()) - 0.06F) < 1e-6F;
     EXPECT_TRUE(on_side || on_cap) << p.transpose();
   }
-  const double v = M_PI * 0.03 * 0.03 * 0.12;
-  EXPECT_LT(signed_volume(m), v);
-  EXPECT_GT(signed_volume(m), 0.98 * v);
+  // inside the cylinder, outside the one shrunk by the deviation bound
+  const double tol = TessellationOptions{}.max_deviation_m;
+  EXPECT_LT(signed_volume(m), M_PI * 0.03 * 0.03 * 0.12);
+  EXPECT_GT(signed_volume(m), M_PI * (0.03 - tol) * (0.03 - tol) * 0.12);
 }
 
 TEST(TessellateTest, MeshKeepsItsTrianglesWithFlatNormals) {
