@@ -746,6 +746,10 @@ WorldState World::save_state() const {
   }
   for (const auto& a : I.articulations) save_multibody(v, *a.data.mb);
   for (const auto& g : I.grasps) s.attachments.push_back(g.attachment);
+  for (const auto& part : I.parts) {
+    for (const auto& shape : part.info.shapes)
+      s.colors.insert(s.colors.end(), {shape.color.r, shape.color.g, shape.color.b, shape.color.a});
+  }
   return s;
 }
 
@@ -756,6 +760,21 @@ void World::restore_state(const WorldState& state) {
     throw InputError("world state of " + std::to_string(state.values.size()) +
                      " values does not fit this world (" + std::to_string(shape.values.size()) +
                      " expected)");
+  }
+  if (shape.colors.size() != state.colors.size()) {
+    throw InputError("world state with " + std::to_string(state.colors.size() / 4) +
+                     " shape colours does not fit this world (" + std::to_string(shape.colors.size() / 4) +
+                     " expected)");
+  }
+  if (shape.colors != state.colors) {
+    size_t c = 0;
+    for (auto& part : I.parts) {
+      for (auto& sh : part.info.shapes) {
+        sh.color = Rgba{state.colors[c], state.colors[c + 1], state.colors[c + 2], state.colors[c + 3]};
+        c += 4;
+      }
+    }
+    ++I.appearance_version;
   }
   I.grasps.clear();
   for (const Attachment& a : state.attachments) I.grasps.push_back(I.make_grasp(a));

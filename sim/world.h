@@ -169,6 +169,7 @@ struct WorldState {
   std::vector<double> values;
   double time_s = 0.0;
   std::vector<Attachment> attachments;
+  std::vector<float> colors;  // every shape's rgba, part by part (tasks recolour parts as they go)
   friend bool operator==(const WorldState&, const WorldState&) = default;
 };
 
