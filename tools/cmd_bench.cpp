@@ -73,6 +73,7 @@ void add_bench_command(CLI::App& app, Action& action) {
   auto* bench = app.add_subcommand("bench", "performance of one layer (prints real figures)");
   bench->require_subcommand(1);
   add_bench_render(bench, action);
+  add_bench_demos(bench, action);
   auto* physics = bench->add_subcommand(
       "physics", "steps per second of the Panda with free boxes, harness vs raw Bullet");
   auto opts = std::make_shared<sim::PhysicsBenchOptions>();

@@ -1,1 +1,2 @@
 tudp_add_test(tasks_task_test SOURCES task_test.cpp DEPS tudp_tasks TIMEOUT 600)
+tudp_add_test(tasks_dataset_test SOURCES dataset_test.cpp DEPS tudp_tasks TIMEOUT 600)

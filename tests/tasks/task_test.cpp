@@ -66,13 +66,15 @@ TEST_P(TaskTest, ScriptedDemoSucceedsWithPerActKeyframes) {
   for (int i = 0; i < 20; ++i) {
     const int v = i % task().variations();
     std::vector<std::string> failures;
-    const auto demo = record_demo(env, v, Seed{static_cast<std::uint64_t>(100 + i)}, DemoOptions{}, &failures);
+    const auto demo =
+        record_demo(env, v, Seed{static_cast<std::uint64_t>(100 + i)}, DemoOptions{}, &failures);
     for (const auto& f : failures) ADD_FAILURE() << "demo " << i << " (variation " << v << ") " << f;
     if (!demo) continue;
     ++solved;
     first_try += demo->tries == 1 ? 1 : 0;
     keyframes += static_cast<double>(demo->keyframes.size());
-    EXPECT_TRUE(demo->keyframes_match_boundaries()) << "demo " << i << ": keyframes and waypoint ends disagree";
+    EXPECT_TRUE(demo->keyframes_match_boundaries())
+        << "demo " << i << ": keyframes and waypoint ends disagree";
     EXPECT_EQ(demo->keyframes.size(), demo->keyframe_actions.size());
     EXPECT_EQ(demo->frames.size(), demo->states.size());
   }

@@ -1,0 +1,25 @@
+// Camera images on disk, as the dataset stores them (PNG through OpenCV):
+//  - RGB: 8-bit, 3 channels, top row first.
+//  - depth: 16-bit grey, millimetres along the optical axis (rounded; 0 = nothing hit or beyond
+//    65.535 m). Round trips to 1 mm.
+//  - mask: 16-bit grey, the object id of every pixel (0 = background). Round trips exactly.
+// Writers throw InputError naming the file; readers throw InputError naming the file and what is
+// wrong (missing, unreadable or truncated, wrong size, wrong type).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+namespace tudp::tasks {
+
+void write_rgb_png(const std::filesystem::path& path, int size, const std::vector<std::uint8_t>& rgb);
+void write_depth_png(const std::filesystem::path& path, int size, const std::vector<float>& depth_m,
+                     double far_m);
+void write_mask_png(const std::filesystem::path& path, int size, const std::vector<std::int32_t>& mask);
+
+std::vector<std::uint8_t> read_rgb_png(const std::filesystem::path& path, int size);
+std::vector<float> read_depth_png(const std::filesystem::path& path, int size);  // metres
+std::vector<std::int32_t> read_mask_png(const std::filesystem::path& path, int size);
+
+}  // namespace tudp::tasks

@@ -1,0 +1,172 @@
+#include "tasks/dataset.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "sim/error.h"
+#include "tasks/generate.h"
+#include "tests/sim/test_assets.h"
+
+namespace tudp::tasks {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path p =
+      fs::temp_directory_path() / ("tudp_dataset_test_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+GenerateOptions small(const fs::path& out, int workers) {
+  GenerateOptions o;
+  o.out = out;
+  o.urdf = testing::panda_urdf();
+  o.tasks = {"open_drawer", "push_buttons"};
+  o.episodes = 3;
+  o.workers = workers;
+  o.write.image_size = 64;
+  o.write.cameras = {"front", "wrist"};
+  o.progress = false;
+  return o;
+}
+
+std::map<std::string, std::string> snapshot(const fs::path& root) {
+  std::map<std::string, std::string> files;
+  for (const auto& e : fs::recursive_directory_iterator(root)) {
+    if (!e.is_regular_file()) continue;
+    std::ifstream f(e.path(), std::ios::binary);
+    std::stringstream bytes;
+    bytes << f.rdbuf();
+    files[fs::relative(e.path(), root).string()] = bytes.str();
+  }
+  return files;
+}
+
+TEST(DatasetTest, OneAndTwoWorkersWriteTheSameBytes) {
+  const fs::path a = scratch("w1"), b = scratch("w2");
+  const GenerateReport ra = generate_demos(small(a, 1));
+  generate_demos(small(b, 2));
+  EXPECT_EQ(ra.written, 6);
+  const auto sa = snapshot(a), sb = snapshot(b);
+  EXPECT_GT(sa.size(), 6U * 10);
+  EXPECT_TRUE(sa == sb) << "the datasets differ";
+  // every episode reads back, with its observations at frame 0 and every keyframe
+  for (const auto& task : {"open_drawer", "push_buttons"}) {
+    const auto eps = list_episodes(a, task);
+    ASSERT_EQ(eps.size(), 3U);
+    const Episode e = read_episode(eps[0]);
+    EXPECT_EQ(e.meta.task, task);
+    EXPECT_EQ(e.observations.size(), e.keyframes.size() + 1);
+    EXPECT_EQ(e.actions.size(), e.keyframes.size());
+    const ObservationImages im = load_observation(e, 0);
+    ASSERT_EQ(im.cameras.size(), 2U);
+    EXPECT_EQ(im.cameras[0].rgb.size(), 64U * 64 * 3);
+  }
+  // a rerun finds everything complete and writes nothing
+  const GenerateReport again = generate_demos(small(a, 2));
+  EXPECT_EQ(again.written, 0);
+  EXPECT_TRUE(snapshot(a) == sa);
+  fs::remove_all(a);
+  fs::remove_all(b);
+}
+
+TEST(DatasetTest, KilledGeneratorIsCompletedByARerun) {
+  const fs::path clean = scratch("clean"), killed = scratch("killed");
+  generate_demos(small(clean, 1));
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    GenerateOptions o = small(killed, 2);
+    generate_demos(o);
+    _exit(0);
+  }
+  // kill it once the first episode is in place
+  const auto t0 = std::chrono::steady_clock::now();
+  while (list_episodes(killed, "open_drawer").empty() && list_episodes(killed, "push_buttons").empty() &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the workers die with it
+  int complete = 0;
+  for (const auto& t : {"open_drawer", "push_buttons"})
+    complete += static_cast<int>(list_episodes(killed, t).size());
+  EXPECT_LT(complete, 6) << "the kill came too late to test anything";
+  // every episode the reader accepts is whole
+  for (const auto& t : {"open_drawer", "push_buttons"}) {
+    for (const auto& e : list_episodes(killed, t)) EXPECT_NO_THROW(read_episode(e));
+  }
+  const GenerateReport r = generate_demos(small(killed, 2));
+  EXPECT_EQ(r.written + complete, 6);
+  EXPECT_TRUE(snapshot(killed) == snapshot(clean))
+      << "the completed dataset differs from an uninterrupted one";
+  fs::remove_all(clean);
+  fs::remove_all(killed);
+}
+
+std::string read_error(const fs::path& episode) {
+  try {
+    read_episode(episode);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(DatasetTest, CorruptFilesAreReportedWithTheirPath) {
+  const fs::path root = scratch("corrupt");
+  GenerateOptions o = small(root, 1);
+  o.tasks = {"open_drawer"};
+  generate_demos(o);
+  const auto eps = list_episodes(root, "open_drawer");
+  ASSERT_EQ(eps.size(), 3U);
+  // a truncated PNG
+  const fs::path png = eps[0] / "front_rgb" / "0.png";
+  fs::resize_file(png, fs::file_size(png) / 2);
+  std::string msg = read_error(eps[0]);
+  EXPECT_NE(msg.find(png.string()), std::string::npos) << msg;
+  // a missing image
+  fs::remove(eps[1] / "wrist_depth" / "0.png");
+  msg = read_error(eps[1]);
+  EXPECT_NE(msg.find((eps[1] / "wrist_depth" / "0.png").string()), std::string::npos) << msg;
+  // a schema mismatch in low_dim.json
+  const fs::path low = eps[2] / "low_dim.json";
+  std::string text;
+  {
+    std::ifstream f(low);
+    std::stringstream bytes;
+    bytes << f.rdbuf();
+    text = bytes.str();
+  }
+  text.replace(text.find("\"keyframes\""), 11, "\"keyframez\"");
+  std::ofstream(low) << text;
+  msg = read_error(eps[2]);
+  EXPECT_NE(msg.find(low.string()), std::string::npos) << msg;
+  EXPECT_NE(msg.find("keyframes"), std::string::npos) << msg;
+  fs::remove_all(root);
+}
+
+TEST(DatasetTest, SplitsNeverShareAnEpisodeSeed) {
+  std::set<std::uint64_t> seen;
+  for (Split s : {Split::kTrain, Split::kVal, Split::kTest}) {
+    for (int k = 0; k < 100; ++k)
+      EXPECT_TRUE(seen.insert(episode_seed(Seed{0}, "open_drawer", s, k).value).second);
+  }
+  EXPECT_THROW(parse_split("training"), InputError);
+}
+
+}  // namespace
+}  // namespace tudp::tasks
