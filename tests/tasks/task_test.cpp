@@ -5,6 +5,7 @@
 
 #include <regex>
 
+#include "sim/renderer.h"
 #include "tasks/demo.h"
 #include "tasks/registry.h"
 #include "tests/sim/test_assets.h"
@@ -54,6 +55,20 @@ TEST_P(TaskTest, SameVariationAndSeedGiveTheSameEpisode) {
   b.reset(0, Seed{32});  // b has done something else first
   b.reset(v, Seed{31});
   EXPECT_EQ(a.world().save_state(), b.world().save_state());
+  // and the same first observation, byte for byte
+  sim::Renderer renderer;
+  const sim::CameraRig rig = sim::make_camera_rig(sim::default_camera_names(), 64);
+  std::vector<sim::CameraFrame> fa, fb;
+  renderer.load(a.world());
+  renderer.render(a.world(), rig, fa);
+  renderer.load(b.world());
+  renderer.render(b.world(), rig, fb);
+  ASSERT_EQ(fa.size(), 4U);
+  for (size_t c = 0; c < fa.size(); ++c) {
+    EXPECT_EQ(fa[c].rgb, fb[c].rgb) << fa[c].camera;
+    EXPECT_EQ(fa[c].depth, fb[c].depth) << fa[c].camera;
+    EXPECT_EQ(fa[c].mask, fb[c].mask) << fa[c].camera;
+  }
   const auto other = (a.reset(v, Seed{33}), a.world().save_state());
   b.reset(v, Seed{31});
   EXPECT_NE(other, b.world().save_state()) << "another seed gives another scene";
