@@ -43,10 +43,12 @@ struct RenderOptions {
   // skip triangles seen from behind (every Shape winds counter-clockwise seen from outside)
   bool cull_back_faces = true;
   // Mesa's llvmpipe rasterizer threads (LP_NUM_THREADS), set when the environment does not set it;
-  // -1 leaves Mesa's default (one per core). 0 rasterizes in the calling thread: on 2 cores it gave
-  // 1.4x the four-camera sets per second of the default at 128 px and the same at 256 px, and it
-  // leaves the other cores to physics and other workers. Takes effect only when this is the
-  // process's first EGL display; GPU drivers ignore it.
+  // -1 leaves Mesa's default (one per core). 0 rasterizes in the calling thread: on the shared 2-core
+  // machine it rendered as many four-camera sets per second as the default's 2 threads (each led in
+  // some runs, 0.7x-1.4x), on one core instead of two, and it is what worker processes (one per core)
+  // need. Takes effect only when this is the process's first EGL display; GPU drivers ignore it.
+  // (It is set with setenv: construct the first Renderer before starting threads that read the
+  // environment.)
   int llvmpipe_threads = 0;
 };
 

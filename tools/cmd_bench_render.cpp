@@ -1,5 +1,6 @@
 // `tudp-bench bench render [--json]`: four-camera sets per second at 128 and 256 px against raw
 // frames (sim/bench_render.h), with the GL renderer and the machine they ran on.
+#include <cstdlib>
 #include <iostream>
 #include <nlohmann/json.hpp>
 
@@ -15,6 +16,9 @@ namespace {
 int run_bench_render(sim::RenderBenchOptions options, bool json) {
   options.urdf = assets_dir() / "panda" / "panda.urdf";
   options.egl = egl_options_from_env();
+  // the machine's load before the run: other processes share its cores
+  double load[1] = {-1};
+  getloadavg(load, 1);
   sim::RenderBenchResult r;
   try {
     r = sim::bench_render(options);
@@ -42,6 +46,7 @@ int run_bench_render(sim::RenderBenchOptions options, bool json) {
       {"rounds", options.rounds},
       {"seconds_per_round", options.seconds_per_round},
       {"machine", {{"cpu", m.cpu}, {"cores", m.cores}, {"memory_gib", m.memory_gib}, {"os", m.os}}},
+      {"load_average_1min_before", load[0]},
   };
   if (json) {
     std::cout << j.dump(2) << "\n";
