@@ -3,5 +3,6 @@ tudp_add_library(tudp_tasks
     task.cpp colors.cpp spawn.cpp env.cpp keyframes.cpp demo.cpp registry.cpp image_io.cpp dataset.cpp
     generate.cpp
     open_drawer.cpp turn_tap.cpp push_buttons.cpp slide_block_to_color_target.cpp
+    stack_blocks.cpp close_jar.cpp
   DEPS tudp_sim nlohmann_json::nlohmann_json ${OpenCV_LIBS}
   SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})

@@ -12,6 +12,8 @@ std::unique_ptr<Task> make_open_drawer();
 std::unique_ptr<Task> make_turn_tap();
 std::unique_ptr<Task> make_push_buttons();
 std::unique_ptr<Task> make_slide_block_to_color_target();
+std::unique_ptr<Task> make_stack_blocks();
+std::unique_ptr<Task> make_close_jar();
 
 namespace {
 
@@ -21,6 +23,8 @@ std::vector<std::unique_ptr<Task>> make_all() {
   v.push_back(make_turn_tap());
   v.push_back(make_push_buttons());
   v.push_back(make_slide_block_to_color_target());
+  v.push_back(make_stack_blocks());
+  v.push_back(make_close_jar());
   return v;
 }
 
