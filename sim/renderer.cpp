@@ -72,6 +72,7 @@ void Renderer::render(const World& world, const CameraRig& rig, std::vector<Came
   if (n == 0) return;
   I.egl->make_current();
   I.upload_poses(world);
+  if (world.appearance_version() != I.appearance_version) I.upload_colors(world);
   // as many cameras per pass as the largest renderbuffer holds side by side
   const int per_pass = std::clamp(I.max_renderbuffer / s, 1, n);
   const bool want_depth = outputs.depth || outputs.points;

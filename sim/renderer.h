@@ -5,7 +5,8 @@
 // Call order: construct (one Renderer, and so one GL context, per thread of rendering), load(world)
 // once the world is built (and again after adding bodies or articulations: it uploads every part's
 // tessellated geometry once), then render(world, rig, frames) any number of times; each call only
-// uploads the parts' current poses. The world must outlive its use here; load() keeps its address.
+// uploads the parts' current poses, and the shapes' colours when World::set_part_color changed them.
+// The world must outlive its use here; load() keeps its address.
 //
 // What a frame holds (frames and cameras in sim/camera.h: OpenCV axes, top row first):
 //  - rgb: uint8 (size x size x 3), lit by one directional light plus ambient, each shape in its colour.

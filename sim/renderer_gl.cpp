@@ -1,5 +1,5 @@
 // The renderer's GL objects: shaders, the world's geometry, the pose texture and the framebuffer.
-#include <cmath>
+#include <algorithm>
 #include <string>
 
 #include "sim/error.h"
@@ -9,14 +9,16 @@
 namespace tudp::sim {
 namespace {
 
-// part-frame geometry, placed by the part's pose row texels; normals go to W the same way
+// part-frame geometry, placed by the part's pose row texels; normals go to W the same way; the
+// colour is the shape's texel
 const char* kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec3 a_normal;
-layout(location = 2) in vec4 a_color;
+layout(location = 2) in int a_shape;
 layout(location = 3) in int a_part;
 layout(location = 4) in int a_id;
 uniform samplerBuffer u_poses;
+uniform samplerBuffer u_colors;
 uniform mat4 u_view_proj;
 out vec3 v_position_W;
 out vec3 v_normal_W;
@@ -30,7 +32,7 @@ void main() {
   vec4 n = vec4(a_normal, 0.0);
   v_position_W = vec3(dot(r0, p), dot(r1, p), dot(r2, p));
   v_normal_W = vec3(dot(r0, n), dot(r1, n), dot(r2, n));
-  v_color = a_color;
+  v_color = texelFetch(u_colors, a_shape);
   v_id = a_id;
   gl_Position = u_view_proj * vec4(v_position_W, 1.0);
 }
@@ -73,13 +75,21 @@ GLuint compile(GLenum type, const char* source) {
 struct Vertex {
   float position[3];
   float normal[3];
-  std::uint8_t rgba[4];
+  std::int32_t shape;
   std::int32_t part;
   std::int32_t id;
 };
 
-std::uint8_t to_byte(float c) {
-  return static_cast<std::uint8_t>(std::lround(std::clamp(c, 0.0F, 1.0F) * 255.0F));
+// a texture buffer of RGBA32F texels over a buffer of `floats` floats, on texture unit `unit`
+void make_texture_buffer(GLuint& buffer, GLuint& texture, size_t floats, GLenum unit) {
+  glGenBuffers(1, &buffer);
+  glBindBuffer(GL_TEXTURE_BUFFER, buffer);
+  glBufferData(GL_TEXTURE_BUFFER, static_cast<GLsizeiptr>(std::max<size_t>(floats, 4) * sizeof(float)),
+               nullptr, GL_DYNAMIC_DRAW);
+  glGenTextures(1, &texture);
+  glActiveTexture(unit);
+  glBindTexture(GL_TEXTURE_BUFFER, texture);
+  glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, buffer);
 }
 
 }  // namespace
@@ -119,8 +129,10 @@ void Renderer::Impl::create_program() {
   u_light = glGetUniformLocation(program, "u_light");
   u_ambient = glGetUniformLocation(program, "u_ambient");
   u_poses = glGetUniformLocation(program, "u_poses");
+  u_colors = glGetUniformLocation(program, "u_colors");
   glUseProgram(program);
   glUniform1i(u_poses, 0);
+  glUniform1i(u_colors, 1);
   const Eigen::Vector3f light = options.light_toward_W.normalized().cast<float>();
   glUniform3f(u_light, light.x(), light.y(), light.z());
   glUniform1f(u_ambient, options.ambient);
@@ -132,6 +144,7 @@ void Renderer::Impl::upload_geometry(const World& w) {
   std::vector<Vertex> vertices;
   std::vector<std::uint32_t> indices;
   DrawMesh mesh;
+  std::int32_t shape_index = 0;
   for (int p = 0; p < w.num_parts(); ++p) {
     const PartInfo& info = w.part(PartId{p});
     for (const ShapeInstance& s : info.shapes) {
@@ -146,13 +159,10 @@ void Renderer::Impl::upload_geometry(const World& w) {
         const Eigen::Vector3f pos = R * mesh.positions[i] + t;
         const Eigen::Vector3f nor = R * mesh.normals[i];
         vertices.push_back(
-            Vertex{{pos.x(), pos.y(), pos.z()},
-                   {nor.x(), nor.y(), nor.z()},
-                   {to_byte(s.color.r), to_byte(s.color.g), to_byte(s.color.b), to_byte(s.color.a)},
-                   p,
-                   info.id.value});
+            Vertex{{pos.x(), pos.y(), pos.z()}, {nor.x(), nor.y(), nor.z()}, shape_index, p, info.id.value});
       }
       for (std::uint32_t i : mesh.indices) indices.push_back(first + i);
+      ++shape_index;
     }
   }
   glGenVertexArrays(1, &vao);
@@ -172,26 +182,36 @@ void Renderer::Impl::upload_geometry(const World& w) {
   glEnableVertexAttribArray(1);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride, offset(offsetof(Vertex, normal)));
   glEnableVertexAttribArray(2);
-  glVertexAttribPointer(2, 4, GL_UNSIGNED_BYTE, GL_TRUE, stride, offset(offsetof(Vertex, rgba)));
+  glVertexAttribIPointer(2, 1, GL_INT, stride, offset(offsetof(Vertex, shape)));
   glEnableVertexAttribArray(3);
   glVertexAttribIPointer(3, 1, GL_INT, stride, offset(offsetof(Vertex, part)));
   glEnableVertexAttribArray(4);
   glVertexAttribIPointer(4, 1, GL_INT, stride, offset(offsetof(Vertex, id)));
   index_count = static_cast<GLsizei>(indices.size());
-  // the pose texture buffer: 3 RGBA32F texels per part
+  // the texture buffers: 3 pose texels per part, 1 colour texel per shape
   parts = w.num_parts();
   pose_rows.assign(static_cast<size_t>(parts) * 12, 0.0F);
-  glGenBuffers(1, &pose_buffer);
-  glBindBuffer(GL_TEXTURE_BUFFER, pose_buffer);
-  glBufferData(GL_TEXTURE_BUFFER,
-               static_cast<GLsizeiptr>(std::max<size_t>(pose_rows.size(), 12) * sizeof(float)), nullptr,
-               GL_DYNAMIC_DRAW);
-  glGenTextures(1, &pose_texture);
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_BUFFER, pose_texture);
-  glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, pose_buffer);
+  shape_colors.assign(static_cast<size_t>(shape_index) * 4, 0.0F);
+  make_texture_buffer(pose_buffer, pose_texture, pose_rows.size(), GL_TEXTURE0);
+  make_texture_buffer(color_buffer, color_texture, shape_colors.size(), GL_TEXTURE1);
   world = &w;
+  upload_colors(w);
   TUDP_DEMAND(glGetError() == GL_NO_ERROR, "uploading the world's geometry raised a GL error");
+}
+
+void Renderer::Impl::upload_colors(const World& w) {
+  size_t k = 0;
+  for (int p = 0; p < parts; ++p) {
+    for (const ShapeInstance& s : w.part(PartId{p}).shapes) {
+      const float c[4] = {s.color.r, s.color.g, s.color.b, s.color.a};
+      for (float v : c) shape_colors[k++] = std::clamp(v, 0.0F, 1.0F);
+    }
+  }
+  TUDP_DEMAND(k == shape_colors.size(), "a part's shape count changed after Renderer::load");
+  glBindBuffer(GL_TEXTURE_BUFFER, color_buffer);
+  glBufferSubData(GL_TEXTURE_BUFFER, 0, static_cast<GLsizeiptr>(shape_colors.size() * sizeof(float)),
+                  shape_colors.data());
+  appearance_version = w.appearance_version();
 }
 
 void Renderer::Impl::upload_poses(const World& w) {
@@ -254,6 +274,8 @@ void Renderer::Impl::draw(const Eigen::Matrix4f& view_proj, const Vec3& eye_W, i
   glBindVertexArray(vao);
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_BUFFER, pose_texture);
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_BUFFER, color_texture);
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LESS);
   // image rows run down the window's y, which mirrors the winding: front faces are clockwise
@@ -275,10 +297,11 @@ void Renderer::Impl::draw(const Eigen::Matrix4f& view_proj, const Vec3& eye_W, i
 
 void Renderer::Impl::destroy_geometry() {
   if (vao != 0) glDeleteVertexArrays(1, &vao);
-  const GLuint buffers[] = {vbo, ibo, pose_buffer};
-  glDeleteBuffers(3, buffers);
-  if (pose_texture != 0) glDeleteTextures(1, &pose_texture);
-  vao = vbo = ibo = pose_buffer = pose_texture = 0;
+  const GLuint buffers[] = {vbo, ibo, pose_buffer, color_buffer};
+  glDeleteBuffers(4, buffers);
+  const GLuint textures[] = {pose_texture, color_texture};
+  glDeleteTextures(2, textures);
+  vao = vbo = ibo = pose_buffer = pose_texture = color_buffer = color_texture = 0;
   index_count = 0;
   parts = 0;
   world = nullptr;

@@ -294,6 +294,34 @@ TEST(RendererTest, SameStateTwiceGivesIdenticalBytes) {
   EXPECT_GT(reddish, 20);
 }
 
+// a recoloured part shows its new colour at the next render, without a reload
+TEST(RendererTest, RecolouredPartShowsItsNewColour) {
+  Scene s;
+  Renderer renderer;
+  renderer.load(*s.world);
+  const CameraRig rig = make_camera_rig({"overhead"}, 128);
+  std::vector<CameraFrame> frames;
+  auto box_channels = [&] {
+    renderer.render(*s.world, rig, frames);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    int n = 0;
+    for (size_t i = 0; i < frames[0].mask.size(); ++i) {
+      if (frames[0].mask[i] != s.id(s.box)) continue;
+      sum += Eigen::Vector3d(frames[0].rgb[3 * i], frames[0].rgb[3 * i + 1], frames[0].rgb[3 * i + 2]);
+      ++n;
+    }
+    EXPECT_GT(n, 20);
+    return Eigen::Vector3d(sum / std::max(n, 1));
+  };
+  const Eigen::Vector3d red = box_channels();
+  EXPECT_GT(red.x(), 3 * red.y());
+  s.world->set_part_color(s.world->body_part(s.box), Rgba{0.1F, 0.8F, 0.1F, 1});
+  const Eigen::Vector3d green = box_channels();
+  EXPECT_GT(green.y(), 3 * green.x());
+  // the masks and the other parts are untouched
+  EXPECT_EQ(frames[0].mask[frames[0].index(0, 0)], s.part_id("table"));
+}
+
 TEST(RendererTest, NoEglDisplaySaysWhatWasTriedAndHowToFixIt) {
   RenderOptions o;
   o.egl.platforms = {};
