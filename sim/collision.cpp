@@ -318,4 +318,17 @@ long CollisionChecker::checks() const {
   return impl_->checks;
 }
 
+bool part_overlaps_box(const World& world, PartId part, const Pose& X_WV, const Vec3& half_extents) {
+  const Vec3 size = 2.0 * half_extents;
+  fcl::CollisionObjectd volume(std::make_shared<fcl::Boxd>(size.x(), size.y(), size.z()), to_fcl(X_WV));
+  const Pose X_WP = world.part_pose(part);
+  for (const auto& s : world.part(part).shapes) {
+    fcl::CollisionObjectd o(make_geometry(s.shape, 0.0), to_fcl(X_WP * s.X_PS));
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    if (fcl::collide(&o, &volume, request, result) > 0) return true;
+  }
+  return false;
+}
+
 }  // namespace tudp::sim

@@ -59,6 +59,7 @@ void restore_multibody(const std::vector<double>& in, size_t& k, btMultiBody& mb
     mb.setJointVel(i, btScalar(in[k++]));
   }
   mb.clearForcesAndTorques();
+  mb.clearConstraintForces();
 }
 
 std::string fault_in(const std::string& what, const btVector3& p, const btVector3& v, const btVector3& w,
@@ -89,6 +90,14 @@ void World::Impl::add_multibody_to_world(MultiBodyData& d) {
   for (auto& c : d.constraints) world->addMultiBodyConstraint(c.get());
 }
 
+// the solver's memory in the constraints themselves (their last applied impulses) starts from zero
+void clear_constraint_impulses(MultiBodyData& d) {
+  for (auto& c : d.constraints) {
+    c->finalizeMultiDof();  // allocates what the impulses are kept in
+    for (int row = 0; row < c->getNumRows(); ++row) c->internalSetAppliedImpulse(row, 0.0F);
+  }
+}
+
 void World::Impl::rebuild_containers() {
   world.reset();
   solver.reset();
@@ -104,6 +113,8 @@ void World::Impl::rebuild_containers() {
   world->setGravity(to_bt(physics.gravity));
   world->getSolverInfo().m_numIterations = physics.solver_iterations;
   // canonical order: robot, bodies, articulations
+  if (robot) clear_constraint_impulses(robot->data);
+  for (auto& a : articulations) clear_constraint_impulses(a.data);
   if (robot) add_multibody_to_world(robot->data);
   for (auto& b : bodies) world->addRigidBody(b.rb.get());
   for (auto& a : articulations) add_multibody_to_world(a.data);
@@ -418,6 +429,7 @@ void World::set_body_pose(BodyId b, const Pose& X_WB) {
   body.rb->setInterpolationLinearVelocity(btVector3(0, 0, 0));
   body.rb->setInterpolationAngularVelocity(btVector3(0, 0, 0));
   body.rb->clearForces();
+  body.rb->updateInertiaTensor();
   if (body.rb->getBroadphaseHandle() != nullptr) impl_->world->updateSingleAabb(body.rb.get());
 }
 
@@ -739,8 +751,9 @@ WorldState World::save_state() const {
     v.push_back(I.robot->opening_cmd);
   }
   for (const auto& b : I.bodies) {
-    if (b.rb->isStaticObject()) continue;
+    // static bodies too: tasks place them per episode (targets, fixtures)
     push(v, b.rb->getWorldTransform());
+    if (b.rb->isStaticObject()) continue;
     push(v, b.rb->getLinearVelocity());
     push(v, b.rb->getAngularVelocity());
   }
@@ -778,7 +791,6 @@ void World::restore_state(const WorldState& state) {
   }
   I.grasps.clear();
   for (const Attachment& a : state.attachments) I.grasps.push_back(I.make_grasp(a));
-  I.rebuild_containers();
   const auto& v = state.values;
   size_t k = 0;
   I.steps = static_cast<std::int64_t>(v[k++]);
@@ -792,20 +804,24 @@ void World::restore_state(const WorldState& state) {
     I.apply_robot_commands();
   }
   for (auto& b : I.bodies) {
-    if (b.rb->isStaticObject()) continue;
     const btTransform X = pop_transform(v, k);
     b.rb->setWorldTransform(X);
     b.rb->setInterpolationWorldTransform(X);
+    if (b.rb->isStaticObject()) continue;
     b.rb->setLinearVelocity(pop3(v, k));
     b.rb->setAngularVelocity(pop3(v, k));
     b.rb->setInterpolationLinearVelocity(b.rb->getLinearVelocity());
     b.rb->setInterpolationAngularVelocity(b.rb->getAngularVelocity());
     b.rb->clearForces();
+    b.rb->updateInertiaTensor();  // the world-frame inertia follows the pose (else it is the last pose's)
   }
   for (auto& a : I.articulations) {
     restore_multibody(v, k, *a.data.mb);
     I.sync_multibody(*a.data.mb);
   }
+  // the containers are rebuilt with every object already where the state puts it: the broadphase
+  // tree (and so the order of contact pairs) depends on where objects are when they are inserted
+  I.rebuild_containers();
   I.world->updateAabbs();
 }
 

@@ -135,14 +135,10 @@ void write_episode(const fs::path& root, const EpisodeMeta& meta, const Demo& de
   json observations = json::array();
   std::vector<sim::CameraFrame> frames;
   const sim::WorldState end_state = world.save_state();
-  std::uint64_t loaded = world.appearance_version();
   renderer.load(world);
   for (int f : stored) {
+    // the state restores the frame's colours too (a pressed button); the renderer follows them
     world.restore_state(demo.states[static_cast<size_t>(f)]);
-    if (world.appearance_version() != loaded) {  // a frame of other colours (a pressed button)
-      renderer.load(world);
-      loaded = world.appearance_version();
-    }
     renderer.render(world, rig, frames);
     json cams = json::array();
     for (size_t c = 0; c < rig.cameras.size(); ++c) {

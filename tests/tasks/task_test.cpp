@@ -72,6 +72,11 @@ TEST_P(TaskTest, SameVariationAndSeedGiveTheSameEpisode) {
   const auto other = (a.reset(v, Seed{33}), a.world().save_state());
   b.reset(v, Seed{31});
   EXPECT_NE(other, b.world().save_state()) << "another seed gives another scene";
+  // a whole demo in between changes nothing either (nothing of an episode leaks into the next)
+  const auto before = b.world().save_state();
+  record_demo(b, v, Seed{35});
+  b.reset(v, Seed{31});
+  EXPECT_EQ(before, b.world().save_state());
 }
 
 TEST_P(TaskTest, ScriptedDemoSucceedsWithPerActKeyframes) {
