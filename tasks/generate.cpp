@@ -206,10 +206,13 @@ GenerateReport generate_demos(const GenerateOptions& o) {
     for (const fs::path& dir : list_episodes(o.out, t)) {
       std::ifstream low(dir / "low_dim.json"), meta(dir / "meta.json");
       kf += static_cast<double>(json::parse(low).at("keyframes").size());
-      r.demos_tried += json::parse(meta).value("tries", 1);
+      const int tries = json::parse(meta).value("tries", 1);
+      r.demos_tried += tries;
+      r.first_try += tries == 1 ? 1 : 0;
       ++n;
     }
     r.keyframes_mean = n > 0 ? kf / n : 0.0;
+    r.complete = n;
   }
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report.demos_per_min = report.wall_s > 0 ? 60.0 * report.written / report.wall_s : 0.0;

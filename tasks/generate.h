@@ -33,7 +33,9 @@ struct TaskReport {
   int written = 0;                    // this run
   int skipped = 0;                    // already complete
   int failed = 0;                     // every try failed, or the worker crashed
-  int demos_tried = 0;                // tries summed over the written episodes
+  int demos_tried = 0;                // tries summed over the complete episodes on disk
+  int first_try = 0;                  // complete episodes whose first scripted demo succeeded
+  int complete = 0;                   // complete episodes on disk
   double keyframes_mean = 0;          // over every complete episode on disk
   std::vector<std::string> failures;  // "episode k: why"
 };

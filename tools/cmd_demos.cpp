@@ -62,12 +62,14 @@ tasks::GenerateOptions options_from(const DemosArgs& a) {
 json report_json(const tasks::GenerateReport& r, int episodes) {
   json tasks = json::object();
   for (const auto& [name, t] : r.tasks) {
-    const int attempted = t.written + t.failed;
+    // scripted success: the share of episodes whose first scripted demo succeeded (RLBench discards
+    // and retries the others; we want to need few retries)
+    const int episodes_seen = t.complete + t.failed;
     tasks[name] = {{"written", t.written},
                    {"skipped", t.skipped},
                    {"failed", t.failed},
-                   {"retries", t.demos_tried - (t.written + t.skipped)},
-                   {"scripted_success", attempted > 0 ? static_cast<double>(t.written) / attempted : 1.0},
+                   {"retries", t.demos_tried - t.complete},
+                   {"scripted_success", episodes_seen > 0 ? static_cast<double>(t.first_try) / episodes_seen : 0.0},
                    {"keyframes_mean", t.keyframes_mean},
                    {"failures", t.failures}};
   }
