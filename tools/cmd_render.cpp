@@ -1,5 +1,6 @@
-// `tudp-bench render --out DIR [--size N] [--cameras a,b,...]`: the robot at its start pose over the
-// table with a few coloured objects, rendered by each camera of the rig; see tools/render_files.h
+// `tudp-bench render --out DIR [--size N] [--cameras a,b,...] [--task NAME --variation V --seed S]`:
+// the robot at its start pose over the table with a few coloured objects (or, with --task, that
+// task's first observation), rendered by each camera of the rig; see tools/render_files.h
 // for the files. Everything is rendered and written into a temporary folder inside DIR first and
 // moved into place only when all files exist, so a failure leaves nothing half-written.
 #include <unistd.h>
@@ -11,6 +12,8 @@
 #include "sim/error.h"
 #include "sim/renderer.h"
 #include "sim/world.h"
+#include "tasks/env.h"
+#include "tasks/registry.h"
 #include "tools/commands.h"
 #include "tools/egl_env.h"
 #include "tools/render_files.h"
@@ -24,6 +27,9 @@ struct RenderArgs {
   std::string out;
   int size = 128;
   std::string cameras;  // comma-separated; empty = the four of the multi-view setting
+  std::string task;     // empty: the demo scene
+  int variation = 0;
+  std::uint64_t seed = 0;
 };
 
 std::vector<std::string> split_names(const std::string& list) {
@@ -70,12 +76,24 @@ int run_render(const RenderArgs& args) {
   }
   const sim::EglOptions egl = egl_options_from_env();
 
-  // the scene: the robot at its start pose, the table, five objects
+  // the scene: a task's first observation, or the robot at its start pose, the table, five objects
   const auto robot = std::make_shared<const sim::RobotModel>(
       sim::RobotModel::from_urdf_file(assets_dir() / "panda" / "panda.urdf"));
   const sim::TableConfig table;
-  sim::World world(sim::PhysicsConfig{}, table, robot);
-  sim::add_demo_objects(world, table, 5);
+  std::unique_ptr<tasks::TaskEnv> env;
+  std::unique_ptr<sim::World> demo;
+  std::string instruction;
+  if (!args.task.empty()) {
+    env = std::make_unique<tasks::TaskEnv>(tasks::find_task(args.task), robot);
+    const tasks::EpisodeInfo info = env->reset(args.variation, Seed{args.seed});
+    if (!info.placed)
+      throw InputError("--task " + args.task + ": no valid placement: " + info.placement_problem);
+    instruction = info.instructions.front();
+  } else {
+    demo = std::make_unique<sim::World>(sim::PhysicsConfig{}, table, robot);
+    sim::add_demo_objects(*demo, table, 5);
+  }
+  sim::World& world = env ? env->world() : *demo;
 
   sim::RenderOptions options;
   options.egl = egl;
@@ -108,6 +126,7 @@ int run_render(const RenderArgs& args) {
   std::cout << "rendered " << frames.size() << " camera(s) at " << rig.size << "x" << rig.size << " with "
             << renderer.egl_info().gl_renderer << " (EGL " << renderer.egl_info().platform << ") into "
             << dir.string() << "\n";
+  if (!instruction.empty()) std::cout << "instruction: " << instruction << "\n";
   return 0;
 }
 
@@ -122,6 +141,9 @@ void add_render_command(CLI::App& app, Action& action) {
   cmd->add_option("--cameras", args->cameras,
                   "comma-separated cameras: front, left_shoulder, right_shoulder, wrist, overhead "
                   "(default: the first four)");
+  cmd->add_option("--task", args->task, "render this task's first observation (see `tudp-bench tasks`)");
+  cmd->add_option("--variation", args->variation, "the task's variation")->check(CLI::NonNegativeNumber);
+  cmd->add_option("--seed", args->seed, "the episode seed");
   cmd->callback([&action, args] { action = [args] { return run_render(*args); }; });
 }
 

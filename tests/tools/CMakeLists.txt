@@ -34,3 +34,11 @@ tudp_cli_test(cli_render_unknown_egl_platform_exits_1
   "TUDP_EGL_PLATFORMS=x11 ${TUDP_BIN} render --out r_x11 2>err_pl.txt; test $? -eq 1 && grep -q 'TUDP_EGL_PLATFORMS' err_pl.txt")
 tudp_cli_test(cli_bench_render_json_has_the_figures
   "${TUDP_BIN} bench render --json --rounds 1 --seconds 0.05 > br.json && grep -q '\"sets_per_s_128\"' br.json && grep -q '\"sets_per_s_256\"' br.json && grep -q '\"frames_per_s_raw_128\"' br.json && grep -q '\"gl_renderer\"' br.json")
+tudp_cli_test(cli_render_task_first_observation
+  "rm -rf rt && ${TUDP_BIN} render --out rt --task push_buttons --variation 4 --seed 2 --cameras front --size 64 | grep -q 'instruction: push the maroon button, then push the green button' && test -s rt/front_rgb.png")
+tudp_cli_test(cli_render_unknown_task_is_named
+  "${TUDP_BIN} render --out rt2 --task frobnicate 2>err.txt; test $? -eq 1 && grep -q \"unknown task 'frobnicate'\" err.txt && test ! -e rt2/front_rgb.png")
+tudp_cli_test(cli_tasks_json_lists_registered_tasks
+  "${TUDP_BIN} tasks --json > tasks.json && grep -q '\"name\": \"open_drawer\"' tasks.json && grep -q '\"single_view\": true' tasks.json")
+tudp_cli_test(cli_demos_unknown_task_exits_1
+  "${TUDP_BIN} demos --tasks open_drawer,nope --episodes 1 --out ds 2>err.txt; test $? -eq 1 && grep -q \"unknown task 'nope'\" err.txt")
