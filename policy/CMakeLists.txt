@@ -1,3 +1,3 @@
 tudp_add_library(tudp_policy
-  SOURCES torch_runtime.cpp
-  DEPS tudp_sim ${TORCH_LIBRARIES})
+  SOURCES torch_runtime.cpp config.cpp vocabulary.cpp nn.cpp data.cpp algorithms.cpp
+  DEPS tudp_sim ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json yaml-cpp)

@@ -1,0 +1,130 @@
+#include "policy/data.h"
+
+#include <algorithm>
+
+#include "sim/error.h"
+
+namespace tudp::policy {
+
+std::array<float, 9> normalize_pose(const sim::Pose& X, const ModelConfig& c) {
+  std::array<float, 9> y{};
+  const sim::Vec3 p = X.translation();
+  for (int i = 0; i < 3; ++i) {
+    y[static_cast<size_t>(i)] =
+        static_cast<float>(2.0 * (p[i] - c.workspace_lo[i]) / (c.workspace_hi[i] - c.workspace_lo[i]) - 1.0);
+  }
+  const sim::Mat3 R = X.linear();
+  for (int i = 0; i < 3; ++i) {
+    y[static_cast<size_t>(3 + i)] = static_cast<float>(R(i, 0));
+    y[static_cast<size_t>(6 + i)] = static_cast<float>(R(i, 1));
+  }
+  return y;
+}
+
+sim::Pose denormalize_pose(const float* y, const ModelConfig& c) {
+  sim::Vec3 p;
+  for (int i = 0; i < 3; ++i) {
+    p[i] = c.workspace_lo[i] + (static_cast<double>(y[i]) + 1.0) / 2.0 * (c.workspace_hi[i] - c.workspace_lo[i]);
+  }
+  // Gram-Schmidt on the two predicted columns
+  sim::Vec3 a(y[3], y[4], y[5]), b(y[6], y[7], y[8]);
+  if (a.norm() < 1e-9) a = sim::Vec3::UnitX();
+  a.normalize();
+  b -= a * a.dot(b);
+  if (b.norm() < 1e-9) b = a.unitOrthogonal();
+  b.normalize();
+  sim::Mat3 R;
+  R.col(0) = a;
+  R.col(1) = b;
+  R.col(2) = a.cross(b);
+  sim::Pose X = sim::Pose::Identity();
+  X.linear() = R;
+  X.translation() = p;
+  return X;
+}
+
+sim::Action to_action(const float* y, float open_logit, float collide_logit, const ModelConfig& c) {
+  return sim::Action::from_pose(denormalize_pose(y, c), open_logit > 0.0F, collide_logit > 0.0F);
+}
+
+void observation_image(const Observation& o, const ModelConfig& c, float* out) {
+  const int S = c.encoder_size, F = c.image_size / c.encoder_size;
+  const sim::Vec3 centre = (c.workspace_lo + c.workspace_hi) / 2, half = (c.workspace_hi - c.workspace_lo) / 2;
+  for (size_t ci = 0; ci < c.cameras.size(); ++ci) {
+    const CameraObservation& cam = o.cameras[ci];
+    float* base = out + ci * 6 * S * S;
+    for (int v = 0; v < S; ++v) {
+      for (int u = 0; u < S; ++u) {
+        double acc[6] = {0, 0, 0, 0, 0, 0};
+        for (int dv = 0; dv < F; ++dv) {
+          for (int du = 0; du < F; ++du) {
+            const size_t i = static_cast<size_t>((v * F + dv) * c.image_size + (u * F + du));
+            for (int k = 0; k < 3; ++k) {
+              acc[k] += cam.rgb[3 * i + static_cast<size_t>(k)] / 255.0;
+              acc[3 + k] += std::clamp((cam.points_W[3 * i + static_cast<size_t>(k)] - centre[k]) / half[k], -3.0, 3.0);
+            }
+          }
+        }
+        for (int k = 0; k < 6; ++k) base[(k * S + v) * S + u] = static_cast<float>(acc[k] / (F * F));
+      }
+    }
+  }
+}
+
+nn::Batch make_batch(const std::vector<const Observation*>& obs, const std::vector<const sim::Action*>& targets,
+                     const Vocabulary& vocabulary, const ModelConfig& c) {
+  const int64_t B = static_cast<int64_t>(obs.size()), C = static_cast<int64_t>(c.cameras.size()), S = c.encoder_size;
+  nn::Batch b;
+  b.image = torch::empty({B, C, 6, S, S});
+  b.history = torch::zeros({B, c.history, 10});
+  b.words = torch::zeros({B, c.max_words}, torch::kLong);
+  for (int64_t i = 0; i < B; ++i) {
+    const Observation& o = *obs[static_cast<size_t>(i)];
+    observation_image(o, c, b.image[i].data_ptr<float>());
+    // the last `history` keyframe poses, oldest first, the oldest repeated when there are fewer
+    auto h = b.history.accessor<float, 3>();
+    const int n = static_cast<int>(o.gripper_history.size());
+    for (int k = 0; k < c.history; ++k) {
+      if (n == 0) break;
+      const int src = std::clamp(n - c.history + k, 0, n - 1);
+      const auto y = normalize_pose(o.gripper_history[static_cast<size_t>(src)], c);
+      for (int d = 0; d < 9; ++d) h[i][k][d] = y[static_cast<size_t>(d)];
+      h[i][k][9] = (k == c.history - 1 && o.gripper_open) ? 1.0F : 0.0F;
+    }
+    const auto ids = vocabulary.encode(o.instruction, c.max_words);
+    for (int k = 0; k < c.max_words; ++k) b.words[i][k] = ids[static_cast<size_t>(k)];
+  }
+  if (!targets.empty()) {
+    b.target = torch::empty({B, 9});
+    b.open = torch::empty({B});
+    b.collide = torch::empty({B});
+    for (int64_t i = 0; i < B; ++i) {
+      const sim::Action& a = *targets[static_cast<size_t>(i)];
+      const auto y = normalize_pose(a.pose(), c);
+      for (int d = 0; d < 9; ++d) b.target[i][d] = y[static_cast<size_t>(d)];
+      b.open[i] = a.open() ? 1.0F : 0.0F;
+      b.collide[i] = a.ignores_collisions() ? 1.0F : 0.0F;
+    }
+  }
+  return b;
+}
+
+void check_observation(const Observation& o, const std::vector<std::string>& cameras, int image_size) {
+  if (o.cameras.size() != cameras.size()) {
+    throw InputError("observation has " + std::to_string(o.cameras.size()) + " cameras, expected " +
+                     std::to_string(cameras.size()));
+  }
+  const size_t px = static_cast<size_t>(image_size) * static_cast<size_t>(image_size);
+  for (size_t i = 0; i < cameras.size(); ++i) {
+    const CameraObservation& c = o.cameras[i];
+    if (c.name != cameras[i]) throw InputError("observation camera " + std::to_string(i) + " is '" + c.name + "', expected '" + cameras[i] + "'");
+    if (c.size != image_size || c.rgb.size() != 3 * px || c.points_W.size() != 3 * px) {
+      throw InputError("observation camera '" + c.name + "' is " + std::to_string(c.size) + "x" + std::to_string(c.size) +
+                       " (rgb " + std::to_string(c.rgb.size()) + " values, points " + std::to_string(c.points_W.size()) +
+                       "), expected " + std::to_string(image_size) + "x" + std::to_string(image_size) + " (" +
+                       std::to_string(3 * px) + " values each)");
+    }
+  }
+}
+
+}  // namespace tudp::policy

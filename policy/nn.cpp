@@ -1,0 +1,179 @@
+#include "policy/nn.h"
+
+#include <cmath>
+
+namespace tudp::policy::nn {
+
+namespace F = torch::nn::functional;
+
+Batch Batch::to(const torch::Device& d) const {
+  Batch b;
+  b.image = image.to(d);
+  b.history = history.to(d);
+  b.words = words.to(d);
+  if (target.defined()) b.target = target.to(d);
+  if (open.defined()) b.open = open.to(d);
+  if (collide.defined()) b.collide = collide.to(d);
+  return b;
+}
+
+Batch Batch::index(const torch::Tensor& rows) const {
+  Batch b;
+  b.image = image.index_select(0, rows);
+  b.history = history.index_select(0, rows);
+  b.words = words.index_select(0, rows);
+  if (target.defined()) b.target = target.index_select(0, rows);
+  if (open.defined()) b.open = open.index_select(0, rows);
+  if (collide.defined()) b.collide = collide.index_select(0, rows);
+  return b;
+}
+
+torch::Tensor rope3d(const torch::Tensor& x, const torch::Tensor& pos) {
+  // x [B, H, L, D]; pos [B, L, 3] in normalised workspace units (about [-1, 1])
+  const int64_t D = x.size(3), part = D / 3, half = part / 2;
+  const auto opts = x.options();
+  // wavelengths from 2 workspace units down to about 1 cm of the 1 m workspace
+  const torch::Tensor freq = torch::pow(100.0, -torch::arange(half, opts) / std::max<int64_t>(1, half - 1)) * M_PI;
+  std::vector<torch::Tensor> out;
+  for (int64_t axis = 0; axis < 3; ++axis) {
+    const torch::Tensor a = pos.select(2, axis).unsqueeze(1).unsqueeze(-1) * freq;  // [B, 1, L, half]
+    const torch::Tensor c = torch::cos(a), s = torch::sin(a);
+    const torch::Tensor xp = x.narrow(3, axis * part, part);
+    const torch::Tensor x1 = xp.narrow(3, 0, half), x2 = xp.narrow(3, half, half);
+    out.push_back(torch::cat({x1 * c - x2 * s, x1 * s + x2 * c}, 3));
+  }
+  return torch::cat(out, 3);
+}
+
+CrossAttentionImpl::CrossAttentionImpl(int width, int heads_, bool rotary_) : heads(heads_), rotary(rotary_) {
+  wq = register_module("wq", torch::nn::Linear(width, width));
+  wk = register_module("wk", torch::nn::Linear(width, width));
+  wv = register_module("wv", torch::nn::Linear(width, width));
+  wo = register_module("wo", torch::nn::Linear(width, width));
+}
+
+torch::Tensor CrossAttentionImpl::forward(const torch::Tensor& q_in, const torch::Tensor& kv, const torch::Tensor& q_pos,
+                                          const torch::Tensor& kv_pos, const torch::Tensor& pad) {
+  const int64_t B = q_in.size(0), M = q_in.size(1), N = kv.size(1), W = q_in.size(2), D = W / heads;
+  auto split = [&](const torch::Tensor& t, int64_t L) { return t.view({B, L, heads, D}).transpose(1, 2); };
+  torch::Tensor q = split(wq(q_in), M), k = split(wk(kv), N), v = split(wv(kv), N);
+  if (rotary) {
+    q = rope3d(q, q_pos);
+    k = rope3d(k, kv_pos);
+  }
+  torch::Tensor logits = torch::matmul(q, k.transpose(2, 3)) / std::sqrt(static_cast<double>(D));  // [B, H, M, N]
+  if (pad.defined()) logits = logits.masked_fill(pad.view({B, 1, 1, N}), -1e9);
+  const torch::Tensor a = torch::softmax(logits, -1);
+  return wo(torch::matmul(a, v).transpose(1, 2).reshape({B, M, W}));
+}
+
+FusionLayerImpl::FusionLayerImpl(int width, int heads, int ffn_mult) {
+  n1 = register_module("n1", torch::nn::LayerNorm(torch::nn::LayerNormOptions({width})));
+  n2 = register_module("n2", torch::nn::LayerNorm(torch::nn::LayerNormOptions({width})));
+  n3 = register_module("n3", torch::nn::LayerNorm(torch::nn::LayerNormOptions({width})));
+  scene = register_module("scene", CrossAttention(width, heads, true));
+  context = register_module("context", CrossAttention(width, heads, false));
+  ff1 = register_module("ff1", torch::nn::Linear(width, width * ffn_mult));
+  ff2 = register_module("ff2", torch::nn::Linear(width * ffn_mult, width));
+}
+
+torch::Tensor FusionLayerImpl::forward(torch::Tensor q, const torch::Tensor& q_pos, const Encoded& e,
+                                       const torch::Tensor& film) {
+  auto modulate = [&](const torch::Tensor& x) {
+    if (!film.defined()) return x;
+    const auto ss = film.chunk(2, -1);
+    return x * (1 + ss[0]) + ss[1];
+  };
+  q = q + scene(modulate(n1(q)), e.scene, q_pos, e.scene_pos, torch::Tensor());
+  q = q + context(modulate(n2(q)), e.context, torch::Tensor(), torch::Tensor(), e.context_pad);
+  q = q + ff2(torch::gelu(ff1(modulate(n3(q)))));
+  return q;
+}
+
+FusionImpl::FusionImpl(const ModelConfig& c) {
+  embed = register_module("embed", torch::nn::Linear(kActionDim, c.width));
+  layers = register_module("layers", torch::nn::ModuleList());
+  for (int i = 0; i < c.cross_layers; ++i) layers->push_back(FusionLayer(c.width, c.heads, c.ffn_mult));
+  out_norm = register_module("out_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({c.width})));
+}
+
+torch::Tensor FusionImpl::forward(const torch::Tensor& y, const Encoded& e, const torch::Tensor& film) {
+  // the action's query sits at its own (normalised) position
+  const torch::Tensor pos = y.narrow(2, 0, 3);
+  torch::Tensor q = embed(y);
+  for (const auto& layer : *layers) q = layer->as<FusionLayer>()->forward(q, pos, e, film);
+  return out_norm(q);
+}
+
+EncoderImpl::EncoderImpl(const ModelConfig& c, int vocabulary_size) : cameras(static_cast<int>(c.cameras.size())) {
+  const int w = c.width;
+  c1 = register_module("c1", torch::nn::Conv2d(torch::nn::Conv2dOptions(6, 16, 3).stride(2).padding(1)));
+  c2 = register_module("c2", torch::nn::Conv2d(torch::nn::Conv2dOptions(16, 32, 3).stride(2).padding(1)));
+  c3 = register_module("c3", torch::nn::Conv2d(torch::nn::Conv2dOptions(32, w, 3).stride(2).padding(1)));
+  g1 = register_module("g1", torch::nn::GroupNorm(4, 16));
+  g2 = register_module("g2", torch::nn::GroupNorm(4, 32));
+  camera_embed = register_parameter("camera_embed", torch::randn({cameras, w}) * 0.02);
+  word_pos = register_parameter("word_pos", torch::randn({c.max_words, w}) * 0.02);
+  words = register_module("words", torch::nn::Embedding(vocabulary_size, w));
+  proprio = register_module("proprio", torch::nn::Linear(10, w));
+}
+
+Encoded EncoderImpl::forward(const Batch& b) {
+  const int64_t B = b.image.size(0), C = b.image.size(1), S = b.image.size(3);
+  torch::Tensor x = b.image.view({B * C, 6, S, S});
+  torch::Tensor f = torch::relu(g1(c1(x)));
+  f = torch::relu(g2(c2(f)));
+  f = c3(f);  // [B*C, W, S/8, S/8]
+  const int64_t W = f.size(1), T = f.size(2) * f.size(3);
+  Encoded e;
+  e.scene = (f.view({B, C, W, T}).permute({0, 1, 3, 2}) + camera_embed.view({1, C, 1, W})).reshape({B, C * T, W});
+  // each token's position: the mean point of its patch
+  const torch::Tensor xyz = b.image.narrow(2, 3, 3).reshape({B * C, 3, S, S});
+  e.scene_pos = F::avg_pool2d(xyz, F::AvgPool2dFuncOptions(8)).view({B, C, 3, T}).permute({0, 1, 3, 2}).reshape({B, C * T, 3});
+  const torch::Tensor lang = words(b.words) + word_pos.unsqueeze(0);
+  const torch::Tensor hist = proprio(b.history);
+  e.context = torch::cat({lang, hist}, 1);
+  e.context_pad = torch::cat({b.words.eq(0), torch::zeros({B, b.history.size(1)}, b.words.options().dtype(torch::kBool))}, 1);
+  return e;
+}
+
+TudpNetImpl::TudpNetImpl(const ModelConfig& c, int vocabulary_size) {
+  encoder = register_module("encoder", Encoder(c, vocabulary_size));
+  eps_fusion = register_module("eps_fusion", Fusion(c));
+  score_fusion = register_module("score_fusion", Fusion(c));
+  eps_out = register_module("eps_out", torch::nn::Linear(c.width, kActionDim));
+  grip_out = register_module("grip_out", torch::nn::Linear(c.width, 2));
+  score_out = register_module("score_out", torch::nn::Linear(c.width, 1));
+}
+
+std::pair<torch::Tensor, torch::Tensor> TudpNetImpl::field(const Encoded& e, const torch::Tensor& y) {
+  const torch::Tensor h = eps_fusion(y, e, torch::Tensor());
+  return {eps_out(h), grip_out(h)};
+}
+
+torch::Tensor TudpNetImpl::score(const Encoded& e, const torch::Tensor& y) {
+  return torch::sigmoid(score_out(score_fusion(y, e, torch::Tensor())).squeeze(-1));
+}
+
+DdpmNetImpl::DdpmNetImpl(const ModelConfig& c, int vocabulary_size) : width(c.width) {
+  encoder = register_module("encoder", Encoder(c, vocabulary_size));
+  fusion = register_module("fusion", Fusion(c));
+  t1 = register_module("t1", torch::nn::Linear(c.width, c.width));
+  t2 = register_module("t2", torch::nn::Linear(c.width, 2 * c.width));
+  eps_out = register_module("eps_out", torch::nn::Linear(c.width, kActionDim));
+  grip_out = register_module("grip_out", torch::nn::Linear(c.width, 2));
+}
+
+std::pair<torch::Tensor, torch::Tensor> DdpmNetImpl::forward(const Encoded& e, const torch::Tensor& y,
+                                                             const torch::Tensor& t) {
+  // sinusoidal timestep features, then an MLP to a per-layer scale and shift
+  const int64_t half = width / 2;
+  const torch::Tensor freq = torch::exp(-std::log(10000.0) * torch::arange(half, y.options()) / half);
+  const torch::Tensor a = t.to(y.dtype()).unsqueeze(-1) * freq;
+  const torch::Tensor emb = torch::cat({torch::sin(a), torch::cos(a)}, -1);
+  const torch::Tensor film = t2(torch::silu(t1(emb)));
+  const torch::Tensor h = fusion(y, e, film);
+  return {eps_out(h), grip_out(h)};
+}
+
+}  // namespace tudp::policy::nn

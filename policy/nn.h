@@ -1,0 +1,110 @@
+// Internal to policy/ (includes torch): the networks. An observation encoder shared by every branch,
+// and fusion modules in which the noisy action, placed at its own 3-D position, cross-attends to the
+// scene tokens with a rotary relative 3-D position encoding, and to the instruction and
+// proprioception tokens. Scene keys and values are computed once per observation; the M noisy actions
+// of an observation are its M queries (exact: every layer is cross-attention or per-query).
+#pragma once
+
+#include <torch/torch.h>
+
+#include "policy/config.h"
+
+namespace tudp::policy::nn {
+
+inline constexpr int kActionDim = 9;  // normalised position (3) + 6-D rotation
+
+// The tensors of a batch of observations (and, for training, targets).
+struct Batch {
+  torch::Tensor image;    // [B, C, 6, S, S] rgb in [0, 1] and normalised world xyz
+  torch::Tensor history;  // [B, H, 10] normalised pose (9) and gripper open of past keyframes
+  torch::Tensor words;    // [B, L] int64 word ids (0 = padding)
+  torch::Tensor target;   // [B, 9] normalised action
+  torch::Tensor open;     // [B] 1 = open
+  torch::Tensor collide;  // [B] 1 = ignore collisions
+  Batch to(const torch::Device& d) const;
+  Batch index(const torch::Tensor& rows) const;
+};
+
+// What the encoder gives the fusion modules.
+struct Encoded {
+  torch::Tensor scene;      // [B, N, W]
+  torch::Tensor scene_pos;  // [B, N, 3] normalised
+  torch::Tensor context;    // [B, Lc, W] instruction words and history
+  torch::Tensor context_pad;  // [B, Lc] bool, true = padding
+};
+
+// x [B, heads, L, D] rotated by positions pos [B, L, 3]: D is split into three equal parts, one per
+// axis, each rotated pairwise at geometric frequencies; q.k then depends on relative positions only.
+torch::Tensor rope3d(const torch::Tensor& x, const torch::Tensor& pos);
+
+struct CrossAttentionImpl : torch::nn::Module {
+  CrossAttentionImpl(int width, int heads, bool rotary);
+  // q [B, M, W] attends to kv [B, N, W]; positions for rotary; pad [B, N] true = ignore (optional)
+  torch::Tensor forward(const torch::Tensor& q, const torch::Tensor& kv, const torch::Tensor& q_pos,
+                        const torch::Tensor& kv_pos, const torch::Tensor& pad);
+  torch::nn::Linear wq{nullptr}, wk{nullptr}, wv{nullptr}, wo{nullptr};
+  int heads;
+  bool rotary;
+};
+TORCH_MODULE(CrossAttention);
+
+struct FusionLayerImpl : torch::nn::Module {
+  FusionLayerImpl(int width, int heads, int ffn_mult);
+  // film: [B, M, 2W] scale and shift of the query after each norm (the baseline's timestep), or undefined
+  torch::Tensor forward(torch::Tensor q, const torch::Tensor& q_pos, const Encoded& e, const torch::Tensor& film);
+  torch::nn::LayerNorm n1{nullptr}, n2{nullptr}, n3{nullptr};
+  CrossAttention scene{nullptr}, context{nullptr};
+  torch::nn::Linear ff1{nullptr}, ff2{nullptr};
+};
+TORCH_MODULE(FusionLayer);
+
+// one fusion ("alignment") module: the action query through the layers
+struct FusionImpl : torch::nn::Module {
+  FusionImpl(const ModelConfig& c);
+  torch::Tensor forward(const torch::Tensor& y, const Encoded& e, const torch::Tensor& film);  // y [B, M, 9]
+  torch::nn::Linear embed{nullptr};
+  torch::nn::ModuleList layers;
+  torch::nn::LayerNorm out_norm{nullptr};
+};
+TORCH_MODULE(Fusion);
+
+struct EncoderImpl : torch::nn::Module {
+  EncoderImpl(const ModelConfig& c, int vocabulary_size);
+  Encoded forward(const Batch& b);
+  torch::nn::Conv2d c1{nullptr}, c2{nullptr}, c3{nullptr};
+  torch::nn::GroupNorm g1{nullptr}, g2{nullptr};
+  torch::Tensor camera_embed, word_pos;
+  torch::nn::Embedding words{nullptr};
+  torch::nn::Linear proprio{nullptr};
+  int cameras;
+};
+TORCH_MODULE(Encoder);
+
+// TUDP: the unified field eps(x, y) with the gripper heads, and the discrimination score s(x, y),
+// each with its own fusion module over the shared encoder.
+struct TudpNetImpl : torch::nn::Module {
+  TudpNetImpl(const ModelConfig& c, int vocabulary_size);
+  // eps [B, M, 9] and gripper logits [B, M, 2] (open, ignore collisions)
+  std::pair<torch::Tensor, torch::Tensor> field(const Encoded& e, const torch::Tensor& y);
+  torch::Tensor score(const Encoded& e, const torch::Tensor& y);  // [B, M] in [0, 1]
+  Encoder encoder{nullptr};
+  Fusion eps_fusion{nullptr}, score_fusion{nullptr};
+  torch::nn::Linear eps_out{nullptr}, grip_out{nullptr}, score_out{nullptr};
+};
+TORCH_MODULE(TudpNet);
+
+// The time-varying baseline: the same encoder and fusion, the timestep embedded (sinusoidal, MLP)
+// and modulating every layer (FiLM).
+struct DdpmNetImpl : torch::nn::Module {
+  DdpmNetImpl(const ModelConfig& c, int vocabulary_size);
+  // t [B, M] integer timesteps; eps [B, M, 9] and gripper logits [B, M, 2]
+  std::pair<torch::Tensor, torch::Tensor> forward(const Encoded& e, const torch::Tensor& y, const torch::Tensor& t);
+  Encoder encoder{nullptr};
+  Fusion fusion{nullptr};
+  torch::nn::Linear t1{nullptr}, t2{nullptr};
+  torch::nn::Linear eps_out{nullptr}, grip_out{nullptr};
+  int width;
+};
+TORCH_MODULE(DdpmNet);
+
+}  // namespace tudp::policy::nn

@@ -1,0 +1,72 @@
+// The torch-free interface to a policy: eval/ and tools/ include only this (and config.h); torch
+// stays inside policy/'s own translation units. A policy maps one observation to one keyframe action
+// and says how many denoising iterations it used and how long it took.
+//
+// Observations are plain arrays: per camera the RGB image, the metric depth, the world-frame point
+// cloud (each square, top row first) and the camera's intrinsics and extrinsics; the last three
+// keyframe gripper poses (xyzw, oldest first) and the gripper state; the instruction text. The task
+// name and variation are for logging only and are never a policy input.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/action.h"
+#include "sim/camera.h"
+#include "sim/rng.h"
+
+namespace tudp::policy {
+
+struct CameraObservation {
+  std::string name;
+  int size = 0;
+  std::vector<std::uint8_t> rgb;  // (size x size x 3)
+  std::vector<float> depth;       // (size x size) m along the optical axis
+  std::vector<float> points_W;    // (size x size x 3) m, world frame
+};
+
+struct Observation {
+  std::vector<CameraObservation> cameras;
+  std::vector<sim::Pose> gripper_history;  // the last keyframe TCP poses, oldest first (up to 3)
+  bool gripper_open = true;
+  std::string instruction;
+  std::string task;     // logging only
+  int variation = 0;    // logging only
+};
+
+struct PolicyOutput {
+  sim::Action action;
+  int iterations = 0;        // denoising iterations actually run
+  double inference_ms = 0;   // encoder included
+};
+
+class Policy {
+ public:
+  virtual ~Policy() = default;
+  virtual std::string name() const = 0;
+  // the cameras and image size the policy expects; act() refuses anything else
+  virtual std::vector<std::string> cameras() const = 0;
+  virtual int image_size() const = 0;
+  // one action; `seed` draws the denoising noise (the same seed gives the same action)
+  virtual PolicyOutput act(const Observation& observation, Seed seed) = 0;
+};
+
+// Loads a checkpoint written by `tudp-bench train`. `iterations` overrides the checkpoint's number
+// of denoising iterations (N for TUDP, K DDIM steps for the baseline) when > 0; `method` refuses a
+// checkpoint of another method when not empty. Throws InputError naming the file for a missing,
+// truncated or foreign file, or one of the wrong method.
+struct LoadOptions {
+  int iterations = 0;
+  std::string method;
+  bool early_termination = true;  // TUDP only: stop when a step is below delta
+};
+std::unique_ptr<Policy> load_policy(const std::filesystem::path& checkpoint, const LoadOptions& options = {});
+
+// Checks an observation against what a policy expects; throws InputError with the expected and the
+// actual shapes.
+void check_observation(const Observation& o, const std::vector<std::string>& cameras, int image_size);
+
+}  // namespace tudp::policy

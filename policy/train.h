@@ -1,0 +1,42 @@
+// Training TUDP or the time-varying diffusion baseline (torch-free interface). AdamW with cosine
+// decay, a seeded data order and seeded noise per step (so a resumed run equals an uninterrupted one),
+// a progress bar, a CSV training curve, and checkpoints every K steps and at the end.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "policy/config.h"
+#include "policy/sample.h"
+#include "policy/vocabulary.h"
+
+namespace tudp::policy {
+
+struct TrainOptions {
+  std::filesystem::path out;  // checkpoints, curve.csv, config.json
+  bool resume = false;        // continue from out/last.ckpt
+  bool progress = true;
+};
+
+struct TrainReport {
+  int steps = 0;
+  double wall_s = 0;
+  double ms_per_step = 0;        // mean over this run's steps
+  double first_loss = 0, last_loss = 0;  // mean of the first and last 10 % of logged steps
+  std::filesystem::path checkpoint;
+  std::string device;
+};
+
+TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& vocabulary, const PolicyConfig& config,
+                         const TrainOptions& options);
+
+// Timings for `bench policy` (synthetic inputs of the configured shapes): a training step (ms) of the
+// method, and inference (ms, batch 1, encoder included) at each iteration count.
+struct PolicyTimings {
+  double train_step_ms = 0;
+  std::vector<std::pair<int, double>> infer_ms;  // (iterations, ms)
+};
+PolicyTimings time_policy(const PolicyConfig& config, const std::vector<int>& iterations, int repeats);
+
+}  // namespace tudp::policy
