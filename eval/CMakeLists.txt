@@ -1,3 +1,5 @@
 tudp_add_library(tudp_eval
   SOURCES machine.cpp
-  DEPS tudp_sim nlohmann_json::nlohmann_json)
+    records.cpp stats.cpp report.cpp report_write.cpp tables.cpp plots.cpp html.cpp compare.cpp
+  DEPS tudp_sim nlohmann_json::nlohmann_json ${OpenCV_LIBS}
+  SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})

@@ -1,4 +1,5 @@
 add_subdirectory(sim)
 add_subdirectory(tasks)
 add_subdirectory(policy)
+add_subdirectory(eval)
 add_subdirectory(tools)

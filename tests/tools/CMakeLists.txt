@@ -42,3 +42,21 @@ tudp_cli_test(cli_tasks_json_lists_registered_tasks
   "${TUDP_BIN} tasks --json > tasks.json && grep -q '\"name\": \"open_drawer\"' tasks.json && grep -q '\"single_view\": true' tasks.json")
 tudp_cli_test(cli_demos_unknown_task_exits_1
   "${TUDP_BIN} demos --tasks open_drawer,nope --episodes 1 --out ds 2>err.txt; test $? -eq 1 && grep -q \"unknown task 'nope'\" err.txt")
+
+# report and compare over fixture runs written by eval_write_fixtures (tests/eval/fixtures)
+set(TUDP_FIXTURES $<TARGET_FILE:eval_write_fixtures>)
+tudp_cli_test(cli_report_writes_every_table_and_plot
+  "rm -rf rp && ${TUDP_FIXTURES} main rp/main && ${TUDP_FIXTURES} ablations rp/abl && ${TUDP_BIN} report rp/main rp/abl --out rp/out >/dev/null && for f in success_multi.md success_multi.csv success_multi.tex success_single.md components_multi.tex radius_multi.md variance_multi.md iterations_multi.md iterations_success_multi.svg iterations_success_multi.png iterations_time_multi.svg iterations_time_multi.png failures_multi.md failures.csv ablations.csv summary.json index.html; do test -s rp/out/$f || exit 1; done && grep -qF '| TUDP   | **87.5 ± 17.7** |   **62.5 ± 17.7** |' rp/out/success_multi.md && grep -q '\"records\": 496' rp/out/summary.json")
+tudp_cli_test(cli_report_missing_run_exits_1_naming_it
+  "rm -rf rm_out; ${TUDP_BIN} report rm_nowhere --out rm_out 2>err_rm.txt; test $? -eq 1 && grep -q \"run 'rm_nowhere': expected a run directory\" err_rm.txt && test ! -e rm_out")
+tudp_cli_test(cli_report_corrupt_lines_are_named_skipped_and_counted
+  "rm -rf rc && ${TUDP_FIXTURES} main rc/main --corrupt && ${TUDP_BIN} report rc/main --out rc/out >out_rc.txt 2>err_rc.txt && grep -q 'rc/main/episodes.jsonl:97: not JSON' err_rc.txt && grep -q \"rc/main/episodes.jsonl:98: not a valid record: failure 'exploded': expected one of none, planning\" err_rc.txt && grep -q '96 records from 1 run(s), 1 tables, 3 corrupt line(s) skipped' out_rc.txt && grep -q '\"skipped_lines\": 3' rc/out/summary.json")
+tudp_cli_test(cli_report_without_out_exits_2 "${TUDP_BIN} report somewhere >/dev/null 2>&1; test $? -eq 2")
+tudp_cli_test(cli_compare_flags_a_planted_20_point_drop_exits_3
+  "rm -rf cp1 && ${TUDP_FIXTURES} base cp1/base && ${TUDP_FIXTURES} drop20 cp1/new && ${TUDP_BIN} compare cp1/base cp1/new >cp1.txt; test $? -eq 3 && grep -Eq 'open_drawer +90.0 +70.0 +-20.0 +0.0007 +REGRESSION' cp1.txt && grep -Eq 'Avg .*REGRESSION' cp1.txt")
+tudp_cli_test(cli_compare_passes_two_runs_of_the_same_seeds
+  "rm -rf cp2 && ${TUDP_FIXTURES} base cp2/base && ${TUDP_FIXTURES} same cp2/new && ${TUDP_BIN} compare cp2/base cp2/new --margin 5 --alpha 0.05 >cp2.txt && grep -q 'no regression beyond the margin' cp2.txt")
+tudp_cli_test(cli_compare_json_has_the_exit_code
+  "rm -rf cp3 && ${TUDP_FIXTURES} base cp3/base && ${TUDP_FIXTURES} drop20 cp3/new && ${TUDP_BIN} compare cp3/base cp3/new --json >cp3.json; test $? -eq 3 && grep -q '\"exit_code\": 3' cp3.json && grep -q '\"verdict\": \"REGRESSION\"' cp3.json")
+tudp_cli_test(cli_compare_bad_input_exits_1_naming_it
+  "rm -rf cp4 && ${TUDP_FIXTURES} base cp4/base && ${TUDP_BIN} compare cp4/base cp4/nowhere 2>err_cp4.txt; test $? -eq 1 && grep -q \"run 'cp4/nowhere'\" err_cp4.txt && ${TUDP_BIN} compare cp4/base cp4/base --margin 200 2>err_cp4m.txt; test $? -eq 1 && grep -q -- '--margin 200.00: expected percentage points from 0 to 100' err_cp4m.txt")

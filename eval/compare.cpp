@@ -1,0 +1,222 @@
+#include "eval/compare.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <map>
+#include <set>
+
+#include "eval/report.h"
+#include "eval/stats.h"
+#include "sim/error.h"
+
+namespace tudp::eval {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+using RowKey = std::tuple<std::string, std::string, std::string>;  // setting, group, label
+
+std::map<RowKey, const Row*> rows_of(const Report& r, const std::string& label) {
+  std::map<RowKey, const Row*> rows;
+  for (const Table& t : r.tables)
+    for (const Row& row : t.rows)
+      if (label.empty() || row.label == label) rows[{row.setting, row.group, row.label}] = &row;
+  return rows;
+}
+
+std::string key_text(const RowKey& k) {
+  return std::get<0>(k) + "/" + std::get<1>(k) + " '" + std::get<2>(k) + "'";
+}
+
+Verdict verdict_of(double diff_pp, double p, const CompareOptions& o) {
+  if (diff_pp < -o.margin_pp) return p < o.alpha ? Verdict::kRegression : Verdict::kDropNotSignificant;
+  if (diff_pp > o.margin_pp && p < o.alpha) return Verdict::kImproved;
+  return Verdict::kSame;
+}
+
+Comparison compare_rows(const Row& base, const Row& next, const CompareOptions& o) {
+  Comparison c{base.setting, base.group, base.label, next.label, {}, {}, {}, {}};
+  std::vector<Stratum> strata;
+  for (const auto& [task, b] : base.tasks) {
+    const auto it = next.tasks.find(task);
+    if (it == next.tasks.end()) {
+      c.only_base.push_back(task);
+      continue;
+    }
+    const SuccessStat& n = it->second;
+    Difference d;
+    d.task = task;
+    d.base_successes = b.successes;
+    d.base_episodes = b.episodes;
+    d.new_successes = n.successes;
+    d.new_episodes = n.episodes;
+    d.base_pct = b.mean;
+    d.new_pct = n.mean;
+    d.diff_pp = n.mean - b.mean;
+    d.p = fisher_exact_p(b.successes, b.episodes, n.successes, n.episodes);
+    d.verdict = verdict_of(d.diff_pp, d.p, o);
+    c.tasks.push_back(d);
+    strata.push_back({b.successes, b.episodes, n.successes, n.episodes});
+  }
+  for (const auto& [task, n] : next.tasks)
+    if (!base.tasks.count(task)) c.only_new.push_back(task);
+  Difference& a = c.average;
+  a.task = "Avg";
+  for (const Difference& d : c.tasks) {
+    a.base_successes += d.base_successes;
+    a.base_episodes += d.base_episodes;
+    a.new_successes += d.new_successes;
+    a.new_episodes += d.new_episodes;
+    a.base_pct += d.base_pct / static_cast<double>(c.tasks.size());
+    a.new_pct += d.new_pct / static_cast<double>(c.tasks.size());
+  }
+  a.diff_pp = a.new_pct - a.base_pct;
+  a.p = cmh_p(strata);
+  a.verdict = c.tasks.empty() ? Verdict::kSame : verdict_of(a.diff_pp, a.p, o);
+  return c;
+}
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string p_text(double p) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, p < 1e-4 ? "%.1e" : "%.4f", p);
+  return buf;
+}
+
+json difference_json(const Difference& d) {
+  return {
+      {"task", d.task},
+      {"base", {{"success_pct", d.base_pct}, {"successes", d.base_successes}, {"episodes", d.base_episodes}}},
+      {"new", {{"success_pct", d.new_pct}, {"successes", d.new_successes}, {"episodes", d.new_episodes}}},
+      {"diff_pp", d.diff_pp},
+      {"p", d.p},
+      {"verdict", to_string(d.verdict)},
+      {"regression", d.verdict == Verdict::kRegression}};
+}
+
+}  // namespace
+
+const char* to_string(Verdict v) {
+  switch (v) {
+    case Verdict::kSame:
+      return "ok";
+    case Verdict::kImproved:
+      return "improved";
+    case Verdict::kDropNotSignificant:
+      return "drop, not significant";
+    case Verdict::kRegression:
+      return "REGRESSION";
+  }
+  return "?";
+}
+
+bool CompareResult::regression() const {
+  for (const Comparison& c : comparisons) {
+    if (c.average.verdict == Verdict::kRegression) return true;
+    for (const Difference& d : c.tasks)
+      if (d.verdict == Verdict::kRegression) return true;
+  }
+  return false;
+}
+
+CompareResult compare_runs(const fs::path& base, const fs::path& new_run, const CompareOptions& o) {
+  if (!(o.margin_pp >= 0 && o.margin_pp <= 100))
+    throw InputError("--margin " + fixed(o.margin_pp, 2) + ": expected percentage points from 0 to 100");
+  if (!(o.alpha > 0 && o.alpha < 1))
+    throw InputError("--alpha " + fixed(o.alpha, 4) + ": expected a level in (0, 1)");
+  CompareResult result{base, new_run, o, {}, {}};
+  const Report b = build_report({base});
+  const Report n = build_report({new_run});
+  for (const auto& w : b.warnings) result.warnings.push_back("BASE: " + w);
+  for (const auto& w : n.warnings) result.warnings.push_back("NEW: " + w);
+  const auto base_rows = rows_of(b, o.label), new_rows = rows_of(n, o.label);
+  if (!o.label.empty() && (base_rows.empty() || new_rows.empty()))
+    throw InputError("--label '" + o.label + "': expected rows of that label in both BASE '" + base.string() +
+                     "' and NEW '" + new_run.string() + "'");
+  for (const auto& [key, row] : base_rows) {
+    const auto it = new_rows.find(key);
+    if (it == new_rows.end()) {
+      result.warnings.push_back(key_text(key) + ": only in BASE; not compared");
+      continue;
+    }
+    result.comparisons.push_back(compare_rows(*row, *it->second, o));
+  }
+  for (const auto& [key, row] : new_rows)
+    if (!base_rows.count(key)) result.warnings.push_back(key_text(key) + ": only in NEW; not compared");
+  // two single-row runs under different labels are still one comparison
+  if (result.comparisons.empty() && base_rows.size() == 1 && new_rows.size() == 1) {
+    result.comparisons.push_back(compare_rows(*base_rows.begin()->second, *new_rows.begin()->second, o));
+  }
+  if (result.comparisons.empty())
+    throw InputError("compare: BASE '" + base.string() + "' and NEW '" + new_run.string() +
+                     "' share no (setting, group, label); pass --label to pick one");
+  for (const Comparison& c : result.comparisons)
+    if (c.tasks.empty())
+      throw InputError("compare: " + c.setting + "/" + c.group + " '" + c.base_label +
+                       "': BASE and NEW share no task");
+  return result;
+}
+
+std::string compare_text(const CompareResult& r) {
+  std::string out = "BASE " + r.base.string() + "\nNEW  " + r.new_run.string() +
+                    "\nregression: a drop of more than " + fixed(r.options.margin_pp, 1) +
+                    " points with p < " + fixed(r.options.alpha, 3) +
+                    " (Fisher's exact test per task, Cochran-Mantel-Haenszel over tasks for Avg)\n";
+  for (const Comparison& c : r.comparisons) {
+    out += "\n" + c.setting + "/" + c.group + " '" + c.base_label + "'" +
+           (c.new_label != c.base_label ? " vs '" + c.new_label + "'" : "") + "\n";
+    std::size_t w = 4;
+    for (const Difference& d : c.tasks) w = std::max(w, d.task.size());
+    char line[512];
+    std::snprintf(line, sizeof line, "  %-*s %10s %10s %9s %9s  %s\n", static_cast<int>(w), "task", "base %",
+                  "new %", "diff pp", "p", "verdict");
+    out += line;
+    auto print = [&](const Difference& d) {
+      const std::string counts_b = std::to_string(d.base_successes) + "/" + std::to_string(d.base_episodes);
+      const std::string counts_n = std::to_string(d.new_successes) + "/" + std::to_string(d.new_episodes);
+      std::snprintf(line, sizeof line, "  %-*s %10s %10s %+9.1f %9s  %s   (%s vs %s)\n", static_cast<int>(w),
+                    d.task.c_str(), fixed(d.base_pct, 1).c_str(), fixed(d.new_pct, 1).c_str(), d.diff_pp,
+                    p_text(d.p).c_str(), to_string(d.verdict), counts_b.c_str(), counts_n.c_str());
+      out += line;
+    };
+    for (const Difference& d : c.tasks) print(d);
+    print(c.average);
+    if (!c.only_base.empty() || !c.only_new.empty()) {
+      std::string s;
+      for (const auto& t : c.only_base) s += " " + t + " (BASE only)";
+      for (const auto& t : c.only_new) s += " " + t + " (NEW only)";
+      out += "  not compared:" + s + "\n";
+    }
+  }
+  for (const auto& w : r.warnings) out += "warning: " + w + "\n";
+  out += r.regression() ? "\nREGRESSION: exit code 3\n" : "\nno regression beyond the margin\n";
+  return out;
+}
+
+json compare_json(const CompareResult& r) {
+  json comparisons = json::array();
+  for (const Comparison& c : r.comparisons) {
+    json tasks = json::array();
+    for (const Difference& d : c.tasks) tasks.push_back(difference_json(d));
+    comparisons.push_back({{"setting", c.setting},
+                           {"group", c.group},
+                           {"base_label", c.base_label},
+                           {"new_label", c.new_label},
+                           {"tasks", tasks},
+                           {"average", difference_json(c.average)},
+                           {"only_base", c.only_base},
+                           {"only_new", c.only_new}});
+  }
+  return {{"base", r.base.string()},          {"new", r.new_run.string()},
+          {"margin_pp", r.options.margin_pp}, {"alpha", r.options.alpha},
+          {"regression", r.regression()},     {"exit_code", r.regression() ? kRegressionExitCode : 0},
+          {"comparisons", comparisons},       {"warnings", r.warnings}};
+}
+
+}  // namespace tudp::eval

@@ -1,0 +1,172 @@
+// summary.json and the files of a report, written into a temporary directory renamed into place.
+#include <unistd.h>
+
+#include <cctype>
+#include <fstream>
+
+#include "eval/html.h"
+#include "eval/report.h"
+#include "eval/tables.h"
+#include "sim/error.h"
+
+namespace tudp::eval {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+json stat_json(const std::optional<SuccessStat>& s) {
+  if (!s) return nullptr;
+  return {{"mean", s->mean},
+          {"std", s->std ? json(*s->std) : json(nullptr)},
+          {"ci95", s->ci95 ? json::array({s->ci95->low, s->ci95->high}) : json(nullptr)},
+          {"repeats", s->repeats},
+          {"per_repeat", s->per_repeat},
+          {"episodes", s->episodes},
+          {"successes", s->successes}};
+}
+
+json row_json(const Row& row) {
+  json tasks = json::object();
+  for (const auto& [task, s] : row.tasks) {
+    json t = stat_json(s);
+    const auto rank = row.rank.find(task);
+    t["rank"] = rank == row.rank.end() ? json(nullptr) : json(rank->second);
+    t["place"] = rank == row.rank.end() ? json(nullptr) : json(row.place.at(task));
+    tasks[task] = t;
+  }
+  json failures = json::object();
+  for (const auto& [task, f] : row.failures)
+    failures[task] = {{"episodes", f.episodes},
+                      {"unsuccessful", f.unsuccessful},
+                      {"reasons", f.reasons},
+                      {"unmet", f.unmet}};
+  return {{"label", row.label},
+          {"method", row.method},
+          {"reference", row.reference()},
+          {"params", row.params},
+          {"records", row.records},
+          {"steps", row.steps},
+          {"inference_s_per_action", row.inference_s_per_action},
+          {"tasks", tasks},
+          {"average", stat_json(row.average)},
+          {"average_rank", row.average_rank ? json(*row.average_rank) : json(nullptr)},
+          {"average_place", row.average_place > 0 ? json(row.average_place) : json(nullptr)},
+          {"failures", failures}};
+}
+
+void write_file(const fs::path& file, const std::string& text) {
+  std::ofstream f(file, std::ios::binary);
+  f << text;
+  f.close();
+  if (!f) throw InputError("cannot write report file '" + file.string() + "'");
+}
+
+// a group name as it may appear in a file name
+std::string file_part(const std::string& s) {
+  std::string out;
+  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
+  return out;
+}
+
+std::string markdown_file(const Grid& g) {
+  return "**" + g.title + "**\n\n" + to_markdown(g);
+}
+
+void write_grid(const fs::path& dir, const std::string& stem, const Grid& g, bool latex,
+                std::string& all_markdown) {
+  write_file(dir / (stem + ".md"), markdown_file(g));
+  if (latex) write_file(dir / (stem + ".tex"), to_latex(g));
+  all_markdown += markdown_file(g) + "\n";
+}
+
+void write_files(const Report& report, const fs::path& dir) {
+  std::string all = "# tudp-bench report\n\n";
+  bool ablations = false;
+  for (const Table& t : report.tables) {
+    const std::string s = file_part(t.setting);
+    const std::string stem = t.group == "main" ? "success_" + s : "success_" + s + "_" + file_part(t.group);
+    write_grid(dir, stem, success_grid(t), true, all);
+    write_file(dir / (stem + ".csv"), success_csv(t));
+    if (t.group != "main") ablations = true;
+    if (t.group == "main") write_grid(dir, "failures_" + s, failures_grid(t), false, all);
+    if (t.group == "components") write_grid(dir, "components_" + s, components_grid(t), true, all);
+    if (t.group == "radius") write_grid(dir, "radius_" + s, param_grid(t, "radius", "l"), true, all);
+    if (t.group == "variance") write_grid(dir, "variance_" + s, param_grid(t, "sigma", "σ"), true, all);
+    if (t.group == "iterations") {
+      write_grid(dir, "iterations_" + s, iterations_grid(t), false, all);
+      for (const bool time : {false, true}) {
+        const LinePlot plot = iterations_plot(t, time);
+        const std::string name = std::string(time ? "iterations_time_" : "iterations_success_") + s;
+        write_file(dir / (name + ".svg"), plot_svg(plot));
+        write_plot_png(plot, dir / (name + ".png"));
+      }
+    }
+  }
+  if (ablations) write_file(dir / "ablations.csv", ablations_csv(report));
+  write_file(dir / "failures.csv", failures_csv(report));
+  write_file(dir / "report.md", all);
+  write_file(dir / "summary.json", summary_json(report).dump(2) + "\n");
+  write_file(dir / "index.html", index_html(report));
+}
+
+}  // namespace
+
+json summary_json(const Report& report) {
+  json runs = json::array();
+  for (const RunSummary& r : report.runs)
+    runs.push_back({{"dir", r.dir.string()}, {"records", r.records}, {"config", r.config}});
+  json tables = json::array();
+  for (const Table& t : report.tables) {
+    json rows = json::array();
+    for (const Row& row : t.rows) rows.push_back(row_json(row));
+    tables.push_back({{"setting", t.setting}, {"group", t.group}, {"tasks", t.tasks}, {"rows", rows}});
+  }
+  return {{"generator", kReportVersion},
+          {"records", report.records},
+          {"skipped_lines", report.skipped_lines},
+          {"duplicates", report.duplicates},
+          {"warnings", report.warnings},
+          {"runs", runs},
+          {"tables", tables}};
+}
+
+void write_report(const Report& report, const fs::path& out_arg) {
+  fs::path out = out_arg.lexically_normal();
+  if (out.filename().empty()) out = out.parent_path();
+  if (out.empty()) throw InputError("--out: expected a directory for the report");
+  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
+  // hidden siblings: the report being written and the one it replaces
+  std::string hidden = ".";
+  hidden += out.filename().string();
+  hidden += '.';
+  hidden += std::to_string(::getpid());
+  const fs::path tmp = parent / (hidden + ".tmp"), old = parent / (hidden + ".old");
+  std::error_code ec;
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
+    throw InputError("--out '" + out.string() + "': exists and is not a directory");
+  fs::create_directories(parent, ec);
+  fs::remove_all(tmp, ec);
+  if (!fs::create_directory(tmp, ec))
+    throw InputError("--out '" + out.string() + "': cannot create '" + tmp.string() + "' (" + ec.message() +
+                     ")");
+  try {
+    write_files(report, tmp);
+  } catch (...) {
+    fs::remove_all(tmp, ec);
+    throw;
+  }
+  // the previous report moves aside only once the new one is complete
+  const bool replace = fs::exists(out, ec);
+  if (replace) fs::rename(out, old, ec);
+  if (!ec) fs::rename(tmp, out, ec);
+  if (ec) {
+    const std::string why = ec.message();
+    if (replace && !fs::exists(out)) fs::rename(old, out, ec);
+    fs::remove_all(tmp, ec);
+    throw InputError("--out '" + out.string() + "': cannot move the report into place (" + why + ")");
+  }
+  if (replace) fs::remove_all(old, ec);
+}
+
+}  // namespace tudp::eval

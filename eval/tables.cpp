@@ -1,0 +1,453 @@
+#include "eval/tables.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cstdio>
+
+namespace tudp::eval {
+namespace {
+
+using nlohmann::json;
+
+const std::string kDash = "—";
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+// the shortest text that reads back as the same double
+std::string exact(double v) {
+  char buf[64];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+Emphasis emphasis_of(int place) {
+  return place == 1 ? Emphasis::kBold : place == 2 ? Emphasis::kUnderline : Emphasis::kNone;
+}
+
+// the width of UTF-8 text in code points
+std::size_t width(const std::string& s) {
+  std::size_t n = 0;
+  for (unsigned char c : s) n += (c & 0xC0) != 0x80 ? 1 : 0;
+  return n;
+}
+
+std::string markdown_cell(const GridCell& c) {
+  std::string t;
+  for (char ch : c.text) t += ch == '|' ? std::string("\\|") : std::string(1, ch);
+  switch (c.emphasis) {
+    case Emphasis::kBold:
+      return "**" + t + "**";
+    case Emphasis::kUnderline:
+      return "<u>" + t + "</u>";
+    case Emphasis::kNone:
+      break;
+  }
+  return t;
+}
+
+std::string escape_latex(const std::string& s) {
+  static const std::vector<std::pair<std::string, std::string>> kMap = {{"\\", "\\textbackslash{}"},
+                                                                        {"&", "\\&"},
+                                                                        {"%", "\\%"},
+                                                                        {"$", "\\$"},
+                                                                        {"#", "\\#"},
+                                                                        {"_", "\\_"},
+                                                                        {"{", "\\{"},
+                                                                        {"}", "\\}"},
+                                                                        {"~", "\\textasciitilde{}"},
+                                                                        {"^", "\\textasciicircum{}"},
+                                                                        {"±", "$\\pm$"},
+                                                                        {"✓", "$\\checkmark$"},
+                                                                        {"✗", "$\\times$"},
+                                                                        {"σ", "$\\sigma$"},
+                                                                        {"—", "--"}};
+  std::string out;
+  for (std::size_t i = 0; i < s.size();) {
+    bool mapped = false;
+    for (const auto& [from, to] : kMap)
+      if (s.compare(i, from.size(), from) == 0) {
+        out += to;
+        i += from.size();
+        mapped = true;
+        break;
+      }
+    if (!mapped) out += s[i++];
+  }
+  return out;
+}
+
+std::string latex_cell(const GridCell& c) {
+  const std::string t = escape_latex(c.text);
+  switch (c.emphasis) {
+    case Emphasis::kBold:
+      return "\\textbf{" + t + "}";
+    case Emphasis::kUnderline:
+      return "\\underline{" + t + "}";
+    case Emphasis::kNone:
+      break;
+  }
+  return t;
+}
+
+std::string html_cell(const GridCell& c) {
+  const std::string t = escape_html(c.text);
+  switch (c.emphasis) {
+    case Emphasis::kBold:
+      return "<b>" + t + "</b>";
+    case Emphasis::kUnderline:
+      return "<u>" + t + "</u>";
+    case Emphasis::kNone:
+      break;
+  }
+  return t;
+}
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string csv_line(const std::vector<std::string>& fields) {
+  std::string line;
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    if (i > 0) line += ',';
+    line += csv_field(fields[i]);
+  }
+  return line + "\n";
+}
+
+// mean, std, ci95 low, ci95 high, repeats, episodes, successes (empty where absent)
+std::vector<std::string> stat_fields(const std::optional<SuccessStat>& s) {
+  if (!s) return {"", "", "", "", "", "", ""};
+  return {exact(s->mean),
+          s->std ? exact(*s->std) : "",
+          s->ci95 ? exact(s->ci95->low) : "",
+          s->ci95 ? exact(s->ci95->high) : "",
+          std::to_string(s->repeats.size()),
+          std::to_string(s->episodes),
+          std::to_string(s->successes)};
+}
+
+GridCell check(const json& params, const char* key) {
+  if (!params.contains(key) || !params[key].is_boolean()) return {kDash};
+  return {params[key].get<bool>() ? "✓" : "✗"};
+}
+
+std::string param_text(const json& params, const char* key) {
+  if (!params.contains(key) || !params[key].is_number()) return "";
+  return exact(params[key].get<double>());
+}
+
+std::string header_title(const Table& t, const std::string& what) {
+  return what + " (" + (t.setting == "single" ? "single-view" : "multi-view") + ")";
+}
+
+}  // namespace
+
+std::string format_stat(const std::optional<SuccessStat>& s) {
+  if (!s) return kDash;
+  return s->std ? fixed(s->mean, 1) + " ± " + fixed(*s->std, 1) : fixed(s->mean, 1);
+}
+
+std::string escape_html(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
+    }
+  }
+  return out;
+}
+
+std::string method_name(const std::string& method) {
+  if (method == "tudp") return "TUDP";
+  if (method == "ddpm") return "DDPM";
+  if (method == "oracle") return "Oracle";
+  if (method == "random") return "Random";
+  return method;
+}
+
+Grid success_grid(const Table& t) {
+  Grid g;
+  g.title = header_title(t, "Success rate (%) per task, mean ± std over repeats");
+  g.header.push_back({"method"});
+  for (const auto& task : t.tasks) g.header.push_back({task});
+  g.header.push_back({"Avg"});
+  g.header.push_back({"Avg rank"});
+  for (std::size_t i = 0; i < t.rows.size(); ++i) {
+    const Row& row = t.rows[i];
+    if (row.reference() && g.references_from == SIZE_MAX) g.references_from = i;
+    std::vector<GridCell> cells = {{row.label}};
+    for (const auto& task : t.tasks) {
+      const auto it = row.tasks.find(task);
+      const auto place = row.place.find(task);
+      cells.push_back({it == row.tasks.end() ? kDash : format_stat(it->second),
+                       emphasis_of(place == row.place.end() ? 0 : place->second)});
+    }
+    cells.push_back({format_stat(row.average), emphasis_of(row.average_place)});
+    cells.push_back(
+        {row.average_rank ? fixed(*row.average_rank, 2) : kDash, emphasis_of(row.average_rank_place)});
+    g.rows.push_back(std::move(cells));
+  }
+  return g;
+}
+
+Grid components_grid(const Table& t) {
+  Grid g;
+  g.title = header_title(t, "Components ablation: average success (%) and inference time per action (s)");
+  g.header = {{"method"},  {"action-wise"}, {"velocity limit"}, {"early termination"},
+              {"success"}, {"time (s)"}};
+  for (const Row& row : t.rows) {
+    g.rows.push_back({{row.label},
+                      check(row.params, "action_wise"),
+                      check(row.params, "velocity_limit"),
+                      check(row.params, "early_termination"),
+                      {format_stat(row.average)},
+                      {row.steps > 0 ? fixed(row.inference_s_per_action, 3) : kDash}});
+  }
+  return g;
+}
+
+Grid param_grid(const Table& t, const std::string& key, const std::string& symbol) {
+  Grid g;
+  g.title = header_title(t, "Ablation of " + key + " " + symbol + ": average success (%)");
+  g.header = {{symbol}, {"method"}, {"success"}};
+  g.left_columns = 2;
+  for (const Row* row : rows_by_param(t, key, true))
+    g.rows.push_back({{exact(row->params[key].get<double>())}, {row->label}, {format_stat(row->average)}});
+  return g;
+}
+
+Grid iterations_grid(const Table& t) {
+  Grid g;
+  g.title = header_title(t, "Success (%) and inference time per action (s) vs denoising iterations");
+  g.header = {{"method"}, {"label"}, {"iterations"}, {"success"}, {"time (s)"}};
+  g.left_columns = 2;
+  std::vector<std::string> methods;
+  for (const Row& row : t.rows)
+    if (std::find(methods.begin(), methods.end(), row.method) == methods.end()) methods.push_back(row.method);
+  for (const auto& m : methods)
+    for (const Row* row : rows_by_param(t, "iterations", false)) {
+      if (row->method != m) continue;
+      g.rows.push_back({{method_name(m)},
+                        {row->label},
+                        {exact(row->params["iterations"].get<double>())},
+                        {format_stat(row->average)},
+                        {row->steps > 0 ? fixed(row->inference_s_per_action, 3) : kDash}});
+    }
+  return g;
+}
+
+Grid failures_grid(const Table& t) {
+  Grid g;
+  g.title = header_title(t, "Failure reasons of unsuccessful episodes per task");
+  g.header = {{"task"}, {"method"}, {"failed"}};
+  for (Failure f : kFailures)
+    if (f != Failure::kNone) g.header.push_back({to_string(f)});
+  g.header.push_back({"unmet conditions"});
+  g.left_columns = 2;
+  for (const auto& task : t.tasks)
+    for (const Row& row : t.rows) {
+      const auto it = row.failures.find(task);
+      if (it == row.failures.end()) continue;
+      const FailureCounts& f = it->second;
+      std::vector<GridCell> cells = {
+          {task}, {row.label}, {std::to_string(f.unsuccessful) + " / " + std::to_string(f.episodes)}};
+      for (Failure reason : kFailures) {
+        if (reason == Failure::kNone) continue;
+        const auto n = f.reasons.find(to_string(reason));
+        cells.push_back({n == f.reasons.end() ? "0" : std::to_string(n->second)});
+      }
+      std::string unmet;
+      for (const auto& [name, n] : f.unmet)
+        unmet += (unmet.empty() ? "" : ", ") + name + " (" + std::to_string(n) + ")";
+      cells.push_back({unmet.empty() ? kDash : unmet});
+      g.rows.push_back(std::move(cells));
+    }
+  return g;
+}
+
+LinePlot iterations_plot(const Table& t, bool time_per_action) {
+  LinePlot p;
+  const std::string view = t.setting == "single" ? "single-view" : "multi-view";
+  p.title = (time_per_action ? "Inference time per action vs iterations (" : "Success vs iterations (") +
+            view + ")";
+  p.x_label = "denoising iterations (N for TUDP, K for DDPM)";
+  p.y_label = time_per_action ? "time per action (s)" : "average success (%)";
+  if (!time_per_action) {
+    p.y_lo = 0;
+    p.y_hi = 100;
+  }
+  for (const Row* row : rows_by_param(t, "iterations", false)) {
+    if (!row->average) continue;
+    auto it = std::find_if(p.series.begin(), p.series.end(),
+                           [&](const Series& s) { return s.name == method_name(row->method); });
+    if (it == p.series.end()) {
+      p.series.push_back({method_name(row->method), {}, {}, {}});
+      it = std::prev(p.series.end());
+    }
+    it->x.push_back(row->params["iterations"].get<double>());
+    it->y.push_back(time_per_action ? row->inference_s_per_action : row->average->mean);
+    if (!time_per_action) it->err.push_back(row->average->std.value_or(0.0));
+  }
+  return p;
+}
+
+std::string to_markdown(const Grid& g) {
+  // cells as they will print, to pad every column to its widest
+  std::vector<std::vector<std::string>> lines;
+  lines.emplace_back();
+  for (const auto& c : g.header) lines.back().push_back(markdown_cell(c));
+  for (const auto& row : g.rows) {
+    lines.emplace_back();
+    for (const auto& c : row) lines.back().push_back(markdown_cell(c));
+  }
+  std::vector<std::size_t> widths(g.header.size(), 3);
+  for (const auto& line : lines)
+    for (std::size_t i = 0; i < line.size(); ++i) widths[i] = std::max(widths[i], width(line[i]));
+  auto print = [&](const std::vector<std::string>& line) {
+    std::string out = "|";
+    for (std::size_t i = 0; i < line.size(); ++i) {
+      const std::string pad(widths[i] - width(line[i]), ' ');
+      out += " " + (i < g.left_columns ? line[i] + pad : pad + line[i]) + " |";
+    }
+    return out + "\n";
+  };
+  std::string out = print(lines[0]) + "|";
+  for (std::size_t i = 0; i < widths.size(); ++i)
+    out += i < g.left_columns ? ":" + std::string(widths[i] + 1, '-') + "|"
+                              : std::string(widths[i] + 1, '-') + ":|";
+  out += "\n";
+  for (std::size_t r = 1; r < lines.size(); ++r) out += print(lines[r]);
+  return out;
+}
+
+std::string to_latex(const Grid& g) {
+  std::string spec;
+  for (std::size_t i = 0; i < g.header.size(); ++i) spec += i < g.left_columns ? "l" : "r";
+  std::string out = "% " + g.title + "\n% needs \\usepackage{booktabs,amssymb}\n\\begin{tabular}{" + spec +
+                    "}\n\\toprule\n";
+  auto line = [](const std::vector<GridCell>& cells) {
+    std::string s;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+      if (i > 0) s += " & ";
+      s += latex_cell(cells[i]);
+    }
+    return s + " \\\\\n";
+  };
+  out += line(g.header) + "\\midrule\n";
+  for (std::size_t r = 0; r < g.rows.size(); ++r) {
+    if (r == g.references_from && r > 0) out += "\\midrule\n";
+    out += line(g.rows[r]);
+  }
+  return out + "\\bottomrule\n\\end{tabular}\n";
+}
+
+std::string to_html(const Grid& g) {
+  std::string out = "<table>\n<caption>" + escape_html(g.title) + "</caption>\n<thead><tr>";
+  for (std::size_t i = 0; i < g.header.size(); ++i)
+    out += std::string(i < g.left_columns ? "<th class=\"l\">" : "<th>") + html_cell(g.header[i]) + "</th>";
+  out += "</tr></thead>\n<tbody>\n";
+  for (std::size_t r = 0; r < g.rows.size(); ++r) {
+    out += r >= g.references_from ? "<tr class=\"reference\">" : "<tr>";
+    for (std::size_t i = 0; i < g.rows[r].size(); ++i)
+      out +=
+          std::string(i < g.left_columns ? "<td class=\"l\">" : "<td>") + html_cell(g.rows[r][i]) + "</td>";
+    out += "</tr>\n";
+  }
+  return out + "</tbody>\n</table>\n";
+}
+
+std::string success_csv(const Table& t) {
+  std::string out = csv_line({"setting", "group", "label", "method", "task", "mean", "std", "ci95_low",
+                              "ci95_high", "repeats", "episodes", "successes", "rank"});
+  for (const Row& row : t.rows) {
+    for (const auto& task : t.tasks) {
+      const auto it = row.tasks.find(task);
+      if (it == row.tasks.end()) continue;
+      std::vector<std::string> f = {row.setting, row.group, row.label, row.method, task};
+      for (auto& s : stat_fields(it->second)) f.push_back(s);
+      const auto rank = row.rank.find(task);
+      f.push_back(rank == row.rank.end() ? "" : exact(rank->second));
+      out += csv_line(f);
+    }
+    std::vector<std::string> f = {row.setting, row.group, row.label, row.method, "Avg"};
+    for (auto& s : stat_fields(row.average)) f.push_back(s);
+    f.push_back(row.average_rank ? exact(*row.average_rank) : "");
+    out += csv_line(f);
+  }
+  return out;
+}
+
+std::string ablations_csv(const Report& report) {
+  std::string out =
+      csv_line({"setting", "group", "label", "method", "action_wise", "velocity_limit", "early_termination",
+                "radius", "sigma", "iterations", "mean", "std", "ci95_low", "ci95_high", "repeats",
+                "episodes", "successes", "inference_s_per_action", "steps"});
+  for (const Table& t : report.tables) {
+    if (t.group == "main") continue;
+    for (const Row& row : t.rows) {
+      std::vector<std::string> f = {row.setting, row.group, row.label, row.method};
+      for (const char* key : {"action_wise", "velocity_limit", "early_termination"})
+        f.push_back(row.params.contains(key) && row.params[key].is_boolean() ? row.params[key].dump() : "");
+      for (const char* key : {"radius", "sigma", "iterations"}) f.push_back(param_text(row.params, key));
+      for (auto& s : stat_fields(row.average)) f.push_back(s);
+      f.push_back(exact(row.inference_s_per_action));
+      f.push_back(std::to_string(row.steps));
+      out += csv_line(f);
+    }
+  }
+  return out;
+}
+
+std::string failures_csv(const Report& report) {
+  std::vector<std::string> header = {"setting", "group",    "label",       "method",
+                                     "task",    "episodes", "unsuccessful"};
+  for (Failure f : kFailures)
+    if (f != Failure::kNone) header.push_back(to_string(f));
+  header.push_back("unmet_conditions");
+  std::string out = csv_line(header);
+  for (const Table& t : report.tables)
+    for (const Row& row : t.rows)
+      for (const auto& [task, f] : row.failures) {
+        std::vector<std::string> fields = {row.setting,
+                                           row.group,
+                                           row.label,
+                                           row.method,
+                                           task,
+                                           std::to_string(f.episodes),
+                                           std::to_string(f.unsuccessful)};
+        for (Failure reason : kFailures) {
+          if (reason == Failure::kNone) continue;
+          const auto n = f.reasons.find(to_string(reason));
+          fields.push_back(std::to_string(n == f.reasons.end() ? 0 : n->second));
+        }
+        std::string unmet;
+        for (const auto& [name, n] : f.unmet)
+          unmet += (unmet.empty() ? "" : ";") + name + "=" + std::to_string(n);
+        fields.push_back(unmet);
+        out += csv_line(fields);
+      }
+  return out;
+}
+
+}  // namespace tudp::eval

@@ -1,0 +1,339 @@
+#include "eval/report.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "eval/tables.h"
+#include "sim/error.h"
+#include "tests/eval/fixtures/fixture_runs.h"
+
+namespace tudp::eval {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+fs::path scratch(const std::string& name) {
+  const fs::path p =
+      fs::temp_directory_path() / ("tudp_report_test_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+fs::path fixture(const std::string& name, const fs::path& root) {
+  const fs::path dir = root / name;
+  fixtures::write_run(name, dir);
+  return dir;
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream f(file, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+const Row& row_of(const Table& t, const std::string& label) {
+  for (const Row& r : t.rows)
+    if (r.label == label) return r;
+  throw std::runtime_error("no row " + label);
+}
+
+// the per-task table of the main fixture, by hand: TUDP repeats (3/4, 4/4) on open_drawer -> 75, 100 ->
+// 87.5 +- 17.7, tied with DDPM's (4/4, 3/4): both bold; averages over repeats of the per-repeat task
+// averages, e.g. TUDP (75 + 50 + 100) / 3 = 75 and (100 + 75 + 100) / 3 = 91.7 -> 83.3 +- 11.8; ranks
+// TUDP (1.5 + 1 + 1) / 3 = 1.17, DDPM (1.5 + 2 + 2) / 3 = 1.83; the references are not ranked.
+const char* kMainTable =
+    "| method |     open_drawer |      push_buttons |           turn_tap |                Avg |    Avg rank "
+    "|\n"
+    "|:-------|----------------:|------------------:|-------------------:|-------------------:|------------:|"
+    "\n"
+    "| TUDP   | **87.5 ± 17.7** |   **62.5 ± 17.7** |    **100.0 ± 0.0** |    **83.3 ± 11.8** |    **1.17** "
+    "|\n"
+    "| DDPM   | **87.5 ± 17.7** | <u>25.0 ± 0.0</u> | <u>62.5 ± 17.7</u> | <u>58.3 ± 11.8</u> | <u>1.83</u> "
+    "|\n"
+    "| Oracle |     100.0 ± 0.0 |       100.0 ± 0.0 |        100.0 ± 0.0 |        100.0 ± 0.0 |           — "
+    "|\n"
+    "| Random |       0.0 ± 0.0 |       12.5 ± 17.7 |          0.0 ± 0.0 |          4.2 ± 5.9 |           — "
+    "|\n";
+
+TEST(ReportTest, GoldenPerTaskTableOfTheMainFixture) {
+  const fs::path root = scratch("golden");
+  const Report report = build_report({fixture("main", root)});
+  const Table* t = report.find("multi", "main");
+  ASSERT_NE(t, nullptr);
+  EXPECT_EQ(t->tasks, (std::vector<std::string>{"open_drawer", "push_buttons", "turn_tap"}));
+  EXPECT_EQ(to_markdown(success_grid(*t)), kMainTable);
+  EXPECT_EQ(report.records, 96);
+  EXPECT_EQ(report.skipped_lines, 0);
+  EXPECT_TRUE(report.warnings.empty());
+
+  write_report(report, root / "out");
+  EXPECT_EQ(
+      read_text(root / "out" / "success_multi.md"),
+      "**Success rate (%) per task, mean ± std over repeats (multi-view)**\n\n" + std::string(kMainTable));
+  for (const char* f : {"success_multi.csv", "success_multi.tex", "failures_multi.md", "failures.csv",
+                        "report.md", "summary.json", "index.html"})
+    EXPECT_TRUE(fs::is_regular_file(root / "out" / f)) << f;
+}
+
+TEST(ReportTest, SummaryJsonHoldsTheNumbers) {
+  const fs::path root = scratch("summary");
+  write_report(build_report({fixture("main", root)}), root / "out");
+  const json s = json::parse(read_text(root / "out" / "summary.json"));
+  EXPECT_EQ(s["records"], 96);
+  EXPECT_EQ(s["generator"], kReportVersion);
+  EXPECT_EQ(s["runs"][0]["config"]["preset"], "fixture");
+  const json& rows = s["tables"][0]["rows"];
+  ASSERT_EQ(rows.size(), 4u);
+  const json& tudp = rows[0];
+  EXPECT_EQ(tudp["label"], "TUDP");
+  const json& od = tudp["tasks"]["open_drawer"];
+  EXPECT_DOUBLE_EQ(od["mean"].get<double>(), 87.5);
+  EXPECT_NEAR(od["std"].get<double>(), 17.677669529663689, 1e-9);
+  const double half = 12.7062 * 17.677669529663689 / std::sqrt(2.0);
+  EXPECT_NEAR(od["ci95"][0].get<double>(), 87.5 - half, 1e-9);
+  EXPECT_NEAR(od["ci95"][1].get<double>(), 87.5 + half, 1e-9);
+  EXPECT_EQ(od["per_repeat"], json::array({75.0, 100.0}));
+  EXPECT_EQ(od["successes"], 7);
+  EXPECT_EQ(od["episodes"], 8);
+  EXPECT_DOUBLE_EQ(od["rank"].get<double>(), 1.5);
+  EXPECT_NEAR(tudp["average"]["mean"].get<double>(), 250.0 / 3, 1e-9);
+  EXPECT_NEAR(tudp["average_rank"].get<double>(), 3.5 / 3, 1e-12);
+  EXPECT_NEAR(tudp["inference_s_per_action"].get<double>(), 0.4, 1e-12);
+  EXPECT_NEAR(rows[1]["average_rank"].get<double>(), 5.5 / 3, 1e-12);
+  EXPECT_TRUE(rows[2]["reference"].get<bool>());
+  EXPECT_TRUE(rows[2]["average_rank"].is_null());
+  EXPECT_TRUE(rows[2]["tasks"]["turn_tap"]["rank"].is_null());
+  // TUDP on push_buttons: 2 of 4 and 3 of 4 succeed, the failures are episodes 2, 3 (repeat 0) and 3
+  const json& f = tudp["failures"]["push_buttons"];
+  EXPECT_EQ(f["episodes"], 8);
+  EXPECT_EQ(f["unsuccessful"], 3);
+  EXPECT_EQ(f["reasons"], (json{{"max_steps", 1}, {"planning", 2}}));
+  EXPECT_EQ(f["unmet"], (json{{"goal reached", 3}}));
+}
+
+TEST(ReportTest, LatexIsBooktabsWithBestBoldAndSecondUnderlined) {
+  const fs::path root = scratch("latex");
+  const Report report = build_report({fixture("main", root)});
+  const std::string tex = to_latex(success_grid(*report.find("multi", "main")));
+  EXPECT_NE(
+      tex.find(
+          "\\begin{tabular}{lrrrrr}\n\\toprule\nmethod & open\\_drawer & push\\_buttons & turn\\_tap & Avg & "
+          "Avg rank \\\\\n\\midrule\n"),
+      std::string::npos)
+      << tex;
+  EXPECT_NE(
+      tex.find(
+          "TUDP & \\textbf{87.5 $\\pm$ 17.7} & \\textbf{62.5 $\\pm$ 17.7} & \\textbf{100.0 $\\pm$ 0.0} & "
+          "\\textbf{83.3 $\\pm$ 11.8} & \\textbf{1.17} \\\\\n"),
+      std::string::npos)
+      << tex;
+  EXPECT_NE(tex.find("DDPM & \\textbf{87.5 $\\pm$ 17.7} & \\underline{25.0 $\\pm$ 0.0}"), std::string::npos)
+      << tex;
+  // the references sit below a rule, unranked
+  EXPECT_NE(tex.find("\\\\\n\\midrule\nOracle & 100.0 $\\pm$ 0.0"), std::string::npos) << tex;
+  EXPECT_NE(tex.find("& -- \\\\\n\\bottomrule\n\\end{tabular}\n"), std::string::npos) << tex;
+}
+
+TEST(ReportTest, CsvCarriesTheIntervalAndTheRank) {
+  const fs::path root = scratch("csv");
+  const std::string csv = success_csv(*build_report({fixture("main", root)}).find("multi", "main"));
+  std::istringstream in(csv);
+  std::string header, line, tudp_od, ddpm_avg;
+  std::getline(in, header);
+  EXPECT_EQ(header,
+            "setting,group,label,method,task,mean,std,ci95_low,ci95_high,repeats,episodes,successes,rank");
+  while (std::getline(in, line)) {
+    if (line.rfind("multi,main,TUDP,tudp,open_drawer,", 0) == 0) tudp_od = line;
+    if (line.rfind("multi,main,DDPM,ddpm,Avg,", 0) == 0) ddpm_avg = line;
+  }
+  EXPECT_EQ(tudp_od.rfind("multi,main,TUDP,tudp,open_drawer,87.5,17.67766952966369,", 0), 0u) << tudp_od;
+  EXPECT_EQ(tudp_od.substr(tudp_od.size() - 10), ",2,8,7,1.5") << tudp_od;
+  EXPECT_NE(ddpm_avg.find(",2,24,14,1.8333333333333333"), std::string::npos) << ddpm_avg;
+}
+
+// three ranked methods where two tie for the best on the one task: ranks 1.5, 1.5, 3
+TEST(ReportTest, AverageRankSharesTiedRanks) {
+  const fs::path dir = scratch("ties") / "run";
+  fs::create_directories(dir);
+  std::ofstream(dir / "config.json") << "{}";
+  const std::vector<std::tuple<std::string, std::string, int>> rows = {
+      {"tudp", "A", 3}, {"ddpm", "B", 3}, {"tudp", "C", 1}, {"oracle", "Oracle", 4}};
+  for (const auto& [method, label, successes] : rows)
+    for (int e = 0; e < 4; ++e)
+      append_record(dir / "episodes.jsonl", fixtures::make_record("ties", method, label, "multi", "",
+                                                                  "turn_tap", e, 0, e < successes));
+  const Report report = build_report({dir});
+  const Table& t = *report.find("multi", "main");
+  EXPECT_DOUBLE_EQ(*row_of(t, "A").average_rank, 1.5);
+  EXPECT_DOUBLE_EQ(*row_of(t, "B").average_rank, 1.5);
+  EXPECT_DOUBLE_EQ(*row_of(t, "C").average_rank, 3.0);
+  EXPECT_FALSE(row_of(t, "Oracle").average_rank);
+  EXPECT_EQ(row_of(t, "A").average_place, 1);
+  EXPECT_EQ(row_of(t, "B").average_place, 1);
+  EXPECT_EQ(row_of(t, "C").average_place, 3);
+  // one repeat: no spread to show
+  EXPECT_EQ(format_stat(row_of(t, "A").tasks.at("turn_tap")), "75.0");
+}
+
+TEST(ReportTest, AblationTablesAndPlots) {
+  const fs::path root = scratch("ablations");
+  const Report report = build_report({fixture("ablations", root)});
+  EXPECT_TRUE(report.warnings.empty()) << report.warnings.front();
+  // the full TUDP is a row of its own in the components family and in the single-view table
+  EXPECT_EQ(report.duplicates, 0);
+  EXPECT_EQ(report.find("single", "main")->rows.size(), 2u);
+
+  const std::string components = to_markdown(components_grid(*report.find("multi", "components")));
+  // TUDP: repeats (4 + 4) / 8 and (3 + 4) / 8 -> 100 and 87.5 -> 93.8 +- 8.8
+  EXPECT_NE(
+      components.find(
+          "| TUDP                       |           ✓ |              ✓ |                 ✓ |  93.8 ± 8.8 "
+          "|    0.430 |"),
+      std::string::npos)
+      << components;
+  EXPECT_NE(
+      components.find(
+          "| TUDP w/o velocity limit    |           ✓ |              ✗ |                 ✓ |  87.5 ± 0.0 "
+          "|    0.380 |"),
+      std::string::npos)
+      << components;
+
+  // radius rows descend as in the paper: 0.4, 0.2, 0.1, 0.05
+  const std::vector<const Row*> radius = rows_by_param(*report.find("multi", "radius"), "radius", true);
+  ASSERT_EQ(radius.size(), 4u);
+  EXPECT_EQ(radius[0]->label, "TUDP l=0.4");
+  EXPECT_EQ(radius[3]->label, "TUDP l=0.05");
+  EXPECT_DOUBLE_EQ(radius[0]->average->mean, 50.0);
+  EXPECT_DOUBLE_EQ(radius[2]->average->mean, 87.5);
+  const std::string variance = to_markdown(param_grid(*report.find("multi", "variance"), "sigma", "σ"));
+  EXPECT_EQ(variance.substr(0, variance.find('\n')), "| σ    | method          |     success |");
+
+  // iterations: both methods at every count, TUDP above DDPM at one iteration
+  const LinePlot success = iterations_plot(*report.find("multi", "iterations"), false);
+  ASSERT_EQ(success.series.size(), 2u);
+  EXPECT_EQ(success.series[0].name, "TUDP");
+  EXPECT_EQ(success.series[1].name, "DDPM");
+  EXPECT_EQ(success.series[0].x, (std::vector<double>{1, 2, 5, 10, 50}));
+  EXPECT_DOUBLE_EQ(success.series[0].y[0], 75.0);
+  EXPECT_DOUBLE_EQ(success.series[1].y[0], 12.5);
+  const LinePlot time = iterations_plot(*report.find("multi", "iterations"), true);
+  EXPECT_NEAR(time.series[1].y[4], (45.0 * 50 + 20) / 1000, 1e-12);
+
+  const fs::path out = root / "out";
+  write_report(report, out);
+  for (const char* f :
+       {"components_multi.md", "components_multi.tex", "radius_multi.md", "variance_multi.tex",
+        "iterations_multi.md", "ablations.csv", "success_single.md", "success_multi_radius.csv"})
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  for (const char* stem : {"iterations_success_multi", "iterations_time_multi"}) {
+    const cv::Mat png = cv::imread((out / (std::string(stem) + ".png")).string());
+    EXPECT_EQ(png.cols, 1200) << stem;
+    EXPECT_EQ(png.rows, 720) << stem;
+    const std::string svg = read_text(out / (std::string(stem) + ".svg"));
+    EXPECT_EQ(svg.rfind("<svg xmlns=\"http://www.w3.org/2000/svg\"", 0), 0u);
+    EXPECT_NE(svg.find(">TUDP</text>"), std::string::npos);
+    EXPECT_NE(svg.find(">DDPM</text>"), std::string::npos);
+    EXPECT_NE(svg.find("(log scale)"), std::string::npos);
+  }
+  const std::string html = read_text(out / "index.html");
+  EXPECT_NE(html.find("<style>"), std::string::npos);
+  EXPECT_EQ(html.find("<link"), std::string::npos);
+  EXPECT_EQ(html.find("<script"), std::string::npos);
+  EXPECT_EQ(html.find("src="), std::string::npos);
+  EXPECT_NE(html.find("<svg"), std::string::npos);
+  EXPECT_NE(html.find("Components ablation"), std::string::npos);
+  EXPECT_NE(html.find("single-view"), std::string::npos);
+}
+
+TEST(ReportTest, CorruptLinesAreSkippedCountedAndNamed) {
+  const fs::path root = scratch("corrupt");
+  const fs::path run = fixture("main", root);
+  const int n = fixtures::add_corrupt_lines(run);
+  const Report report = build_report({run});
+  EXPECT_EQ(report.records, 96);
+  EXPECT_EQ(report.skipped_lines, 3);
+  ASSERT_EQ(report.warnings.size(), 3u);
+  const std::string file = (run / "episodes.jsonl").string();
+  EXPECT_EQ(report.warnings[0].rfind(file + ":" + std::to_string(n + 1) + ": not JSON", 0), 0u)
+      << report.warnings[0];
+  EXPECT_NE(report.warnings[1].find(":" + std::to_string(n + 2) + ": not a valid record: failure 'exploded'"),
+            std::string::npos)
+      << report.warnings[1];
+  // the numbers are those of the intact records
+  EXPECT_EQ(to_markdown(success_grid(*report.find("multi", "main"))), kMainTable);
+  write_report(report, root / "out");
+  const json s = json::parse(read_text(root / "out" / "summary.json"));
+  EXPECT_EQ(s["skipped_lines"], 3);
+  EXPECT_EQ(s["warnings"].size(), 3u);
+  EXPECT_NE(read_text(root / "out" / "index.html").find("3 corrupt line(s)"), std::string::npos);
+}
+
+TEST(ReportTest, MergedRunsAndDuplicates) {
+  const fs::path root = scratch("merge");
+  const fs::path main = fixture("main", root), ablations = fixture("ablations", root);
+  const Report both = build_report({main, ablations});
+  EXPECT_EQ(both.records, 96 + build_report({ablations}).records);
+  EXPECT_NE(both.find("multi", "main"), nullptr);
+  EXPECT_NE(both.find("single", "main"), nullptr);
+  EXPECT_NE(both.find("multi", "iterations"), nullptr);
+  // the tables come in a fixed order: multi first, main before the ablations
+  EXPECT_EQ(both.tables.front().group, "main");
+  EXPECT_EQ(both.tables.front().setting, "multi");
+  EXPECT_EQ(both.tables.back().setting, "single");
+
+  const Report twice = build_report({main, main});
+  EXPECT_EQ(twice.records, 96);
+  EXPECT_EQ(twice.duplicates, 96);
+  EXPECT_NE(twice.warnings[0].find("duplicate of the record at " + (main / "episodes.jsonl").string() + ":1"),
+            std::string::npos)
+      << twice.warnings[0];
+  EXPECT_EQ(to_markdown(success_grid(*twice.find("multi", "main"))), kMainTable);
+}
+
+TEST(ReportTest, BadInputNamesTheRunAndWritesNothing) {
+  const fs::path root = scratch("bad");
+  const fs::path out = root / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "keep.txt") << "previous report";
+  try {
+    build_report({fixture("main", root), root / "missing"});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find((root / "missing").string() + "': expected a run directory"),
+              std::string::npos)
+        << e.what();
+  }
+  fs::create_directories(root / "empty");
+  EXPECT_THROW(build_report({root / "empty"}), InputError);
+  std::ofstream(root / "empty" / "episodes.jsonl") << "garbage\n";
+  try {
+    build_report({root / "empty"});
+    FAIL() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no valid episode record"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(read_text(out / "keep.txt"), "previous report");
+}
+
+TEST(ReportTest, AReportReplacesThePreviousOneWhole) {
+  const fs::path root = scratch("replace");
+  const fs::path out = root / "reports" / "latest";
+  fs::create_directories(out);
+  std::ofstream(out / "stale.md") << "old";
+  write_report(build_report({fixture("main", root)}), out);
+  EXPECT_FALSE(fs::exists(out / "stale.md"));
+  EXPECT_TRUE(fs::is_regular_file(out / "summary.json"));
+  int entries = 0;
+  for ([[maybe_unused]] const auto& e : fs::directory_iterator(root / "reports")) ++entries;
+  EXPECT_EQ(entries, 1);  // no temporary or old directory left beside it
+}
+
+}  // namespace
+}  // namespace tudp::eval

@@ -1,0 +1,77 @@
+// `tudp-bench report RUN... --out DIR`: tables, plots, summary.json and index.html from episode records;
+// `tudp-bench compare BASE NEW`: per-task success differences with significance, exit code 3 on a
+// regression (eval/compare.h).
+#include <iostream>
+#include <memory>
+
+#include "eval/compare.h"
+#include "eval/report.h"
+#include "sim/error.h"
+#include "tools/commands.h"
+
+namespace tudp::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ReportArgs {
+  std::vector<std::string> runs;
+  std::string out;
+};
+
+int run_report(const ReportArgs& a) {
+  std::vector<fs::path> runs(a.runs.begin(), a.runs.end());
+  // everything is read before anything is written
+  const eval::Report report = eval::build_report(runs);
+  for (const auto& w : report.warnings) std::cerr << "warning: " << w << "\n";
+  eval::write_report(report, a.out);
+  std::cout << report.records << " records from " << report.runs.size() << " run(s), " << report.tables.size()
+            << " tables";
+  if (report.skipped_lines > 0) std::cout << ", " << report.skipped_lines << " corrupt line(s) skipped";
+  if (report.duplicates > 0) std::cout << ", " << report.duplicates << " duplicate(s) skipped";
+  std::cout << "; wrote " << (fs::path(a.out) / "index.html").string() << "\n";
+  return 0;
+}
+
+struct CompareArgs {
+  std::string base, next;
+  eval::CompareOptions options;
+  bool json = false;
+};
+
+int run_compare(const CompareArgs& a) {
+  const eval::CompareResult r = eval::compare_runs(a.base, a.next, a.options);
+  if (a.json) {
+    std::cout << eval::compare_json(r).dump(2) << "\n";
+  } else {
+    std::cout << eval::compare_text(r);
+  }
+  return r.regression() ? eval::kRegressionExitCode : 0;
+}
+
+}  // namespace
+
+void add_report_command(CLI::App& app, Action& action) {
+  auto* report =
+      app.add_subcommand("report", "success tables, plots, summary.json and index.html from run records");
+  auto ra = std::make_shared<ReportArgs>();
+  report->add_option("runs", ra->runs, "run directories (each with episodes.jsonl and config.json), merged")
+      ->required();
+  report->add_option("--out", ra->out, "the report directory (replaced as a whole once complete)")
+      ->required();
+  report->callback([&action, ra] { action = [ra] { return run_report(*ra); }; });
+
+  auto* compare = app.add_subcommand(
+      "compare", "per-task success of NEW against BASE with significance; exit code 3 on a regression");
+  auto ca = std::make_shared<CompareArgs>();
+  compare->add_option("base", ca->base, "the BASE run directory")->required();
+  compare->add_option("new", ca->next, "the NEW run directory")->required();
+  compare->add_option("--margin", ca->options.margin_pp,
+                      "the tolerated drop in percentage points (default 5)");
+  compare->add_option("--alpha", ca->options.alpha, "the significance level (default 0.05)");
+  compare->add_option("--label", ca->options.label, "compare only the rows of this label");
+  compare->add_flag("--json", ca->json, "print the comparison as JSON");
+  compare->callback([&action, ca] { action = [ca] { return run_compare(*ca); }; });
+}
+
+}  // namespace tudp::tools
