@@ -180,9 +180,10 @@ std::string compare_text(const CompareResult& r) {
     auto print = [&](const Difference& d) {
       const std::string counts_b = std::to_string(d.base_successes) + "/" + std::to_string(d.base_episodes);
       const std::string counts_n = std::to_string(d.new_successes) + "/" + std::to_string(d.new_episodes);
-      std::snprintf(line, sizeof line, "  %-*s %10s %10s %+9.1f %9s  %s   (%s vs %s)\n", static_cast<int>(w),
-                    d.task.c_str(), fixed(d.base_pct, 1).c_str(), fixed(d.new_pct, 1).c_str(), d.diff_pp,
-                    p_text(d.p).c_str(), to_string(d.verdict), counts_b.c_str(), counts_n.c_str());
+      std::snprintf(line, sizeof line, "  %-*s %10s %10s %+9.1f %9s  %-21s  (%s vs %s)\n",
+                    static_cast<int>(w), d.task.c_str(), fixed(d.base_pct, 1).c_str(),
+                    fixed(d.new_pct, 1).c_str(), d.diff_pp, p_text(d.p).c_str(), to_string(d.verdict),
+                    counts_b.c_str(), counts_n.c_str());
       out += line;
     };
     for (const Difference& d : c.tasks) print(d);

@@ -190,7 +190,7 @@ void from_json(const json& j, EpisodeRecord& r) {
 }
 
 RecordKey record_key(const EpisodeRecord& r) {
-  return {r.run, r.setting, r.group_or_main(), r.label, r.task, r.episode, r.repeat};
+  return {r.run, r.setting, r.group_or_main(), r.label, r.params.dump(), r.task, r.episode, r.repeat};
 }
 
 void append_record(const fs::path& file, const EpisodeRecord& r) {

@@ -100,13 +100,15 @@ void to_json(nlohmann::json& j, const EpisodeRecord& r);
 void from_json(const nlohmann::json& j, EpisodeRecord& r);
 
 // What identifies an episode of a run, for resume-skipping and for de-duplicating merged runs. Beside
-// (run, task, episode, repeat, label) it holds the setting and the group: one run may evaluate the
-// same label in both settings, or the full TUDP in the main table and in an ablation family.
+// (run, task, episode, repeat, label) it holds the setting, the group and the params: one run may
+// evaluate the same label in both settings, the full TUDP in the main table and in an ablation
+// family, or (against the advice above) one label at several iteration counts.
 struct RecordKey {
   std::string run;
   std::string setting;
   std::string group;  // group_or_main()
   std::string label;
+  std::string params;  // params as compact JSON (keys sorted)
   std::string task;
   int episode = 0;
   int repeat = 0;

@@ -231,7 +231,7 @@ Grid param_grid(const Table& t, const std::string& key, const std::string& symbo
   Grid g;
   g.title = header_title(t, "Ablation of " + key + " " + symbol + ": average success (%)");
   g.header = {{symbol}, {"method"}, {"success"}};
-  g.left_columns = 2;
+  g.align = "ll";
   for (const Row* row : rows_by_param(t, key, true))
     g.rows.push_back({{exact(row->params[key].get<double>())}, {row->label}, {format_stat(row->average)}});
   return g;
@@ -241,7 +241,7 @@ Grid iterations_grid(const Table& t) {
   Grid g;
   g.title = header_title(t, "Success (%) and inference time per action (s) vs denoising iterations");
   g.header = {{"method"}, {"label"}, {"iterations"}, {"success"}, {"time (s)"}};
-  g.left_columns = 2;
+  g.align = "ll";
   std::vector<std::string> methods;
   for (const Row& row : t.rows)
     if (std::find(methods.begin(), methods.end(), row.method) == methods.end()) methods.push_back(row.method);
@@ -264,7 +264,7 @@ Grid failures_grid(const Table& t) {
   for (Failure f : kFailures)
     if (f != Failure::kNone) g.header.push_back({to_string(f)});
   g.header.push_back({"unmet conditions"});
-  g.left_columns = 2;
+  g.align = "ll" + std::string(g.header.size() - 3, 'r') + "l";
   for (const auto& task : t.tasks)
     for (const Row& row : t.rows) {
       const auto it = row.failures.find(task);
@@ -328,14 +328,13 @@ std::string to_markdown(const Grid& g) {
     std::string out = "|";
     for (std::size_t i = 0; i < line.size(); ++i) {
       const std::string pad(widths[i] - width(line[i]), ' ');
-      out += " " + (i < g.left_columns ? line[i] + pad : pad + line[i]) + " |";
+      out += " " + (g.left(i) ? line[i] + pad : pad + line[i]) + " |";
     }
     return out + "\n";
   };
   std::string out = print(lines[0]) + "|";
   for (std::size_t i = 0; i < widths.size(); ++i)
-    out += i < g.left_columns ? ":" + std::string(widths[i] + 1, '-') + "|"
-                              : std::string(widths[i] + 1, '-') + ":|";
+    out += g.left(i) ? ":" + std::string(widths[i] + 1, '-') + "|" : std::string(widths[i] + 1, '-') + ":|";
   out += "\n";
   for (std::size_t r = 1; r < lines.size(); ++r) out += print(lines[r]);
   return out;
@@ -343,7 +342,7 @@ std::string to_markdown(const Grid& g) {
 
 std::string to_latex(const Grid& g) {
   std::string spec;
-  for (std::size_t i = 0; i < g.header.size(); ++i) spec += i < g.left_columns ? "l" : "r";
+  for (std::size_t i = 0; i < g.header.size(); ++i) spec += g.left(i) ? "l" : "r";
   std::string out = "% " + g.title + "\n% needs \\usepackage{booktabs,amssymb}\n\\begin{tabular}{" + spec +
                     "}\n\\toprule\n";
   auto line = [](const std::vector<GridCell>& cells) {
@@ -365,13 +364,12 @@ std::string to_latex(const Grid& g) {
 std::string to_html(const Grid& g) {
   std::string out = "<table>\n<caption>" + escape_html(g.title) + "</caption>\n<thead><tr>";
   for (std::size_t i = 0; i < g.header.size(); ++i)
-    out += std::string(i < g.left_columns ? "<th class=\"l\">" : "<th>") + html_cell(g.header[i]) + "</th>";
+    out += std::string(g.left(i) ? "<th class=\"l\">" : "<th>") + html_cell(g.header[i]) + "</th>";
   out += "</tr></thead>\n<tbody>\n";
   for (std::size_t r = 0; r < g.rows.size(); ++r) {
     out += r >= g.references_from ? "<tr class=\"reference\">" : "<tr>";
     for (std::size_t i = 0; i < g.rows[r].size(); ++i)
-      out +=
-          std::string(i < g.left_columns ? "<td class=\"l\">" : "<td>") + html_cell(g.rows[r][i]) + "</td>";
+      out += std::string(g.left(i) ? "<td class=\"l\">" : "<td>") + html_cell(g.rows[r][i]) + "</td>";
     out += "</tr>\n";
   }
   return out + "</tbody>\n</table>\n";

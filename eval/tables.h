@@ -27,7 +27,9 @@ struct Grid {
   std::vector<GridCell> header;
   std::vector<std::vector<GridCell>> rows;
   std::size_t references_from = SIZE_MAX;  // the first reference row (a rule above it); SIZE_MAX = none
-  std::size_t left_columns = 1;            // left-aligned leading columns; the others right-aligned
+  std::string align = "l";                 // per column 'l' or 'r'; columns beyond it are right-aligned
+
+  bool left(std::size_t column) const { return column < align.size() && align[column] == 'l'; }
 };
 
 // per-task success: label, one column per task, Avg, Avg rank ("mean ± std", % over repeats)

@@ -165,6 +165,22 @@ TEST(RecordsTest, RecordKeyIdentifiesAnEpisodeOfARun) {
   b = a;
   b.label = "DDPM";
   EXPECT_NE(record_key(a), record_key(b));
+  // the same label in another family, setting or configuration is another episode
+  b = a;
+  b.group = "main";
+  EXPECT_NE(record_key(a), record_key(b));
+  b = a;
+  b.setting = "single";
+  EXPECT_NE(record_key(a), record_key(b));
+  b = a;
+  b.params["radius"] = 0.2;
+  EXPECT_NE(record_key(a), record_key(b));
+  // "" and "main" are one group
+  b = a;
+  b.group = "";
+  EpisodeRecord c = a;
+  c.group = "main";
+  EXPECT_EQ(record_key(b), record_key(c));
 }
 
 TEST(RecordsTest, ReadRunNamesWhatIsMissing) {
