@@ -182,6 +182,43 @@ TEST(ReportTest, AverageRankSharesTiedRanks) {
   EXPECT_EQ(format_stat(row_of(t, "A").tasks.at("turn_tap")), "75.0");
 }
 
+// a row that lacks a task of its table gets no average, a row whose records disagree on params is
+// one row, a row of the iterations family without params.iterations stays out of its table: each
+// with a warning
+TEST(ReportTest, RowCaveatsAreWarnings) {
+  const fs::path dir = scratch("caveats") / "run";
+  fs::create_directories(dir);
+  std::ofstream(dir / "config.json") << "{}";
+  auto add = [&](const std::string& label, const std::string& task, const nlohmann::json& params, int e) {
+    EpisodeRecord r =
+        fixtures::make_record("caveats", "tudp", label, "multi", "iterations", task, e, 0, true);
+    r.params = params;
+    append_record(dir / "episodes.jsonl", r);
+  };
+  add("TUDP", "open_drawer", {{"iterations", 1}}, 0);
+  add("TUDP", "open_drawer", {{"iterations", 5}}, 0);  // another params: not a duplicate
+  add("TUDP", "turn_tap", {{"iterations", 1}}, 0);
+  add("Partial", "open_drawer", {{"iterations", 2}}, 0);
+  add("Bare", "open_drawer", json::object(), 0);
+  add("Bare", "turn_tap", json::object(), 0);
+  const Report report = build_report({dir});
+  EXPECT_EQ(report.duplicates, 0);
+  EXPECT_EQ(report.records, 6);
+  ASSERT_EQ(report.warnings.size(), 3u);
+  EXPECT_EQ(report.warnings[0],
+            "multi/iterations 'TUDP': records with different params; the first record's are shown");
+  EXPECT_EQ(report.warnings[1],
+            "multi/iterations 'Partial': no records for turn_tap; no average and no average rank");
+  EXPECT_EQ(report.warnings[2],
+            "multi/iterations 'Bare': no numeric params.iterations; left out of the iterations table");
+  const Table& t = *report.find("multi", "iterations");
+  EXPECT_FALSE(row_of(t, "Partial").average);
+  EXPECT_FALSE(row_of(t, "Partial").average_rank);
+  EXPECT_EQ(row_of(t, "TUDP").tasks.at("open_drawer").episodes, 2);
+  EXPECT_EQ(rows_by_param(t, "iterations", false).size(), 2u);
+  EXPECT_NE(to_markdown(success_grid(t)).find("| Partial |"), std::string::npos);
+}
+
 TEST(ReportTest, AblationTablesAndPlots) {
   const fs::path root = scratch("ablations");
   const Report report = build_report({fixture("ablations", root)});
