@@ -7,7 +7,8 @@ namespace tudp::policy::alg {
 torch::Tensor noisy_actions(const torch::Tensor& y_hat, int m, const TudpConfig& c, at::Generator& gen) {
   std::vector<int64_t> shape = y_hat.sizes().vec();
   shape.insert(shape.end() - 1, m);
-  const torch::Tensor n = torch::randn(shape, gen, torch::TensorOptions().dtype(y_hat.dtype())).to(y_hat.device());
+  const torch::Tensor n =
+      torch::randn(shape, gen, torch::TensorOptions().dtype(y_hat.dtype())).to(y_hat.device());
   const int near = static_cast<int>(std::lround(c.near_fraction * m));
   std::vector<float> scale(static_cast<size_t>(m), static_cast<float>(c.sigma));
   for (int i = 0; i < near; ++i) scale[static_cast<size_t>(i)] = static_cast<float>(c.radius);
@@ -43,8 +44,8 @@ torch::Tensor noise_loss(const torch::Tensor& pred, const torch::Tensor& target,
   return c.noise_loss == "squared" ? d.pow(2).sum(-1) : d.norm(2, -1);
 }
 
-Denoised tudp_denoise(const std::function<torch::Tensor(const torch::Tensor&)>& field, torch::Tensor y0, int n,
-                      double delta, bool early) {
+Denoised tudp_denoise(const std::function<torch::Tensor(const torch::Tensor&)>& field, torch::Tensor y0,
+                      int n, double delta, bool early) {
   Denoised r;
   r.y = std::move(y0);
   for (int t = 0; t < n; ++t) {
@@ -59,12 +60,14 @@ Denoised tudp_denoise(const std::function<torch::Tensor(const torch::Tensor&)>& 
 
 torch::Tensor alpha_bar_table(int T, int dims, int position_dims) {
   // scaled linear: betas = linspace(sqrt(1e-4), sqrt(0.02))^2
-  const torch::Tensor b_lin = torch::pow(torch::linspace(std::sqrt(1e-4), std::sqrt(0.02), T, torch::kFloat64), 2);
+  const torch::Tensor b_lin =
+      torch::pow(torch::linspace(std::sqrt(1e-4), std::sqrt(0.02), T, torch::kFloat64), 2);
   const torch::Tensor ab_lin = torch::cumprod(1.0 - b_lin, 0);
   // squared cosine (Nichol & Dhariwal), betas capped at 0.999
   auto f = [](double t) { return std::pow(std::cos((t + 0.008) / 1.008 * M_PI / 2), 2); };
   std::vector<double> b_cos(static_cast<size_t>(T));
-  for (int i = 0; i < T; ++i) b_cos[static_cast<size_t>(i)] = std::min(1.0 - f((i + 1.0) / T) / f(static_cast<double>(i) / T), 0.999);
+  for (int i = 0; i < T; ++i)
+    b_cos[static_cast<size_t>(i)] = std::min(1.0 - f((i + 1.0) / T) / f(static_cast<double>(i) / T), 0.999);
   const torch::Tensor ab_cos = torch::cumprod(1.0 - torch::tensor(b_cos, torch::kFloat64), 0);
   torch::Tensor table = torch::empty({T, dims}, torch::kFloat64);
   for (int d = 0; d < dims; ++d) table.select(1, d).copy_(d < position_dims ? ab_lin : ab_cos);
@@ -77,8 +80,8 @@ torch::Tensor q_sample(const torch::Tensor& x0, const torch::Tensor& t, const to
   return torch::sqrt(ab) * x0 + torch::sqrt(1.0 - ab) * noise;
 }
 
-torch::Tensor diffusion_sample(const std::function<torch::Tensor(const torch::Tensor&, int64_t)>& eps, torch::Tensor x,
-                               int steps, const torch::Tensor& table, at::Generator& gen) {
+torch::Tensor diffusion_sample(const std::function<torch::Tensor(const torch::Tensor&, int64_t)>& eps,
+                               torch::Tensor x, int steps, const torch::Tensor& table, at::Generator& gen) {
   const int64_t T = table.size(0);
   const torch::Tensor tab = table.to(x.device());
   auto ab = [&](int64_t t) { return t < 0 ? torch::ones_like(tab[0]) : tab[t]; };
@@ -90,10 +93,12 @@ torch::Tensor diffusion_sample(const std::function<torch::Tensor(const torch::Te
       const torch::Tensor e = eps(x, t);
       const torch::Tensor x0 = torch::clamp((x - torch::sqrt(1.0 - a_t) * e) / torch::sqrt(a_t), -1.0, 1.0);
       // the posterior mean from x0 and x_t
-      const torch::Tensor mean = (torch::sqrt(a_prev) * beta / (1.0 - a_t)) * x0 + (torch::sqrt(alpha) * (1.0 - a_prev) / (1.0 - a_t)) * x;
+      const torch::Tensor mean = (torch::sqrt(a_prev) * beta / (1.0 - a_t)) * x0 +
+                                 (torch::sqrt(alpha) * (1.0 - a_prev) / (1.0 - a_t)) * x;
       if (t > 0) {
         const torch::Tensor var = beta * (1.0 - a_prev) / (1.0 - a_t);
-        const torch::Tensor z = torch::randn(x.sizes(), gen, torch::TensorOptions().dtype(x.dtype())).to(x.device());
+        const torch::Tensor z =
+            torch::randn(x.sizes(), gen, torch::TensorOptions().dtype(x.dtype())).to(x.device());
         x = mean + torch::sqrt(var) * z;
       } else {
         x = mean;
@@ -104,14 +109,17 @@ torch::Tensor diffusion_sample(const std::function<torch::Tensor(const torch::Te
   // DDIM (eta = 0) on `steps` evenly spaced timesteps from T-1 down to 0
   std::vector<int64_t> ts;
   for (int k = 0; k < steps; ++k) {
-    ts.push_back(steps == 1 ? T - 1 : static_cast<int64_t>(std::llround((T - 1) * (1.0 - static_cast<double>(k) / (steps - 1)))));
+    ts.push_back(steps == 1 ? T - 1
+                            : static_cast<int64_t>(
+                                  std::llround((T - 1) * (1.0 - static_cast<double>(k) / (steps - 1)))));
   }
   for (size_t k = 0; k < ts.size(); ++k) {
     const int64_t t = ts[k], t_prev = k + 1 < ts.size() ? ts[k + 1] : -1;
     const torch::Tensor a_t = ab(t), a_prev = ab(t_prev);
     const torch::Tensor e = eps(x, t);
     const torch::Tensor x0 = torch::clamp((x - torch::sqrt(1.0 - a_t) * e) / torch::sqrt(a_t), -1.0, 1.0);
-    x = torch::sqrt(a_prev) * x0 + torch::sqrt(1.0 - a_prev) * ((x - torch::sqrt(a_t) * x0) / torch::sqrt(1.0 - a_t));
+    x = torch::sqrt(a_prev) * x0 +
+        torch::sqrt(1.0 - a_prev) * ((x - torch::sqrt(a_t) * x0) / torch::sqrt(1.0 - a_t));
   }
   return x;
 }

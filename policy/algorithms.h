@@ -34,8 +34,8 @@ struct Denoised {
 };
 // y_{t+1} = y_t - field(y_t), at most `n` times; with early termination it stops once every sample's
 // step is shorter than delta. `field` maps [.., D] to [.., D].
-Denoised tudp_denoise(const std::function<torch::Tensor(const torch::Tensor&)>& field, torch::Tensor y0, int n,
-                      double delta, bool early);
+Denoised tudp_denoise(const std::function<torch::Tensor(const torch::Tensor&)>& field, torch::Tensor y0,
+                      int n, double delta, bool early);
 
 // ---- DDPM / DDIM ----
 // cumulative alphas per timestep and action dimension [T, D]: the first `position_dims` dimensions on

@@ -9,7 +9,9 @@ namespace {
 
 using nlohmann::json;
 
-json vec3(const sim::Vec3& v) { return json::array({v.x(), v.y(), v.z()}); }
+json vec3(const sim::Vec3& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
 
 // YAML to JSON, scalars typed as YAML would read them
 json yaml_to_json(const YAML::Node& n) {
@@ -105,6 +107,7 @@ json to_json(const PolicyConfig& c) {
         {"finetune_encoder", c.tudp.finetune_encoder},
         {"noisy_per_observation", c.tudp.noisy_per_observation},
         {"near_fraction", c.tudp.near_fraction},
+        {"field_near_fraction", c.tudp.field_near_fraction},
         {"init_normal", c.tudp.init_normal}}},
       {"ddpm",
        {{"train_timesteps", c.ddpm.train_timesteps},
@@ -160,6 +163,7 @@ PolicyConfig config_from_json(const json& j, const std::string& source) {
   c.tudp.finetune_encoder = get<bool>(t, "finetune_encoder");
   c.tudp.noisy_per_observation = get<int>(t, "noisy_per_observation");
   c.tudp.near_fraction = get<double>(t, "near_fraction");
+  c.tudp.field_near_fraction = get<double>(t, "field_near_fraction");
   c.tudp.init_normal = get<bool>(t, "init_normal");
   const json& d = full["ddpm"];
   c.ddpm.train_timesteps = get<int>(d, "train_timesteps");
@@ -200,27 +204,38 @@ void validate(const PolicyConfig& c, const std::string& source) {
   auto need = [&](bool ok, const std::string& what) {
     if (!ok) throw InputError(source + ": " + what);
   };
-  need(c.train.method == "tudp" || c.train.method == "ddpm", "train.method must be tudp or ddpm, not '" + c.train.method + "'");
+  need(c.train.method == "tudp" || c.train.method == "ddpm",
+       "train.method must be tudp or ddpm, not '" + c.train.method + "'");
   need(!c.model.cameras.empty(), "model.cameras is empty");
-  need(c.model.image_size >= 16 && c.model.encoder_size >= 16 && c.model.image_size % c.model.encoder_size == 0,
+  need(c.model.image_size >= 16 && c.model.encoder_size >= 16 &&
+           c.model.image_size % c.model.encoder_size == 0,
        "model.image_size must be a multiple of model.encoder_size (both >= 16)");
   need(c.model.encoder_size % 8 == 0, "model.encoder_size must be a multiple of 8");
   need(c.model.width > 0 && c.model.heads > 0 && c.model.width % (2 * c.model.heads) == 0,
        "model.width must be a positive multiple of 2 x model.heads");
-  need((c.model.width / c.model.heads) % 6 == 0, "model.width / model.heads must be a multiple of 6 (3-D rotary encoding)");
+  need(c.model.width / c.model.heads >= 6,
+       "model.width / model.heads must be at least 6 (3-D rotary encoding)");
   need(c.model.cross_layers >= 1 && c.model.ffn_mult >= 1 && c.model.history >= 1 && c.model.max_words >= 1,
        "model sizes must be positive");
-  need((c.model.workspace_hi - c.model.workspace_lo).minCoeff() > 0, "model.workspace_hi must exceed workspace_lo");
-  need(c.tudp.sigma > 0 && c.tudp.velocity_limit > 0 && c.tudp.radius > 0 && c.tudp.m < 0 && c.tudp.delta >= 0,
-       "tudp: sigma, velocity_limit and radius must be > 0, m < 0, delta >= 0");
-  need(c.tudp.noise_loss == "squared" || c.tudp.noise_loss == "norm", "tudp.noise_loss must be squared or norm");
+  need((c.model.workspace_hi - c.model.workspace_lo).minCoeff() > 0,
+       "model.workspace_hi must exceed workspace_lo");
+  need(
+      c.tudp.sigma > 0 && c.tudp.velocity_limit > 0 && c.tudp.radius > 0 && c.tudp.m < 0 && c.tudp.delta >= 0,
+      "tudp: sigma, velocity_limit and radius must be > 0, m < 0, delta >= 0");
+  need(c.tudp.noise_loss == "squared" || c.tudp.noise_loss == "norm",
+       "tudp.noise_loss must be squared or norm");
   need(c.tudp.score_loss == "l1" || c.tudp.score_loss == "bce", "tudp.score_loss must be l1 or bce");
-  need(c.tudp.iterations >= 1 && c.tudp.noisy_per_observation >= 1, "tudp.iterations and noisy_per_observation must be >= 1");
-  need(c.tudp.near_fraction >= 0 && c.tudp.near_fraction <= 1, "tudp.near_fraction must be in [0, 1]");
+  need(c.tudp.iterations >= 1 && c.tudp.noisy_per_observation >= 1,
+       "tudp.iterations and noisy_per_observation must be >= 1");
+  need(c.tudp.near_fraction >= 0 && c.tudp.near_fraction <= 1 && c.tudp.field_near_fraction >= 0 &&
+           c.tudp.field_near_fraction <= 1,
+       "tudp.near_fraction and field_near_fraction must be in [0, 1]");
   need(c.tudp.phase1_fraction >= 0 && c.tudp.phase1_fraction < 1, "tudp.phase1_fraction must be in [0, 1)");
-  need(c.ddpm.train_timesteps >= 2 && c.ddpm.inference_steps >= 1 && c.ddpm.inference_steps <= c.ddpm.train_timesteps,
+  need(c.ddpm.train_timesteps >= 2 && c.ddpm.inference_steps >= 1 &&
+           c.ddpm.inference_steps <= c.ddpm.train_timesteps,
        "ddpm: 1 <= inference_steps <= train_timesteps");
-  need(c.train.steps >= 1 && c.train.batch >= 1 && c.train.lr > 0 && c.train.checkpoint_every >= 1 && c.train.log_every >= 1,
+  need(c.train.steps >= 1 && c.train.batch >= 1 && c.train.lr > 0 && c.train.checkpoint_every >= 1 &&
+           c.train.log_every >= 1,
        "train: steps, batch, lr, checkpoint_every and log_every must be positive");
   need(c.train.device == "auto" || c.train.device == "cpu" || c.train.device == "cuda",
        "train.device must be auto, cpu or cuda");

@@ -15,26 +15,26 @@ namespace tudp::policy {
 
 struct ModelConfig {
   std::vector<std::string> cameras = {"front", "left_shoulder", "right_shoulder", "wrist"};
-  int image_size = 128;    // what observations come at
-  int encoder_size = 64;   // images are area-averaged to this before the CNN (ENVIRONMENT.md's budget)
-  int width = 64;          // token width
+  int image_size = 128;   // what observations come at
+  int encoder_size = 64;  // images are area-averaged to this before the CNN (ENVIRONMENT.md's budget)
+  int width = 64;         // token width
   int heads = 4;
-  int cross_layers = 2;    // cross-attention layers of each fusion module
+  int cross_layers = 2;  // cross-attention layers of each fusion module
   int ffn_mult = 2;
-  int history = 3;         // keyframe gripper poses of proprioception
-  int max_words = 24;      // instruction tokens kept
+  int history = 3;     // keyframe gripper poses of proprioception
+  int max_words = 24;  // instruction tokens kept
   // the action space: positions normalised to [-1, 1] by these bounds (m, world frame)
   sim::Vec3 workspace_lo = sim::Vec3(-0.3, -0.5, 0.6);
   sim::Vec3 workspace_hi = sim::Vec3(0.7, 0.5, 1.6);
 };
 
 struct TudpConfig {
-  double sigma = 0.5;            // noise of the training actions, y = y_hat + sigma n
-  double velocity_limit = 0.5;   // v of the conditional field
-  double radius = 0.1;           // l, the neighbourhood of a successful action
-  double m = -20.0;              // the score label's slope (the paper: m < -10)
-  double delta = 0.01;           // early termination threshold
-  double w_open = 0.4;           // weight of the gripper (and collision) BCE terms
+  double sigma = 0.5;           // noise of the training actions, y = y_hat + sigma n
+  double velocity_limit = 0.5;  // v of the conditional field
+  double radius = 0.1;          // l, the neighbourhood of a successful action
+  double m = -20.0;             // the score label's slope (the paper: m < -10)
+  double delta = 0.01;          // early termination threshold
+  double w_open = 0.4;          // weight of the gripper (and collision) BCE terms
   // the norm in L_noise = E||eps_theta - lambda eps(y|y_hat)||: "squared" (a mean field, in which the
   // other modes' bias that lambda removes exists) or "norm" (a median field)
   std::string noise_loss = "squared";
@@ -43,24 +43,29 @@ struct TudpConfig {
   // on the toy problem the branch collapsed to 0 at two of three successful actions. BCE with soft
   // labels keeps its gradient (s - s_hat) and learned them all.
   std::string score_loss = "bce";
-  int iterations = 5;            // N at inference
-  bool action_wise = true;       // false: no phase 1, lambda = 1 (ablation)
-  bool velocity_limited = true;  // false: eps = y - y_hat (ablation)
-  bool early_termination = true; // false: always N iterations (ablation)
-  double phase1_fraction = 0.3;  // of the training steps spent on the discrimination branch
-  bool finetune_encoder = true;  // phase 2 trains the encoder too (else it is frozen after phase 1)
-  int noisy_per_observation = 8; // M: noisy actions per encoded observation per step
+  int iterations = 5;             // N at inference
+  bool action_wise = true;        // false: no phase 1, lambda = 1 (ablation)
+  bool velocity_limited = true;   // false: eps = y - y_hat (ablation)
+  bool early_termination = true;  // false: always N iterations (ablation)
+  double phase1_fraction = 0.3;   // of the training steps spent on the discrimination branch
+  bool finetune_encoder = true;   // phase 2 trains the encoder too (else it is frozen after phase 1)
+  int noisy_per_observation = 8;  // M: noisy actions per encoded observation per step
   // Of phase 1's training noise, this fraction is drawn at the scale of the neighbourhood (sigma = l)
   // instead of sigma: with sigma alone almost no sample lands within l of its label (2 % in 2-D,
   // none in 9-D), and the score branch never learns where a successful action is (our choice; the
   // paper is silent; 0 restores the plain sampling). Phase 2 samples at sigma, as the paper does.
   double near_fraction = 0.25;
-  bool init_normal = true;       // y_0 ~ N(0, I) in the normalised space (else uniform in [-1, 1])
+  // The same for phase 2 (and for the ablation without phase 1): a share of the field's training
+  // noise at scale l. At sigma alone, in 9-D, |y - y_hat| is about 1.5: the velocity-limited target is
+  // then a unit direction almost everywhere and says little about where y_hat is; trained for 1,000
+  // steps on 10 demos the field ended 4.6 cm off on average, against 0.5 cm for the baseline.
+  double field_near_fraction = 0.25;
+  bool init_normal = true;  // y_0 ~ N(0, I) in the normalised space (else uniform in [-1, 1])
 };
 
 struct DdpmConfig {
   int train_timesteps = 100;
-  int inference_steps = 100;     // K: 100 is full DDPM, fewer uses DDIM on a sub-sequence
+  int inference_steps = 100;  // K: 100 is full DDPM, fewer uses DDIM on a sub-sequence
   double position_weight = 30.0;
   double rotation_weight = 10.0;
   double w_open = 0.4;
@@ -68,7 +73,7 @@ struct DdpmConfig {
 };
 
 struct TrainConfig {
-  std::string method = "tudp";   // tudp or ddpm
+  std::string method = "tudp";  // tudp or ddpm
   int steps = 2000;
   int batch = 32;
   double lr = 1e-4;
@@ -76,8 +81,8 @@ struct TrainConfig {
   int checkpoint_every = 500;
   int log_every = 10;
   std::uint64_t seed = 0;
-  int threads = 0;               // torch intra-op threads; 0 = the core count
-  std::string device = "auto";   // auto (CUDA when available), cpu, cuda
+  int threads = 0;              // torch intra-op threads; 0 = the core count
+  std::string device = "auto";  // auto (CUDA when available), cpu, cuda
 };
 
 struct PolicyConfig {

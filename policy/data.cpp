@@ -24,7 +24,8 @@ std::array<float, 9> normalize_pose(const sim::Pose& X, const ModelConfig& c) {
 sim::Pose denormalize_pose(const float* y, const ModelConfig& c) {
   sim::Vec3 p;
   for (int i = 0; i < 3; ++i) {
-    p[i] = c.workspace_lo[i] + (static_cast<double>(y[i]) + 1.0) / 2.0 * (c.workspace_hi[i] - c.workspace_lo[i]);
+    p[i] =
+        c.workspace_lo[i] + (static_cast<double>(y[i]) + 1.0) / 2.0 * (c.workspace_hi[i] - c.workspace_lo[i]);
   }
   // Gram-Schmidt on the two predicted columns
   sim::Vec3 a(y[3], y[4], y[5]), b(y[6], y[7], y[8]);
@@ -49,7 +50,8 @@ sim::Action to_action(const float* y, float open_logit, float collide_logit, con
 
 void observation_image(const Observation& o, const ModelConfig& c, float* out) {
   const int S = c.encoder_size, F = c.image_size / c.encoder_size;
-  const sim::Vec3 centre = (c.workspace_lo + c.workspace_hi) / 2, half = (c.workspace_hi - c.workspace_lo) / 2;
+  const sim::Vec3 centre = (c.workspace_lo + c.workspace_hi) / 2,
+                  half = (c.workspace_hi - c.workspace_lo) / 2;
   for (size_t ci = 0; ci < c.cameras.size(); ++ci) {
     const CameraObservation& cam = o.cameras[ci];
     float* base = out + ci * 6 * S * S;
@@ -61,7 +63,8 @@ void observation_image(const Observation& o, const ModelConfig& c, float* out) {
             const size_t i = static_cast<size_t>((v * F + dv) * c.image_size + (u * F + du));
             for (int k = 0; k < 3; ++k) {
               acc[k] += cam.rgb[3 * i + static_cast<size_t>(k)] / 255.0;
-              acc[3 + k] += std::clamp((cam.points_W[3 * i + static_cast<size_t>(k)] - centre[k]) / half[k], -3.0, 3.0);
+              acc[3 + k] +=
+                  std::clamp((cam.points_W[3 * i + static_cast<size_t>(k)] - centre[k]) / half[k], -3.0, 3.0);
             }
           }
         }
@@ -71,9 +74,11 @@ void observation_image(const Observation& o, const ModelConfig& c, float* out) {
   }
 }
 
-nn::Batch make_batch(const std::vector<const Observation*>& obs, const std::vector<const sim::Action*>& targets,
-                     const Vocabulary& vocabulary, const ModelConfig& c) {
-  const int64_t B = static_cast<int64_t>(obs.size()), C = static_cast<int64_t>(c.cameras.size()), S = c.encoder_size;
+nn::Batch make_batch(const std::vector<const Observation*>& obs,
+                     const std::vector<const sim::Action*>& targets, const Vocabulary& vocabulary,
+                     const ModelConfig& c) {
+  const int64_t B = static_cast<int64_t>(obs.size()), C = static_cast<int64_t>(c.cameras.size()),
+                S = c.encoder_size;
   nn::Batch b;
   b.image = torch::empty({B, C, 6, S, S});
   b.history = torch::zeros({B, c.history, 10});
@@ -117,12 +122,14 @@ void check_observation(const Observation& o, const std::vector<std::string>& cam
   const size_t px = static_cast<size_t>(image_size) * static_cast<size_t>(image_size);
   for (size_t i = 0; i < cameras.size(); ++i) {
     const CameraObservation& c = o.cameras[i];
-    if (c.name != cameras[i]) throw InputError("observation camera " + std::to_string(i) + " is '" + c.name + "', expected '" + cameras[i] + "'");
+    if (c.name != cameras[i])
+      throw InputError("observation camera " + std::to_string(i) + " is '" + c.name + "', expected '" +
+                       cameras[i] + "'");
     if (c.size != image_size || c.rgb.size() != 3 * px || c.points_W.size() != 3 * px) {
-      throw InputError("observation camera '" + c.name + "' is " + std::to_string(c.size) + "x" + std::to_string(c.size) +
-                       " (rgb " + std::to_string(c.rgb.size()) + " values, points " + std::to_string(c.points_W.size()) +
-                       "), expected " + std::to_string(image_size) + "x" + std::to_string(image_size) + " (" +
-                       std::to_string(3 * px) + " values each)");
+      throw InputError("observation camera '" + c.name + "' is " + std::to_string(c.size) + "x" +
+                       std::to_string(c.size) + " (rgb " + std::to_string(c.rgb.size()) + " values, points " +
+                       std::to_string(c.points_W.size()) + "), expected " + std::to_string(image_size) + "x" +
+                       std::to_string(image_size) + " (" + std::to_string(3 * px) + " values each)");
     }
   }
 }

@@ -24,7 +24,8 @@ sim::Action to_action(const float* y, float open_logit, float collide_logit, con
 void observation_image(const Observation& o, const ModelConfig& c, float* out);
 
 // the batch of these observations (targets too when given)
-nn::Batch make_batch(const std::vector<const Observation*>& obs, const std::vector<const sim::Action*>& targets,
-                     const Vocabulary& vocabulary, const ModelConfig& c);
+nn::Batch make_batch(const std::vector<const Observation*>& obs,
+                     const std::vector<const sim::Action*>& targets, const Vocabulary& vocabulary,
+                     const ModelConfig& c);
 
 }  // namespace tudp::policy

@@ -30,10 +30,12 @@ Batch Batch::index(const torch::Tensor& rows) const {
 
 torch::Tensor rope3d(const torch::Tensor& x, const torch::Tensor& pos) {
   // x [B, H, L, D]; pos [B, L, 3] in normalised workspace units (about [-1, 1])
-  const int64_t D = x.size(3), part = D / 3, half = part / 2;
+  // three even parts, one per axis; dimensions left over (D not a multiple of 6) pass unrotated
+  const int64_t D = x.size(3), part = (D / 3) & ~int64_t{1}, half = part / 2;
   const auto opts = x.options();
   // wavelengths from 2 workspace units down to about 1 cm of the 1 m workspace
-  const torch::Tensor freq = torch::pow(100.0, -torch::arange(half, opts) / std::max<int64_t>(1, half - 1)) * M_PI;
+  const torch::Tensor freq =
+      torch::pow(100.0, -torch::arange(half, opts) / std::max<int64_t>(1, half - 1)) * M_PI;
   std::vector<torch::Tensor> out;
   for (int64_t axis = 0; axis < 3; ++axis) {
     const torch::Tensor a = pos.select(2, axis).unsqueeze(1).unsqueeze(-1) * freq;  // [B, 1, L, half]
@@ -42,6 +44,7 @@ torch::Tensor rope3d(const torch::Tensor& x, const torch::Tensor& pos) {
     const torch::Tensor x1 = xp.narrow(3, 0, half), x2 = xp.narrow(3, half, half);
     out.push_back(torch::cat({x1 * c - x2 * s, x1 * s + x2 * c}, 3));
   }
+  if (3 * part < D) out.push_back(x.narrow(3, 3 * part, D - 3 * part));
   return torch::cat(out, 3);
 }
 
@@ -52,8 +55,9 @@ CrossAttentionImpl::CrossAttentionImpl(int width, int heads_, bool rotary_) : he
   wo = register_module("wo", torch::nn::Linear(width, width));
 }
 
-torch::Tensor CrossAttentionImpl::forward(const torch::Tensor& q_in, const torch::Tensor& kv, const torch::Tensor& q_pos,
-                                          const torch::Tensor& kv_pos, const torch::Tensor& pad) {
+torch::Tensor CrossAttentionImpl::forward(const torch::Tensor& q_in, const torch::Tensor& kv,
+                                          const torch::Tensor& q_pos, const torch::Tensor& kv_pos,
+                                          const torch::Tensor& pad) {
   const int64_t B = q_in.size(0), M = q_in.size(1), N = kv.size(1), W = q_in.size(2), D = W / heads;
   auto split = [&](const torch::Tensor& t, int64_t L) { return t.view({B, L, heads, D}).transpose(1, 2); };
   torch::Tensor q = split(wq(q_in), M), k = split(wk(kv), N), v = split(wv(kv), N);
@@ -61,7 +65,8 @@ torch::Tensor CrossAttentionImpl::forward(const torch::Tensor& q_in, const torch
     q = rope3d(q, q_pos);
     k = rope3d(k, kv_pos);
   }
-  torch::Tensor logits = torch::matmul(q, k.transpose(2, 3)) / std::sqrt(static_cast<double>(D));  // [B, H, M, N]
+  torch::Tensor logits =
+      torch::matmul(q, k.transpose(2, 3)) / std::sqrt(static_cast<double>(D));  // [B, H, M, N]
   if (pad.defined()) logits = logits.masked_fill(pad.view({B, 1, 1, N}), -1e9);
   const torch::Tensor a = torch::softmax(logits, -1);
   return wo(torch::matmul(a, v).transpose(1, 2).reshape({B, M, W}));
@@ -105,7 +110,8 @@ torch::Tensor FusionImpl::forward(const torch::Tensor& y, const Encoded& e, cons
   return out_norm(q);
 }
 
-EncoderImpl::EncoderImpl(const ModelConfig& c, int vocabulary_size) : cameras(static_cast<int>(c.cameras.size())) {
+EncoderImpl::EncoderImpl(const ModelConfig& c, int vocabulary_size)
+    : cameras(static_cast<int>(c.cameras.size())) {
   const int w = c.width;
   c1 = register_module("c1", torch::nn::Conv2d(torch::nn::Conv2dOptions(6, 16, 3).stride(2).padding(1)));
   c2 = register_module("c2", torch::nn::Conv2d(torch::nn::Conv2dOptions(16, 32, 3).stride(2).padding(1)));
@@ -126,14 +132,19 @@ Encoded EncoderImpl::forward(const Batch& b) {
   f = c3(f);  // [B*C, W, S/8, S/8]
   const int64_t W = f.size(1), T = f.size(2) * f.size(3);
   Encoded e;
-  e.scene = (f.view({B, C, W, T}).permute({0, 1, 3, 2}) + camera_embed.view({1, C, 1, W})).reshape({B, C * T, W});
+  e.scene =
+      (f.view({B, C, W, T}).permute({0, 1, 3, 2}) + camera_embed.view({1, C, 1, W})).reshape({B, C * T, W});
   // each token's position: the mean point of its patch
   const torch::Tensor xyz = b.image.narrow(2, 3, 3).reshape({B * C, 3, S, S});
-  e.scene_pos = F::avg_pool2d(xyz, F::AvgPool2dFuncOptions(8)).view({B, C, 3, T}).permute({0, 1, 3, 2}).reshape({B, C * T, 3});
+  e.scene_pos = F::avg_pool2d(xyz, F::AvgPool2dFuncOptions(8))
+                    .view({B, C, 3, T})
+                    .permute({0, 1, 3, 2})
+                    .reshape({B, C * T, 3});
   const torch::Tensor lang = words(b.words) + word_pos.unsqueeze(0);
   const torch::Tensor hist = proprio(b.history);
   e.context = torch::cat({lang, hist}, 1);
-  e.context_pad = torch::cat({b.words.eq(0), torch::zeros({B, b.history.size(1)}, b.words.options().dtype(torch::kBool))}, 1);
+  e.context_pad = torch::cat(
+      {b.words.eq(0), torch::zeros({B, b.history.size(1)}, b.words.options().dtype(torch::kBool))}, 1);
   return e;
 }
 
@@ -151,8 +162,8 @@ std::pair<torch::Tensor, torch::Tensor> TudpNetImpl::field(const Encoded& e, con
   return {eps_out(h), grip_out(h)};
 }
 
-torch::Tensor TudpNetImpl::score(const Encoded& e, const torch::Tensor& y) {
-  return torch::sigmoid(score_out(score_fusion(y, e, torch::Tensor())).squeeze(-1));
+torch::Tensor TudpNetImpl::score_logits(const Encoded& e, const torch::Tensor& y) {
+  return score_out(score_fusion(y, e, torch::Tensor())).squeeze(-1);
 }
 
 DdpmNetImpl::DdpmNetImpl(const ModelConfig& c, int vocabulary_size) : width(c.width) {

@@ -27,14 +27,15 @@ struct Batch {
 
 // What the encoder gives the fusion modules.
 struct Encoded {
-  torch::Tensor scene;      // [B, N, W]
-  torch::Tensor scene_pos;  // [B, N, 3] normalised
-  torch::Tensor context;    // [B, Lc, W] instruction words and history
+  torch::Tensor scene;        // [B, N, W]
+  torch::Tensor scene_pos;    // [B, N, 3] normalised
+  torch::Tensor context;      // [B, Lc, W] instruction words and history
   torch::Tensor context_pad;  // [B, Lc] bool, true = padding
 };
 
-// x [B, heads, L, D] rotated by positions pos [B, L, 3]: D is split into three equal parts, one per
-// axis, each rotated pairwise at geometric frequencies; q.k then depends on relative positions only.
+// x [B, heads, L, D] rotated by positions pos [B, L, 3]: D is split into three equal even parts, one
+// per axis, each rotated pairwise at geometric frequencies (leftover dimensions pass unrotated);
+// q.k then depends on relative positions only.
 torch::Tensor rope3d(const torch::Tensor& x, const torch::Tensor& pos);
 
 struct CrossAttentionImpl : torch::nn::Module {
@@ -51,7 +52,8 @@ TORCH_MODULE(CrossAttention);
 struct FusionLayerImpl : torch::nn::Module {
   FusionLayerImpl(int width, int heads, int ffn_mult);
   // film: [B, M, 2W] scale and shift of the query after each norm (the baseline's timestep), or undefined
-  torch::Tensor forward(torch::Tensor q, const torch::Tensor& q_pos, const Encoded& e, const torch::Tensor& film);
+  torch::Tensor forward(torch::Tensor q, const torch::Tensor& q_pos, const Encoded& e,
+                        const torch::Tensor& film);
   torch::nn::LayerNorm n1{nullptr}, n2{nullptr}, n3{nullptr};
   CrossAttention scene{nullptr}, context{nullptr};
   torch::nn::Linear ff1{nullptr}, ff2{nullptr};
@@ -86,7 +88,7 @@ struct TudpNetImpl : torch::nn::Module {
   TudpNetImpl(const ModelConfig& c, int vocabulary_size);
   // eps [B, M, 9] and gripper logits [B, M, 2] (open, ignore collisions)
   std::pair<torch::Tensor, torch::Tensor> field(const Encoded& e, const torch::Tensor& y);
-  torch::Tensor score(const Encoded& e, const torch::Tensor& y);  // [B, M] in [0, 1]
+  torch::Tensor score_logits(const Encoded& e, const torch::Tensor& y);  // [B, M]; s = sigmoid
   Encoder encoder{nullptr};
   Fusion eps_fusion{nullptr}, score_fusion{nullptr};
   torch::nn::Linear eps_out{nullptr}, grip_out{nullptr}, score_out{nullptr};
@@ -98,7 +100,8 @@ TORCH_MODULE(TudpNet);
 struct DdpmNetImpl : torch::nn::Module {
   DdpmNetImpl(const ModelConfig& c, int vocabulary_size);
   // t [B, M] integer timesteps; eps [B, M, 9] and gripper logits [B, M, 2]
-  std::pair<torch::Tensor, torch::Tensor> forward(const Encoded& e, const torch::Tensor& y, const torch::Tensor& t);
+  std::pair<torch::Tensor, torch::Tensor> forward(const Encoded& e, const torch::Tensor& y,
+                                                  const torch::Tensor& t);
   Encoder encoder{nullptr};
   Fusion fusion{nullptr};
   torch::nn::Linear t1{nullptr}, t2{nullptr};

@@ -33,14 +33,14 @@ struct Observation {
   std::vector<sim::Pose> gripper_history;  // the last keyframe TCP poses, oldest first (up to 3)
   bool gripper_open = true;
   std::string instruction;
-  std::string task;     // logging only
-  int variation = 0;    // logging only
+  std::string task;   // logging only
+  int variation = 0;  // logging only
 };
 
 struct PolicyOutput {
   sim::Action action;
-  int iterations = 0;        // denoising iterations actually run
-  double inference_ms = 0;   // encoder included
+  int iterations = 0;       // denoising iterations actually run
+  double inference_ms = 0;  // encoder included
 };
 
 class Policy {

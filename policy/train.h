@@ -17,19 +17,23 @@ struct TrainOptions {
   std::filesystem::path out;  // checkpoints, curve.csv, config.json
   bool resume = false;        // continue from out/last.ckpt
   bool progress = true;
+  // stop after this many steps of this invocation (a time-boxed run, resumed later); -1 = never
+  int stop_after = -1;
 };
 
 struct TrainReport {
   int steps = 0;
   double wall_s = 0;
-  double ms_per_step = 0;        // mean over this run's steps
-  double first_loss = 0, last_loss = 0;  // mean of the first and last 10 % of logged steps
+  double ms_per_step = 0;  // mean over this run's steps
+  // the loss at the start and at the end of the last phase (TUDP: phase 2), means of the first and
+  // last 10 % of its logged steps
+  double first_loss = 0, last_loss = 0;
   std::filesystem::path checkpoint;
   std::string device;
 };
 
-TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& vocabulary, const PolicyConfig& config,
-                         const TrainOptions& options);
+TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& vocabulary,
+                         const PolicyConfig& config, const TrainOptions& options);
 
 // Timings for `bench policy` (synthetic inputs of the configured shapes): a training step (ms) of the
 // method, and inference (ms, batch 1, encoder included) at each iteration count.

@@ -16,7 +16,9 @@ namespace {
 // bias each other without lambda (the ideal field's bias at a mode is then 0.018)
 const float kModes[3][2] = {{0.0F, 0.8F}, {-0.69282F, -0.4F}, {0.69282F, -0.4F}};
 
-torch::Tensor modes() { return torch::from_blob(const_cast<float*>(&kModes[0][0]), {3, 2}).clone(); }
+torch::Tensor modes() {
+  return torch::from_blob(const_cast<float*>(&kModes[0][0]), {3, 2}).clone();
+}
 
 // labels drawn uniformly among the modes
 torch::Tensor labels(int n, at::Generator& gen) {
@@ -30,7 +32,9 @@ torch::nn::Sequential mlp(int in, int out) {
 }
 
 // distance of each point to its nearest mode
-torch::Tensor nearest(const torch::Tensor& y) { return torch::cdist(y, modes()).amin(1); }
+torch::Tensor nearest(const torch::Tensor& y) {
+  return torch::cdist(y, modes()).amin(1);
+}
 
 struct Toy {
   torch::nn::Sequential field = mlp(2, 2), score = mlp(2, 1);
@@ -47,14 +51,15 @@ Toy train_tudp(const TudpConfig& c, int steps, std::uint64_t seed) {
       const torch::Tensor lab = labels(64, gen);
       const torch::Tensor y = alg::noisy_actions(lab, 4, c, gen);
       const torch::Tensor y_hat = lab.unsqueeze(1).expand_as(y);
-      const torch::Tensor loss = alg::score_loss(t.score->forward(y).squeeze(-1), alg::score_label(y, y_hat, c), c).mean();
+      const torch::Tensor loss =
+          alg::score_loss(t.score->forward(y).squeeze(-1), alg::score_label(y, y_hat, c), c).mean();
       opt.zero_grad();
       loss.backward();
       opt.step();
     }
   }
   torch::optim::Adam opt(t.field->parameters(), torch::optim::AdamOptions(2e-3));
-  TudpConfig plain = c;  // phase 2 samples at sigma only
+  TudpConfig plain = c;  // phase 2 samples at sigma only: the paper's setting, in which its bias shows
   plain.near_fraction = 0.0;
   for (int s = 0; s < steps; ++s) {
     const torch::Tensor lab = labels(64, gen);
@@ -99,11 +104,13 @@ TEST(ToyTest, WithoutActionWiseTrainingTheFieldIsBiasedAtTheSuccessfulActions) {
   // the field's mean over a disc of radius l/2 around each successful action: a pull towards the
   // action averages out there (it is odd about it), a bias by the other modes does not
   at::Generator dg = at::detail::createCPUGenerator(5);
-  const torch::Tensor angle = torch::rand({256}, dg) * 2 * M_PI, radius = torch::sqrt(torch::rand({256}, dg)) * 0.05;
+  const torch::Tensor angle = torch::rand({256}, dg) * 2 * M_PI,
+                      radius = torch::sqrt(torch::rand({256}, dg)) * 0.05;
   const torch::Tensor disc = torch::stack({radius * torch::cos(angle), radius * torch::sin(angle)}, 1);
   auto bias = [&](Toy& t) {
     double sum = 0;
-    for (int k = 0; k < 3; ++k) sum += t.field->forward(modes()[k].unsqueeze(0) + disc).mean(0).norm().item<double>();
+    for (int k = 0; k < 3; ++k)
+      sum += t.field->forward(modes()[k].unsqueeze(0) + disc).mean(0).norm().item<double>();
     return sum / 3;
   };
   const double bias_without = bias(b);
@@ -114,11 +121,15 @@ TEST(ToyTest, WithoutActionWiseTrainingTheFieldIsBiasedAtTheSuccessfulActions) {
   const torch::Tensor y0 = torch::rand({1000, 2}, sg) * 2 - 1;
   auto end_within = [&](Toy& t, double r) {
     auto field = [&](const torch::Tensor& y) { return t.field->forward(y); };
-    return (nearest(alg::tudp_denoise(field, y0, 20, 0.0, false).y) < r).to(torch::kFloat).mean().item<double>();
+    return (nearest(alg::tudp_denoise(field, y0, 20, 0.0, false).y) < r)
+        .to(torch::kFloat)
+        .mean()
+        .item<double>();
   };
   const double with_lambda = end_within(a, 0.025), without_lambda = end_within(b, 0.025);
   EXPECT_GT(with_lambda, 0.5) << "with action-wise training, denoised actions end on a successful one";
-  EXPECT_LT(without_lambda, 0.5 * with_lambda) << "without, the bias holds them off (" << without_lambda << ")";
+  EXPECT_LT(without_lambda, 0.5 * with_lambda)
+      << "without, the bias holds them off (" << without_lambda << ")";
 }
 
 TEST(ToyTest, DdpmWithTwoDdimStepsEndsFartherThanTudpWithTwoIterations) {

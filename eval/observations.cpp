@@ -1,0 +1,134 @@
+#include "eval/observations.h"
+
+#include <algorithm>
+
+#include "sim/camera.h"
+#include "sim/error.h"
+#include "tasks/dataset.h"
+#include "tasks/registry.h"
+
+namespace tudp::eval {
+namespace fs = std::filesystem;
+
+namespace {
+
+policy::CameraObservation camera_from_disk(const tasks::CameraRecord& rec,
+                                           tasks::ObservationImages::Camera& img, int size) {
+  policy::CameraObservation c;
+  c.name = rec.name;
+  c.size = size;
+  c.rgb = std::move(img.rgb);
+  // depth 0 means nothing was hit: such pixels lie on the far plane, as the renderer gives them
+  c.depth = std::move(img.depth);
+  for (float& d : c.depth) {
+    if (d <= 0.0F) d = static_cast<float>(rec.far_m);
+  }
+  sim::depth_to_points(rec.K, rec.X_WC, c.depth, c.points_W);
+  return c;
+}
+
+}  // namespace
+
+std::vector<policy::Sample> load_training_samples(const fs::path& data, const SampleOptions& o,
+                                                  int* episodes_read) {
+  if (!fs::is_directory(data)) throw InputError("dataset '" + data.string() + "' is not a directory");
+  std::vector<std::string> task_names = o.tasks;
+  if (task_names.empty()) {
+    for (const auto& entry : fs::directory_iterator(data)) {
+      if (entry.is_directory() && entry.path().filename().string()[0] != '.')
+        task_names.push_back(entry.path().filename().string());
+    }
+    std::sort(task_names.begin(), task_names.end());
+  }
+  std::vector<policy::Sample> out;
+  int read = 0;
+  for (const auto& task : task_names) {
+    const auto episodes = tasks::list_episodes(data, task);
+    if (episodes.empty())
+      throw InputError("dataset '" + data.string() + "' has no complete episodes of task '" + task + "'");
+    int used = 0;
+    for (const fs::path& dir : episodes) {
+      if (o.max_episodes >= 0 && used >= o.max_episodes) break;
+      ++used;
+      ++read;
+      const tasks::Episode e = tasks::read_episode(dir);
+      if (e.meta.image_size != o.image_size) {
+        throw InputError("episode '" + dir.string() + "' has images of " + std::to_string(e.meta.image_size) +
+                         " px, the policy expects " + std::to_string(o.image_size));
+      }
+      // the cameras the policy wants, in its order
+      std::vector<size_t> order;
+      for (const auto& cam : o.cameras) {
+        const auto it = std::find(e.meta.cameras.begin(), e.meta.cameras.end(), cam);
+        if (it == e.meta.cameras.end())
+          throw InputError("episode '" + dir.string() + "' has no camera '" + cam + "'");
+        order.push_back(static_cast<size_t>(it - e.meta.cameras.begin()));
+      }
+      for (size_t oi = 0; oi < e.observations.size(); ++oi) {
+        const int frame = e.observations[oi].frame;
+        // the next keyframe after this frame is the target
+        const auto next = std::upper_bound(e.keyframes.begin(), e.keyframes.end(), frame);
+        if (next == e.keyframes.end()) continue;
+        tasks::ObservationImages images = tasks::load_observation(e, oi);
+        policy::Sample s;
+        s.episode = e.meta.index;
+        s.target = e.actions[static_cast<size_t>(next - e.keyframes.begin())];
+        for (size_t ci : order) {
+          s.observation.cameras.push_back(
+              camera_from_disk(e.observations[oi].cameras[ci], images.cameras[ci], o.image_size));
+        }
+        // proprioception: the TCP at the last `history` keyframes up to this frame, oldest first
+        std::vector<int> past;
+        for (int k : e.keyframes) {
+          if (k < frame) past.push_back(k);
+        }
+        past.push_back(frame);
+        const size_t first =
+            past.size() > static_cast<size_t>(o.history) ? past.size() - static_cast<size_t>(o.history) : 0;
+        for (size_t i = first; i < past.size(); ++i) {
+          s.observation.gripper_history.push_back(e.frames[static_cast<size_t>(past[i])].X_WT);
+        }
+        s.observation.gripper_open = e.frames[static_cast<size_t>(frame)].gripper_open;
+        Rng r(seed_hash(e.meta.seed, "instruction", {static_cast<std::uint64_t>(frame)}));
+        s.observation.instruction =
+            e.meta.instructions[static_cast<size_t>(r.below(e.meta.instructions.size()))];
+        s.observation.task = e.meta.task;
+        s.observation.variation = e.meta.variation;
+        out.push_back(std::move(s));
+      }
+    }
+  }
+  if (episodes_read) *episodes_read = read;
+  return out;
+}
+
+policy::Observation observation_from_frames(const std::vector<sim::CameraFrame>& frames,
+                                            const std::vector<sim::Pose>& gripper_history, bool gripper_open,
+                                            const std::string& instruction) {
+  policy::Observation o;
+  for (const sim::CameraFrame& f : frames) {
+    policy::CameraObservation c;
+    c.name = f.camera;
+    c.size = f.size;
+    c.rgb = f.rgb;
+    c.depth = f.depth;
+    c.points_W = f.points_W;
+    o.cameras.push_back(std::move(c));
+  }
+  o.gripper_history = gripper_history;
+  o.gripper_open = gripper_open;
+  o.instruction = instruction;
+  return o;
+}
+
+policy::Vocabulary task_vocabulary() {
+  std::vector<std::string> sentences;
+  for (const tasks::Task* t : tasks::all_tasks()) {
+    for (int v = 0; v < t->variations(); ++v) {
+      for (auto& s : t->instructions(v)) sentences.push_back(s);
+    }
+  }
+  return policy::Vocabulary(sentences);
+}
+
+}  // namespace tudp::eval

@@ -1,0 +1,39 @@
+// Between the task layer's data and the policy's plain observations: training samples from a
+// dataset on disk, observations from rendered camera frames at evaluation, and the instruction
+// vocabulary of every registered task.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "policy/sample.h"
+#include "policy/vocabulary.h"
+#include "sim/renderer.h"
+#include "sim/world.h"
+
+namespace tudp::eval {
+
+struct SampleOptions {
+  std::vector<std::string> tasks;    // empty: every task folder in the dataset
+  std::vector<std::string> cameras;  // in this order; must be stored in the dataset
+  int image_size = 128;
+  int max_episodes = -1;  // per task; -1 = all
+  int history = 3;        // keyframe gripper poses kept
+};
+
+// Every stored observation that has a next keyframe, paired with that keyframe's action. The
+// instruction of each sample is one of its episode's paraphrases, chosen by a hash of (episode seed,
+// frame). Throws InputError naming the dataset, the episode and the file on any problem.
+std::vector<policy::Sample> load_training_samples(const std::filesystem::path& data,
+                                                  const SampleOptions& options, int* episodes_read = nullptr);
+
+// A policy observation of the world now from rendered frames (points straight from the renderer).
+policy::Observation observation_from_frames(const std::vector<sim::CameraFrame>& frames,
+                                            const std::vector<sim::Pose>& gripper_history, bool gripper_open,
+                                            const std::string& instruction);
+
+// The vocabulary of every instruction of every variation of every registered task.
+policy::Vocabulary task_vocabulary();
+
+}  // namespace tudp::eval

@@ -1,0 +1,137 @@
+// The trained policies behind policy.h: TUDP's time-unified iterative denoising and the baseline's
+// DDPM/DDIM sampling, both encoding the observation once per action.
+#include <chrono>
+#include <thread>
+
+#include "policy/algorithms.h"
+#include "policy/data.h"
+#include "policy/policy.h"
+#include "policy/torch_runtime.h"
+#include "policy/trainer.h"
+#include "sim/error.h"
+
+namespace tudp::policy {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+class TorchPolicy : public Policy {
+ public:
+  TorchPolicy(PolicyConfig config, Vocabulary vocabulary, const LoadOptions& o)
+      : c_(std::move(config)), vocab_(std::move(vocabulary)), device_(choose_device(c_.train.device)) {
+    early_ = o.early_termination && c_.tudp.early_termination;
+    iterations_ = o.iterations > 0
+                      ? o.iterations
+                      : (c_.train.method == "tudp" ? c_.tudp.iterations : c_.ddpm.inference_steps);
+  }
+  std::vector<std::string> cameras() const override { return c_.model.cameras; }
+  int image_size() const override { return c_.model.image_size; }
+
+ protected:
+  nn::Batch batch(const Observation& o) const {
+    check_observation(o, c_.model.cameras, c_.model.image_size);
+    return make_batch({&o}, {}, vocab_, c_.model).to(device_);
+  }
+  PolicyConfig c_;
+  Vocabulary vocab_;
+  torch::Device device_;
+  bool early_ = true;
+  int iterations_ = 5;
+};
+
+class TudpPolicy : public TorchPolicy {
+ public:
+  TudpPolicy(PolicyConfig c, Vocabulary v, const LoadOptions& o, nn::TudpNet net)
+      : TorchPolicy(std::move(c), std::move(v), o), net_(std::move(net)) {
+    net_->eval();
+  }
+  std::string name() const override { return "tudp"; }
+  PolicyOutput act(const Observation& o, Seed seed) override {
+    const auto t0 = Clock::now();
+    torch::NoGradGuard g;
+    const nn::Encoded e = net_->encoder(batch(o));
+    at::Generator gen = at::detail::createCPUGenerator(seed.value);
+    torch::Tensor y = c_.tudp.init_normal ? torch::randn({1, 1, nn::kActionDim}, gen)
+                                          : torch::rand({1, 1, nn::kActionDim}, gen) * 2 - 1;
+    y = y.to(device_);
+    torch::Tensor grip;
+    PolicyOutput out;
+    for (int t = 0; t < iterations_; ++t) {
+      auto [eps, gl] = net_->field(e, y);
+      grip = gl;
+      const torch::Tensor next = y - eps;
+      const double step = (next - y).norm().item<double>();
+      y = next;
+      out.iterations = t + 1;
+      if (early_ && step < c_.tudp.delta) break;
+    }
+    const torch::Tensor yc = y.reshape({-1}).cpu(), gc = grip.reshape({-1}).cpu();
+    out.action = to_action(yc.data_ptr<float>(), gc[0].item<float>(), gc[1].item<float>(), c_.model);
+    out.inference_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    return out;
+  }
+
+ private:
+  nn::TudpNet net_;
+};
+
+class DdpmPolicy : public TorchPolicy {
+ public:
+  DdpmPolicy(PolicyConfig c, Vocabulary v, const LoadOptions& o, nn::DdpmNet net)
+      : TorchPolicy(std::move(c), std::move(v), o), net_(std::move(net)) {
+    net_->eval();
+    table_ = alg::alpha_bar_table(c_.ddpm.train_timesteps, nn::kActionDim, 3).to(device_);
+  }
+  std::string name() const override { return "ddpm"; }
+  PolicyOutput act(const Observation& o, Seed seed) override {
+    const auto t0 = Clock::now();
+    torch::NoGradGuard g;
+    const nn::Encoded e = net_->encoder(batch(o));
+    at::Generator gen = at::detail::createCPUGenerator(seed.value);
+    const torch::Tensor x0 = torch::randn({1, 1, nn::kActionDim}, gen).to(device_);
+    auto eps = [&](const torch::Tensor& x, int64_t t) {
+      return net_
+          ->forward(e, x, torch::full({1, 1}, t, torch::TensorOptions().dtype(torch::kLong).device(device_)))
+          .first;
+    };
+    const int steps = std::min(iterations_, c_.ddpm.train_timesteps);
+    const torch::Tensor x = alg::diffusion_sample(eps, x0, steps, table_, gen);
+    const torch::Tensor grip =
+        net_->forward(e, x, torch::zeros({1, 1}, torch::TensorOptions().dtype(torch::kLong).device(device_)))
+            .second;
+    const torch::Tensor xc = x.reshape({-1}).cpu(), gc = grip.reshape({-1}).cpu();
+    PolicyOutput out;
+    out.action = to_action(xc.data_ptr<float>(), gc[0].item<float>(), gc[1].item<float>(), c_.model);
+    out.iterations = steps;
+    out.inference_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+    return out;
+  }
+
+ private:
+  nn::DdpmNet net_;
+  torch::Tensor table_;
+};
+
+}  // namespace
+
+std::unique_ptr<Policy> load_policy(const std::filesystem::path& checkpoint, const LoadOptions& options) {
+  const nlohmann::json meta = read_checkpoint_meta(checkpoint);
+  const std::string method = meta.value("method", "");
+  if (!options.method.empty() && method != options.method) {
+    throw InputError("checkpoint '" + checkpoint.string() + "' is of method '" + method + "', expected '" +
+                     options.method + "'");
+  }
+  PolicyConfig config = config_from_json(meta.at("config"), "checkpoint '" + checkpoint.string() + "'");
+  Vocabulary vocabulary = Vocabulary::from_words(meta.at("vocabulary").get<std::vector<std::string>>());
+  limit_blas_threads();
+  set_torch_threads(config.train.threads > 0
+                        ? config.train.threads
+                        : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+  // the trainer builds the same network and reads the archive into it
+  Trainer trainer(config, vocabulary.size(), choose_device(config.train.device));
+  trainer.load(checkpoint);
+  if (method == "tudp") return std::make_unique<TudpPolicy>(config, vocabulary, options, trainer.tudp_net);
+  return std::make_unique<DdpmPolicy>(config, vocabulary, options, trainer.ddpm_net);
+}
+
+}  // namespace tudp::policy

@@ -1,0 +1,55 @@
+// Internal to policy/ (torch): one training step of either method, shared by train_policy and the
+// benchmark, and the checkpoint format.
+//
+// A checkpoint is one LibTorch archive holding "model" (the parameters), "optimizer" (AdamW's state)
+// and "meta" (JSON: format tag, method, step, the resolved config, the vocabulary, cameras and
+// image size).
+#pragma once
+
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "policy/config.h"
+#include "policy/nn.h"
+#include "policy/vocabulary.h"
+
+namespace tudp::policy {
+
+inline constexpr const char* kCheckpointFormat = "tudp-bench checkpoint 1";
+
+torch::Device choose_device(const std::string& setting);
+
+struct StepLosses {
+  double total = 0, score = 0, noise = 0, gripper = 0;
+  int phase = 2;  // TUDP: 1 discrimination, 2 unified diffusion; the baseline: 0
+};
+
+class Trainer {
+ public:
+  Trainer(const PolicyConfig& config, int vocabulary_size, torch::Device device);
+  // one optimiser step on the rows `rows` of `data` (CPU); `step` seeds the noise and sets the lr
+  StepLosses step(const nn::Batch& data, const torch::Tensor& rows, int step);
+  int phase1_steps() const { return phase1_; }
+
+  void save(const std::filesystem::path& path, int step, const Vocabulary& vocabulary) const;
+  // restores model and optimizer; returns the meta JSON (throws InputError naming the file)
+  nlohmann::json load(const std::filesystem::path& path);
+
+  nn::TudpNet tudp_net{nullptr};
+  nn::DdpmNet ddpm_net{nullptr};
+  torch::Tensor table;  // the baseline's cumulative alphas [T, 9]
+
+ private:
+  PolicyConfig c_;
+  torch::Device device_;
+  std::unique_ptr<torch::optim::AdamW> opt_;
+  int phase1_ = 0;
+};
+
+// Reads a checkpoint's meta without building the model; InputError naming the file when it is
+// missing, truncated or foreign.
+nlohmann::json read_checkpoint_meta(const std::filesystem::path& path);
+
+}  // namespace tudp::policy

@@ -1,0 +1,192 @@
+// Training and loading policies on a small real dataset: learning, checkpoints, resume, bad input.
+#include "policy/train.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "eval/observations.h"
+#include "policy/policy.h"
+#include "sim/error.h"
+#include "tasks/generate.h"
+#include "tests/sim/test_assets.h"
+
+namespace tudp::policy {
+namespace {
+
+namespace fs = std::filesystem;
+
+// 10 scripted demos of open_drawer, front and wrist cameras at 64 px, made once for the suite
+const fs::path& dataset() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("tudp_train_test_data_" + std::to_string(getpid()));
+    tasks::GenerateOptions o;
+    o.out = d;
+    o.urdf = testing::panda_urdf();
+    o.tasks = {"open_drawer"};
+    o.episodes = 10;
+    o.workers = 2;
+    o.write.image_size = 64;
+    o.write.cameras = {"front", "wrist"};
+    o.progress = false;
+    tasks::generate_demos(o);
+    return d;
+  }();
+  return dir;
+}
+
+PolicyConfig small_config(const std::string& method, int steps) {
+  PolicyConfig c;
+  c.model.cameras = {"front", "wrist"};
+  c.model.image_size = 64;
+  c.model.encoder_size = 32;
+  c.train.method = method;
+  c.train.steps = steps;
+  c.train.batch = 16;
+  c.train.lr = 1e-3;
+  c.train.checkpoint_every = 1000000;
+  c.train.log_every = 5;
+  c.train.threads = 2;
+  c.train.device = "cpu";
+  return c;
+}
+
+std::vector<Sample> samples() {
+  eval::SampleOptions o;
+  o.cameras = {"front", "wrist"};
+  o.image_size = 64;
+  return eval::load_training_samples(dataset(), o);
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("tudp_train_test_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+// the median distance (m) between predicted and demonstrated keyframe positions on the samples
+double median_error(Policy& p, const std::vector<Sample>& data) {
+  std::vector<double> errors;
+  for (size_t i = 0; i < data.size(); ++i) {
+    errors.push_back((p.act(data[i].observation, Seed{i}).action.position - data[i].target.position).norm());
+  }
+  std::nth_element(errors.begin(), errors.begin() + static_cast<long>(errors.size() / 2), errors.end());
+  return errors[errors.size() / 2];
+}
+
+TEST(TrainTest, LearnsTheKeyframePositionsOfTenDemos) {
+  const auto data = samples();
+  ASSERT_GE(data.size(), 30U) << "10 demos of 3 keyframes";
+  // the baseline: 400 steps
+  TrainOptions o;
+  o.out = scratch("learn_ddpm");
+  o.progress = false;
+  const TrainReport d = train_policy(data, eval::task_vocabulary(), small_config("ddpm", 400), o);
+  EXPECT_LT(d.last_loss, 0.5 * d.first_loss) << "the loss falls: " << d.first_loss << " -> " << d.last_loss;
+  EXPECT_LT(median_error(*load_policy(d.checkpoint), data), 0.02)
+      << "the baseline's median keyframe position error";
+  // TUDP learns its field more slowly (see the notes of issue 6): 600 steps, 10 iterations
+  PolicyConfig c = small_config("tudp", 600);
+  c.train.lr = 3e-3;
+  c.tudp.phase1_fraction = 0.2;
+  c.tudp.iterations = 10;
+  o.out = scratch("learn_tudp");
+  const TrainReport t = train_policy(data, eval::task_vocabulary(), c, o);
+  EXPECT_LT(t.last_loss, 0.8 * t.first_loss)
+      << "phase 2's loss falls: " << t.first_loss << " -> " << t.last_loss;
+  EXPECT_LT(median_error(*load_policy(t.checkpoint), data), 0.07) << "TUDP's median keyframe position error";
+}
+
+TEST(TrainTest, SaveLoadGivesIdenticalOutputsAndResumeEqualsOneRun) {
+  const auto data = samples();
+  const auto vocab = eval::task_vocabulary();
+  for (const std::string method : {"tudp", "ddpm"}) {
+    TrainOptions whole;
+    whole.out = scratch("whole_" + method);
+    whole.progress = false;
+    const TrainReport a = train_policy(data, vocab, small_config(method, 12), whole);
+    // a run stopped after step 7 (its last checkpoint at step 6), then resumed
+    PolicyConfig c = small_config(method, 12);
+    c.train.checkpoint_every = 3;
+    TrainOptions part = whole;
+    part.out = scratch("part_" + method);
+    part.stop_after = 7;
+    train_policy(data, vocab, c, part);
+    part.stop_after = -1;
+    part.resume = true;
+    const TrainReport b = train_policy(data, vocab, c, part);
+    EXPECT_EQ(b.steps, 6);
+    auto pa = load_policy(a.checkpoint), pa2 = load_policy(a.checkpoint), pb = load_policy(b.checkpoint);
+    const Observation& o = data[3].observation;
+    const auto x = pa->act(o, Seed{42}).action.to_array(), y = pa2->act(o, Seed{42}).action.to_array();
+    const auto z = pb->act(o, Seed{42}).action.to_array();
+    EXPECT_EQ(x, y) << method << ": the same checkpoint and seed give the same action";
+    EXPECT_EQ(x, z) << method << ": the resumed run equals the uninterrupted one";
+    EXPECT_NE(x, pa->act(o, Seed{43}).action.to_array()) << method << ": another seed, another draw";
+  }
+}
+
+TEST(TrainTest, BadInputIsRefusedWithTheShapes) {
+  const auto data = samples();
+  TrainOptions o;
+  o.out = scratch("bad");
+  o.progress = false;
+  const TrainReport r = train_policy(data, eval::task_vocabulary(), small_config("tudp", 2), o);
+  auto p = load_policy(r.checkpoint);
+  Observation missing = data[0].observation;
+  missing.cameras.pop_back();
+  try {
+    p->act(missing, Seed{1});
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("1 cameras, expected 2"), std::string::npos) << e.what();
+  }
+  Observation small = data[0].observation;
+  small.cameras[0].size = 32;
+  small.cameras[0].rgb.resize(32 * 32 * 3);
+  try {
+    p->act(small, Seed{1});
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("expected 64x64"), std::string::npos) << e.what();
+  }
+  // checkpoints: of another method, truncated, foreign
+  LoadOptions want_ddpm;
+  want_ddpm.method = "ddpm";
+  EXPECT_THROW(load_policy(r.checkpoint, want_ddpm), InputError);
+  const fs::path cut = o.out / "cut.ckpt";
+  fs::copy_file(r.checkpoint, cut);
+  fs::resize_file(cut, fs::file_size(cut) / 2);
+  try {
+    load_policy(cut);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(cut.string()), std::string::npos) << e.what();
+  }
+  const fs::path foreign = o.out / "foreign.ckpt";
+  std::ofstream(foreign) << "not a checkpoint";
+  EXPECT_THROW(load_policy(foreign), InputError);
+  EXPECT_THROW(load_policy(o.out / "missing.ckpt"), InputError);
+}
+
+TEST(TrainTest, EarlyTerminationReportsTheIterationsUsed) {
+  const auto data = samples();
+  TrainOptions o;
+  o.out = scratch("early");
+  o.progress = false;
+  const TrainReport r = train_policy(data, eval::task_vocabulary(), small_config("tudp", 200), o);
+  LoadOptions many;
+  many.iterations = 50;
+  auto early = load_policy(r.checkpoint, many);
+  many.early_termination = false;
+  auto full = load_policy(r.checkpoint, many);
+  const PolicyOutput a = early->act(data[0].observation, Seed{5}),
+                     b = full->act(data[0].observation, Seed{5});
+  EXPECT_EQ(b.iterations, 50);
+  EXPECT_LT(a.iterations, 50) << "the field's steps fall below delta before 50 iterations";
+  EXPECT_GE(a.iterations, 1);
+}
+
+}  // namespace
+}  // namespace tudp::policy

@@ -1,0 +1,108 @@
+// `tudp-bench train`: TUDP or the baseline on a dataset of demos; `tudp-bench bench policy`: training
+// step and inference times.
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "eval/machine.h"
+#include "eval/observations.h"
+#include "policy/config.h"
+#include "policy/train.h"
+#include "sim/error.h"
+#include "tasks/registry.h"
+#include "tools/commands.h"
+
+namespace tudp::tools {
+namespace {
+
+struct TrainArgs {
+  std::string data, out, method = "tudp", config, tasks;
+  int steps = 0;
+  bool resume = false;
+};
+
+std::vector<std::string> names(const std::string& list) {
+  std::vector<std::string> out;
+  if (list.empty()) return out;
+  for (const tasks::Task* t : tasks::select_tasks(list)) out.push_back(t->name());
+  return out;
+}
+
+int run_train(const TrainArgs& a) {
+  policy::PolicyConfig c = a.config.empty() ? policy::PolicyConfig{} : policy::load_config_file(a.config);
+  c.train.method = a.method;
+  if (a.steps > 0) c.train.steps = a.steps;
+  policy::validate(c, "the training config");
+  eval::SampleOptions so;
+  so.tasks = names(a.tasks);
+  so.cameras = c.model.cameras;
+  so.image_size = c.model.image_size;
+  so.history = c.model.history;
+  int episodes = 0;
+  const auto samples = eval::load_training_samples(a.data, so, &episodes);
+  std::cout << "training " << c.train.method << " on " << samples.size() << " samples from " << episodes
+            << " episodes of " << a.data << "\n";
+  policy::TrainOptions o;
+  o.out = a.out;
+  o.resume = a.resume;
+  const policy::TrainReport r = policy::train_policy(samples, eval::task_vocabulary(), c, o);
+  std::cout << r.steps << " steps in " << r.wall_s << " s (" << r.ms_per_step << " ms/step on " << r.device
+            << "); loss " << r.first_loss << " -> " << r.last_loss << "; checkpoint " << r.checkpoint.string()
+            << "\n";
+  return 0;
+}
+
+int run_bench_policy(bool as_json) {
+  policy::PolicyConfig c;
+  const std::vector<int> ns = {1, 2, 5, 10, 25, 100};
+  nlohmann::json j = {{"benchmark", "policy"},
+                      {"batch", c.train.batch},
+                      {"cameras", c.model.cameras.size()},
+                      {"image_size", c.model.image_size},
+                      {"encoder_size", c.model.encoder_size},
+                      {"width", c.model.width}};
+  for (const std::string method : {"tudp", "ddpm"}) {
+    c.train.method = method;
+    const policy::PolicyTimings t = policy::time_policy(c, ns, 5);
+    j["train_step_ms_" + method] = t.train_step_ms;
+    for (const auto& [n, ms] : t.infer_ms) j["infer_ms_" + method + "_" + std::to_string(n)] = ms;
+  }
+  const eval::Machine m = eval::describe_machine();
+  j["machine"] = {{"cpu", m.cpu}, {"cores", m.cores}, {"memory_gib", m.memory_gib}, {"os", m.os}};
+  if (as_json) {
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << "train step (batch " << c.train.batch << "): tudp " << j["train_step_ms_tudp"]
+              << " ms, ddpm " << j["train_step_ms_ddpm"] << " ms\n";
+    for (int n : ns) {
+      std::cout << "  N = " << n << ": tudp " << j["infer_ms_tudp_" + std::to_string(n)] << " ms, ddpm "
+                << j["infer_ms_ddpm_" + std::to_string(n)] << " ms\n";
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_train_command(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand("train", "train TUDP or the time-varying diffusion baseline on a dataset");
+  auto a = std::make_shared<TrainArgs>();
+  cmd->add_option("--data", a->data, "dataset folder (tudp-bench demos --out)")->required();
+  cmd->add_option("--method", a->method, "tudp or ddpm")->check(CLI::IsMember({"tudp", "ddpm"}));
+  cmd->add_option("--config", a->config, "a YAML file over the default settings");
+  cmd->add_option("--steps", a->steps, "training steps (overrides the config)")
+      ->check(CLI::Range(1, 100000000));
+  cmd->add_option("--tasks", a->tasks, "a,b or all (default: every task in the dataset)");
+  cmd->add_option("--out", a->out, "run folder: checkpoints, curve.csv, config.json")->required();
+  cmd->add_flag("--resume", a->resume, "continue from OUT/last.ckpt");
+  cmd->callback([&action, a] { action = [a] { return run_train(*a); }; });
+}
+
+void add_bench_policy(CLI::App* bench, Action& action) {
+  auto* cmd = bench->add_subcommand("policy", "training step and inference times of TUDP and the baseline");
+  auto as_json = std::make_shared<bool>(false);
+  cmd->add_flag("--json", *as_json, "print one JSON object");
+  cmd->callback([&action, as_json] { action = [as_json] { return run_bench_policy(*as_json); }; });
+}
+
+}  // namespace tudp::tools
