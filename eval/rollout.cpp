@@ -1,0 +1,317 @@
+#include "eval/rollout.h"
+
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <set>
+#include <thread>
+
+#include "eval/observations.h"
+#include "policy/policy.h"
+#include "sim/error.h"
+#include "sim/renderer.h"
+#include "tasks/dataset.h"
+#include "tasks/env.h"
+#include "tasks/registry.h"
+
+namespace tudp::eval {
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct Job {
+  std::string task;
+  int episode = 0;
+  int repeat = 0;
+};
+
+std::vector<std::string> setting_cameras(const std::string& setting) {
+  if (setting == "single") return {"front"};
+  return sim::default_camera_names();
+}
+
+std::string method_of(const EvalOptions& o, const policy::Policy* p) {
+  if (o.policy == "oracle" || o.policy == "random") return o.policy;
+  return p->name();
+}
+
+EpisodeRecord blank_record(const EvalOptions& o, const std::string& method, const Job& j) {
+  EpisodeRecord r;
+  r.run = o.out.filename().string();
+  r.method = method;
+  r.label = o.label.empty() ? method : o.label;
+  r.setting = o.setting;
+  r.group = o.group;
+  r.params = o.params;
+  r.task = j.task;
+  r.episode = j.episode;
+  r.repeat = j.repeat;
+  return r;
+}
+
+// a random action: a position in the workspace, a uniformly random orientation, random bits
+sim::Action random_action(const sim::Workspace& w, Rng& rng) {
+  sim::Action a;
+  for (int i = 0; i < 3; ++i) a.position[i] = rng.uniform(w.lo[i], w.hi[i]);
+  sim::Quat q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+  a.quat_xyzw = sim::quat_to_xyzw(q.normalized());
+  a.gripper_open = rng.uniform() < 0.5 ? 1.0 : 0.0;
+  a.ignore_collisions = rng.uniform() < 0.5 ? 1.0 : 0.0;
+  return a;
+}
+
+// one episode of one job in a worker's environment
+EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& env, policy::Policy* policy,
+                          sim::Renderer* renderer, const sim::CameraRig& rig) {
+  const auto t0 = Clock::now();
+  const tasks::Task& task = env.task();
+  EpisodeRecord r = blank_record(o, method_of(o, policy), job);
+  const Seed seed = tasks::episode_seed(o.base_seed, job.task, tasks::Split::kTest, job.episode);
+  r.seed = seed;
+  r.variation = tasks::episode_variation(seed, task.variations());
+  const tasks::EpisodeInfo info = env.reset(r.variation, seed);
+  r.instruction = info.instructions.front();
+  auto finish = [&](bool success, Failure f) {
+    r.success = success;
+    r.failure = success ? Failure::kNone : f;
+    for (const auto& c : env.evaluate().conditions) r.conditions.push_back({c.name, c.met});
+    r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    return r;
+  };
+  if (!info.placed) return finish(false, Failure::kPlanning);
+  sim::World& world = env.world();
+  std::vector<sim::Pose> history = {world.tcp_pose()};
+  const std::vector<tasks::Waypoint> script =
+      o.policy == "oracle" ? task.waypoints(world, env.scene()) : std::vector<tasks::Waypoint>{};
+  Rng noise(seed_hash(seed, "random policy", {static_cast<std::uint64_t>(job.repeat)}));
+  std::vector<sim::CameraFrame> frames;
+  for (int step = 0; step < o.max_steps; ++step) {
+    sim::Action a;
+    sim::MoveOptions move;
+    int iterations = 0;
+    double ms = 0;
+    if (o.policy == "oracle") {
+      if (step >= static_cast<int>(script.size())) break;
+      const tasks::Waypoint& w = script[static_cast<size_t>(step)];
+      a = sim::Action::from_pose(w.refine ? w.refine(world) : w.X_WT, w.gripper_open, w.ignore_collisions);
+      move.linear = w.linear;
+    } else if (o.policy == "random") {
+      a = random_action(env.config().motion.workspace, noise);
+    } else {
+      renderer->render(world, rig, frames);
+      const std::vector<sim::Pose> last(
+          history.end() - std::min<std::ptrdiff_t>(3, static_cast<std::ptrdiff_t>(history.size())),
+          history.end());
+      const policy::Observation obs =
+          observation_from_frames(frames, last, world.gripper_opening() > 0.95 * 0.08, r.instruction);
+      const policy::PolicyOutput out = policy->act(
+          obs, seed_hash(seed, "policy",
+                         {static_cast<std::uint64_t>(job.repeat), static_cast<std::uint64_t>(step)}));
+      a = out.action;
+      iterations = out.iterations;
+      ms = out.inference_ms;
+    }
+    const sim::ActionResult res = env.step(a, {}, move, /*stop_on_success=*/true);
+    r.actions.push_back(a.to_array());
+    r.iterations_used.push_back(iterations);
+    r.inference_ms.push_back(ms);
+    r.steps = step + 1;
+    history.push_back(world.tcp_pose());
+    if (env.evaluate().success) return finish(true, Failure::kNone);
+    // PerAct: an invalid action or a failed plan ends the episode; a physics fault too
+    if (res.failure == sim::MotionFailure::kInvalidAction) return finish(false, Failure::kInvalidAction);
+    if (res.failure == sim::MotionFailure::kUnreachable || res.failure == sim::MotionFailure::kNoPath) {
+      return finish(false, Failure::kPlanning);
+    }
+    if (res.failure == sim::MotionFailure::kPhysicsFault) return finish(false, Failure::kPhysicsFault);
+  }
+  if (o.policy == "oracle") {
+    // the scripted expert's tail: physics settles what the last waypoint set in motion
+    for (int k = 0; k < 240 && !env.evaluate().success; ++k) {
+      world.step();
+      env.task().update(world, env.scene());
+    }
+    if (env.evaluate().success) return finish(true, Failure::kNone);
+  }
+  return finish(false, Failure::kMaxSteps);
+}
+
+fs::path marker_path(const fs::path& out, const Job& j) {
+  return out / (".working." + j.task + "." + std::to_string(j.episode) + "." + std::to_string(j.repeat));
+}
+
+int run_worker(const EvalOptions& o, const std::vector<Job>& jobs, int worker, int workers) {
+  const auto robot = std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(o.urdf));
+  std::unique_ptr<policy::Policy> policy;
+  std::unique_ptr<sim::Renderer> renderer;
+  sim::CameraRig policy_rig;
+  if (o.policy != "oracle" && o.policy != "random") {
+    policy::LoadOptions lo;
+    lo.iterations = o.iterations;
+    lo.early_termination = o.early_termination;
+    policy = policy::load_policy(o.policy, lo);
+    policy_rig = sim::make_camera_rig(policy->cameras(), policy->image_size());
+    renderer = std::make_unique<sim::Renderer>();
+  }
+  std::map<std::string, std::unique_ptr<tasks::TaskEnv>> envs;
+  for (size_t j = static_cast<size_t>(worker); j < jobs.size(); j += static_cast<size_t>(workers)) {
+    const Job& job = jobs[j];
+    auto& env = envs[job.task];
+    if (!env) env = std::make_unique<tasks::TaskEnv>(tasks::find_task(job.task), robot);
+    if (renderer) renderer->load(env->world());
+    std::ofstream(marker_path(o.out, job)) << getpid() << "\n";
+    append_record(o.out / "episodes.jsonl",
+                  run_episode(o, job, *env, policy.get(), renderer.get(), policy_rig));
+    fs::remove(marker_path(o.out, job));
+  }
+  return 0;
+}
+
+int count_lines(const fs::path& file) {
+  std::ifstream in(file);
+  int n = 0;
+  for (std::string line; std::getline(in, line);) n += line.empty() ? 0 : 1;
+  return n;
+}
+
+}  // namespace
+
+EvalSummary run_evaluation(const EvalOptions& o) {
+  if (o.setting != "multi" && o.setting != "single")
+    throw InputError("--setting must be multi or single, not '" + o.setting + "'");
+  if (o.episodes < 1 || o.repeats < 1 || o.max_steps < 1 || o.workers < 1) {
+    throw InputError("--episodes, --repeats, --max-steps and --workers must be at least 1");
+  }
+  for (const auto& t : o.tasks) tasks::find_task(t);
+  std::string method = o.policy;
+  if (o.policy != "oracle" && o.policy != "random") {
+    // the checkpoint is validated here, before any work
+    policy::LoadOptions lo;
+    lo.iterations = o.iterations;
+    auto p = policy::load_policy(o.policy, lo);
+    method = p->name();
+    const auto want = setting_cameras(o.setting);
+    if (p->cameras() != want) {
+      throw InputError("checkpoint '" + o.policy + "' was trained on " + std::to_string(p->cameras().size()) +
+                       " camera(s); the " + o.setting + " setting gives " + std::to_string(want.size()));
+    }
+  }
+  fs::create_directories(o.out);
+  const fs::path records = o.out / "episodes.jsonl";
+  // resume: every recorded episode is skipped; a corrupt line is reported and its episode rerun
+  std::set<RecordKey> done;
+  EvalSummary s;
+  if (fs::exists(records)) {
+    const RecordFile f = read_records(records);
+    for (const auto& p : f.problems)
+      std::fprintf(stderr, "eval: skipping a corrupt record: %s\n", p.str().c_str());
+    for (const auto& r : f.records) done.insert(record_key(r));
+  }
+  std::vector<Job> jobs;
+  for (const auto& t : o.tasks) {
+    for (int k = 0; k < o.episodes; ++k) {
+      for (int rep = 0; rep < o.repeats; ++rep) {
+        Job j{t, k, rep};
+        EpisodeRecord probe = blank_record(o, method, j);
+        if (done.count(record_key(probe))) {
+          ++s.recorded_before;
+        } else {
+          jobs.push_back(j);
+        }
+      }
+    }
+  }
+  {
+    json cfg = {{"policy", o.policy},
+                {"method", method},
+                {"tasks", o.tasks},
+                {"setting", o.setting},
+                {"episodes", o.episodes},
+                {"repeats", o.repeats},
+                {"max_steps", o.max_steps},
+                {"iterations", o.iterations},
+                {"early_termination", o.early_termination},
+                {"base_seed", o.base_seed.value},
+                {"label", o.label},
+                {"group", o.group},
+                {"params", o.params}};
+    std::ofstream(o.out / "config.json") << cfg.dump(2) << "\n";
+  }
+  const auto t0 = Clock::now();
+  const int total = static_cast<int>(jobs.size()) + s.recorded_before;
+  std::vector<Job> round = jobs;
+  while (!round.empty()) {
+    const int workers = std::min<int>(o.workers, static_cast<int>(round.size()));
+    std::fflush(nullptr);
+    for (int w = 0; w < workers; ++w) {
+      const pid_t pid = fork();
+      if (pid < 0) throw InputError("cannot start an evaluation worker (fork failed)");
+      if (pid == 0) {
+        prctl(PR_SET_PDEATHSIG, SIGKILL);
+        int rc = 1;
+        try {
+          rc = run_worker(o, round, w, workers);
+        } catch (const std::exception& e) {
+          std::fprintf(stderr, "\neval worker %d: %s\n", w, e.what());
+        }
+        std::fflush(nullptr);
+        _exit(rc);
+      }
+    }
+    for (int running = workers; running > 0;) {
+      int status = 0;
+      if (waitpid(-1, &status, WNOHANG) > 0) {
+        --running;
+        continue;
+      }
+      if (o.progress) {
+        const int n = count_lines(records);
+        const double el = std::chrono::duration<double>(Clock::now() - t0).count();
+        const double rate = (n - s.recorded_before) / std::max(el, 1e-9);
+        std::fprintf(stderr, "\reval %d/%d episodes  %.2f/min  ETA %.0fs   ", n, total, 60 * rate,
+                     rate > 0 ? (total - n) / rate : 0.0);
+        std::fflush(stderr);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    // what did not finish: a crashed worker's episode is a physics fault, the rest run again
+    std::set<RecordKey> now;
+    for (const auto& r : read_records(records).records) now.insert(record_key(r));
+    std::vector<Job> next;
+    for (const Job& j : round) {
+      EpisodeRecord probe = blank_record(o, method, j);
+      if (now.count(record_key(probe))) continue;
+      if (fs::exists(marker_path(o.out, j))) {
+        probe.failure = Failure::kPhysicsFault;
+        probe.seed = tasks::episode_seed(o.base_seed, j.task, tasks::Split::kTest, j.episode);
+        append_record(records, probe);
+        fs::remove(marker_path(o.out, j));
+      } else {
+        next.push_back(j);
+      }
+    }
+    if (next.size() == round.size())
+      throw InputError("evaluation workers exited without progress (see above)");
+    round = next;
+  }
+  if (o.progress) std::fprintf(stderr, "\n");
+  for (const auto& r : read_records(records).records) {
+    ++s.episodes;
+    s.successes += r.success ? 1 : 0;
+  }
+  s.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  s.episodes_per_min = s.wall_s > 0 ? 60.0 * static_cast<double>(jobs.size()) / s.wall_s : 0.0;
+  return s;
+}
+
+}  // namespace tudp::eval

@@ -1,0 +1,47 @@
+// Evaluation rollouts (PROTOCOL.md, "Evaluation protocol"): per task the test-split episodes, at
+// most `max_steps` keyframe steps each, success if the task's condition holds after any step (the
+// episode ends there). Policies: a checkpoint, the scripted expert on the test seeds ("oracle"), or
+// random workspace poses ("random"). Observations are rendered only for a checkpoint policy.
+//
+// One record per episode is appended to RUN/episodes.jsonl as the episode ends; a rerun skips what is
+// recorded. Workers are processes; a record's content (all but its timings) does not depend on their
+// number. An episode whose worker crashes is recorded as a physics fault, never the batch.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "eval/records.h"
+#include "sim/rng.h"
+
+namespace tudp::eval {
+
+struct EvalOptions {
+  std::string policy;  // a checkpoint file, "oracle" or "random"
+  std::vector<std::string> tasks;
+  std::string setting = "multi";  // multi: 4 cameras; single: the front camera
+  int episodes = 25;              // test episodes per task
+  int repeats = 1;                // with different policy-noise seeds
+  int max_steps = 25;
+  int iterations = 0;  // > 0 overrides the checkpoint's N or K
+  bool early_termination = true;
+  int workers = 1;
+  Seed base_seed{0};  // the dataset's base seed: test episodes are its test split
+  std::filesystem::path out;
+  std::filesystem::path urdf;
+  std::string label;  // the row's name in reports (default: from the policy)
+  std::string group;  // ablation family ("" = main)
+  nlohmann::json params = nlohmann::json::object();
+  bool progress = true;
+};
+
+struct EvalSummary {
+  int episodes = 0, recorded_before = 0, successes = 0;
+  double wall_s = 0, episodes_per_min = 0;
+};
+
+EvalSummary run_evaluation(const EvalOptions& options);
+
+}  // namespace tudp::eval

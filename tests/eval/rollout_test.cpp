@@ -1,0 +1,150 @@
+// Evaluation rollouts: the references behave as references, records survive a kill, and do not
+// depend on the number of workers.
+#include "eval/rollout.h"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <map>
+#include <thread>
+
+#include "sim/error.h"
+#include "tasks/registry.h"
+#include "tests/sim/test_assets.h"
+
+namespace tudp::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path p =
+      fs::temp_directory_path() / ("tudp_rollout_test_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+EvalOptions options(const std::string& policy, const fs::path& out, int episodes, int workers) {
+  EvalOptions o;
+  o.policy = policy;
+  for (const tasks::Task* t : tasks::all_tasks()) o.tasks.push_back(t->name());
+  o.episodes = episodes;
+  o.workers = workers;
+  o.out = out;
+  o.urdf = testing::panda_urdf();
+  o.progress = false;
+  return o;
+}
+
+// the records without their timings, keyed and sorted: what must not depend on workers or kills
+std::map<RecordKey, nlohmann::json> contents(const fs::path& run) {
+  std::map<RecordKey, nlohmann::json> out;
+  const RecordFile f = read_records(run / "episodes.jsonl");
+  EXPECT_TRUE(f.problems.empty());
+  for (const auto& r : f.records) {
+    nlohmann::json j = r;
+    j.erase("wall_s");
+    j.erase("inference_ms");
+    EXPECT_TRUE(out.emplace(record_key(r), j).second) << "a duplicate record";
+  }
+  return out;
+}
+
+TEST(RolloutTest, OracleSucceedsOnEveryTaskAndRandomAlmostNever) {
+  const fs::path o = scratch("oracle"), r = scratch("random");
+  run_evaluation(options("oracle", o, 10, 2));
+  run_evaluation(options("random", r, 4, 2));
+  std::map<std::string, std::pair<int, int>> oracle, random;  // task -> (successes, episodes)
+  for (const auto& rec : read_records(o / "episodes.jsonl").records) {
+    oracle[rec.task].first += rec.success;
+    ++oracle[rec.task].second;
+  }
+  int random_successes = 0, random_episodes = 0;
+  for (const auto& rec : read_records(r / "episodes.jsonl").records) {
+    random_successes += rec.success;
+    ++random_episodes;
+    EXPECT_EQ(rec.method, "random");
+  }
+  ASSERT_EQ(oracle.size(), tasks::all_tasks().size());
+  for (const auto& [task, c] : oracle) {
+    EXPECT_EQ(c.second, 10) << task;
+    EXPECT_GE(c.first, 10) << task << ": the scripted expert on the test seeds";
+  }
+  EXPECT_EQ(random_episodes, 4 * static_cast<int>(tasks::all_tasks().size()));
+  EXPECT_LE(random_successes, 1) << "random workspace poses solve almost nothing";
+  fs::remove_all(o);
+  fs::remove_all(r);
+}
+
+TEST(RolloutTest, RecordsDoNotDependOnWorkersAndSurviveAKill) {
+  const fs::path one = scratch("one"), two = scratch("two"), killed = scratch("killed");
+  EvalOptions a = options("oracle", one, 4, 1);
+  a.tasks = {"open_drawer", "push_buttons", "turn_tap"};
+  EvalOptions b = a, k = a;
+  b.out = two;
+  b.workers = 2;
+  k.out = killed;
+  k.workers = 2;
+  run_evaluation(a);
+  run_evaluation(b);
+  const auto reference = contents(one);
+  EXPECT_EQ(reference.size(), 12U);
+  auto rename_runs = [](std::map<RecordKey, nlohmann::json> m) {
+    std::map<std::tuple<std::string, int, int>, nlohmann::json> out;  // the run name differs by folder
+    for (auto& [key, j] : m) {
+      j.erase("run");
+      out[{key.task, key.episode, key.repeat}] = j;
+    }
+    return out;
+  };
+  EXPECT_EQ(rename_runs(contents(two)), rename_runs(reference)) << "1 and 2 workers give other records";
+  // killed after the first records, then rerun
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    run_evaluation(k);
+    _exit(0);
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  while ((!fs::exists(killed / "episodes.jsonl") || fs::file_size(killed / "episodes.jsonl") == 0) &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(60)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(child, SIGKILL);
+  int status = 0;
+  waitpid(child, &status, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  const size_t before = read_records(killed / "episodes.jsonl").records.size();
+  EXPECT_LT(before, 12U) << "the kill came too late to test anything";
+  run_evaluation(k);
+  EXPECT_EQ(rename_runs(contents(killed)), rename_runs(reference))
+      << "a killed and rerun eval gives other records";
+  fs::remove_all(one);
+  fs::remove_all(two);
+  fs::remove_all(killed);
+}
+
+TEST(RolloutTest, BadInputIsNamed) {
+  EvalOptions o = options("oracle", scratch("bad"), 1, 1);
+  o.tasks = {"no_such_task"};
+  try {
+    run_evaluation(o);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no_such_task"), std::string::npos) << e.what();
+  }
+  o.tasks = {"open_drawer"};
+  o.policy = (scratch("bad") / "missing.ckpt").string();
+  try {
+    run_evaluation(o);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.ckpt"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace tudp::eval
