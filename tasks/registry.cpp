@@ -14,6 +14,7 @@ std::unique_ptr<Task> make_push_buttons();
 std::unique_ptr<Task> make_slide_block_to_color_target();
 std::unique_ptr<Task> make_stack_blocks();
 std::unique_ptr<Task> make_close_jar();
+std::unique_ptr<Task> make_meat_off_grill();
 
 namespace {
 
@@ -25,6 +26,7 @@ std::vector<std::unique_ptr<Task>> make_all() {
   v.push_back(make_slide_block_to_color_target());
   v.push_back(make_stack_blocks());
   v.push_back(make_close_jar());
+  v.push_back(make_meat_off_grill());
   return v;
 }
 
