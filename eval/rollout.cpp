@@ -35,11 +35,6 @@ struct Job {
   int repeat = 0;
 };
 
-std::vector<std::string> setting_cameras(const std::string& setting) {
-  if (setting == "single") return {"front"};
-  return sim::default_camera_names();
-}
-
 std::string method_of(const EvalOptions& o, const policy::Policy* p) {
   if (o.policy == "oracle" || o.policy == "random") return o.policy;
   return p->name();
@@ -185,6 +180,11 @@ int count_lines(const fs::path& file) {
 }
 
 }  // namespace
+
+std::vector<std::string> setting_cameras(const std::string& setting) {
+  if (setting == "single") return {"front"};
+  return sim::default_camera_names();
+}
 
 EvalSummary run_evaluation(const EvalOptions& o) {
   if (o.setting != "multi" && o.setting != "single")

@@ -44,4 +44,7 @@ struct EvalSummary {
 
 EvalSummary run_evaluation(const EvalOptions& options);
 
+// the cameras of a setting: multi, the four of PROTOCOL.md; single, the front camera
+std::vector<std::string> setting_cameras(const std::string& setting);
+
 }  // namespace tudp::eval

@@ -1,69 +1,230 @@
-// `tudp-bench run`: the main job. It runs every stage of the pipeline that exists so far and says
-// plainly which stages do not exist yet; it never pretends to have run them.
+// `tudp-bench run [--preset quick|paper|FILE] [--out DIR]`, the main job, and
+// `tudp-bench sweep PLAN.yaml --out DIR`: both execute a plan (eval/sweep.h): the scripted demos,
+// one training per distinct training config, the evaluations, the report. Each job runs in a child
+// process of this binary (`sweep PLAN --stage S --job I`, the command a Slurm array task runs too), so
+// a crash costs one job, and this process never starts torch's thread pools before it forks. Every
+// stage is resumable: running the same command again continues where a killed run stopped.
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 
 #include "eval/machine.h"
-#include "sim/bench_physics.h"
-#include "sim/egl_context.h"
+#include "eval/report.h"
+#include "eval/sweep.h"
+#include "presets.h"
 #include "sim/error.h"
 #include "tools/commands.h"
 
 namespace tudp::tools {
 namespace {
 
-int run_main(const std::filesystem::path& out) {
-  const auto t0 = std::chrono::steady_clock::now();
-  std::filesystem::create_directories(out);
-  nlohmann::json summary;
-  summary["machine"] = eval::machine_summary(eval::describe_machine());
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
 
-  std::cout << "[1/2] headless renderer\n";
-  try {
-    const auto ctx = sim::EglContext::create();
-    summary["renderer"] = ctx->info().gl_renderer + " via EGL " + ctx->info().platform;
-    std::cout << "      " << summary["renderer"].get<std::string>() << "\n";
-  } catch (const InputError& e) {
-    summary["renderer"] = std::string("unavailable: ") + e.what();
-    std::cout << "      unavailable: " << e.what() << "\n";
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// a preset by name (the embedded copies of eval/presets/) or a plan file
+eval::Plan load_named_plan(const std::string& name) {
+  if (name == "quick") return eval::parse_plan(presets::kQuick, "'quick'");
+  if (name == "paper") return eval::parse_plan(presets::kPaper, "'paper'");
+  if (!fs::exists(name)) throw InputError("preset '" + name + "' is neither quick, paper nor an existing YAML plan file");
+  return eval::load_plan_file(name);
+}
+
+fs::path urdf_path() { return assets_dir() / "panda" / "panda.urdf"; }
+
+// OUT/plan.yaml holds the plan a run directory belongs to; a different plan is refused, not mixed in
+fs::path claim_run_dir(const eval::Plan& plan, const fs::path& out) {
+  fs::create_directories(out);
+  const fs::path file = out / "plan.yaml";
+  if (fs::exists(file)) {
+    std::ifstream in(file);
+    std::stringstream s;
+    s << in.rdbuf();
+    if (s.str() != plan.text)
+      throw InputError("run directory '" + out.string() + "' holds another plan (" + file.string() +
+                       " differs from plan " + plan.source + "); choose another --out or remove it");
+    return file;
   }
+  const fs::path tmp = out / "plan.yaml.tmp";
+  std::ofstream(tmp) << plan.text;
+  fs::rename(tmp, file);
+  return file;
+}
 
-  std::cout << "[2/2] physics: the Panda and 20 boxes on the table\n";
-  sim::PhysicsBenchOptions options;
-  options.urdf = assets_dir() / "panda" / "panda.urdf";
-  const sim::PhysicsBenchResult r = sim::bench_physics(options);
-  summary["physics"] = {{"steps_per_s", r.steps_per_s},
-                        {"raw_steps_per_s", r.raw_steps_per_s},
-                        {"real_time_factor", r.real_time_factor}};
-  std::cout << "      " << static_cast<long>(r.steps_per_s) << " steps/s (" << static_cast<long>(r.real_time_factor)
-            << "x real time), raw Bullet " << static_cast<long>(r.raw_steps_per_s) << " steps/s\n";
-
-  const std::vector<std::string> missing = {"demos", "train", "eval", "report"};
-  summary["stages_not_yet_implemented"] = missing;
-  std::cout << "not yet implemented (no results written for them): demos, train, eval, report\n";
-
-  summary["wall_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const auto path = out / "summary.json";
-  const auto tmp = out / "summary.json.tmp";
-  {
-    std::ofstream f(tmp);
-    if (!f) throw InputError("cannot write '" + tmp.string() + "'");
-    f << summary.dump(2) << "\n";
+// runs `this-binary sweep PLAN --out OUT --stage S --job I` and returns its exit status
+int run_child(const fs::path& plan_file, const fs::path& out, eval::Stage stage, int index) {
+  const std::string self = fs::read_symlink("/proc/self/exe").string();
+  const std::string plan = plan_file.string(), dir = out.string(), st = eval::stage_name(stage);
+  const std::string job = std::to_string(index);
+  std::fflush(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw InputError("cannot start a job process (fork failed)");
+  if (pid == 0) {
+    const char* argv[] = {self.c_str(), "sweep", plan.c_str(), "--out", dir.c_str(), "--stage", st.c_str(),
+                          "--job", job.c_str(), nullptr};
+    execv(self.c_str(), const_cast<char* const*>(argv));
+    std::perror("exec tudp-bench");
+    _exit(127);
   }
-  std::filesystem::rename(tmp, path);
-  std::cout << "wrote " << path.string() << "\n";
-  return 0;
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0) {
+  }
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+}
+
+std::string job_name(const eval::Jobs& jobs, eval::Stage s, int i) {
+  if (s == eval::Stage::kData) return "demos";
+  if (s == eval::Stage::kTrain) return jobs.train[i].id;
+  return jobs.eval[i].id;
+}
+
+int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& report_out) {
+  const auto t0 = Clock::now();
+  const fs::path plan_file = claim_run_dir(plan, out);
+  const eval::Jobs jobs = eval::expand(plan);
+  std::cout << "plan " << plan.name << ": " << plan.tasks.size() << " tasks, 1 data job, " << jobs.train.size()
+            << " training job(s), " << jobs.eval.size() << " evaluation job(s) in " << out.string() << "\n";
+  json stages = json::object(), failed = json::array();
+  std::vector<bool> train_ok(jobs.train.size(), true);
+  int step = 0;
+  const int total = 1 + static_cast<int>(jobs.train.size() + jobs.eval.size());
+  for (eval::Stage s : {eval::Stage::kData, eval::Stage::kTrain, eval::Stage::kEval}) {
+    const auto ts = Clock::now();
+    json per_job = json::object();
+    for (int i = 0; i < jobs.count(s); ++i) {
+      const std::string name = job_name(jobs, s, i);
+      ++step;
+      if (s == eval::Stage::kEval && jobs.eval[i].train >= 0 && !train_ok[jobs.eval[i].train]) {
+        std::cout << "[" << step << "/" << total << "] " << name << ": skipped (its training job failed)\n";
+        failed.push_back(name);
+        continue;
+      }
+      std::cout << "[" << step << "/" << total << "] " << eval::stage_name(s) << " " << name << "\n" << std::flush;
+      const auto tj = Clock::now();
+      const int rc = run_child(plan_file, out, s, i);
+      per_job[name] = seconds_since(tj);
+      if (rc == 0) continue;
+      std::cerr << "job " << name << " failed (exit " << rc << ")\n";
+      failed.push_back(name);
+      if (s == eval::Stage::kData)
+        throw InputError("the demos of " + out.string() + " could not be completed; rerun the same command to retry");
+      if (s == eval::Stage::kTrain) train_ok[i] = false;
+    }
+    stages[std::string(eval::stage_name(s)) + "_s"] = seconds_since(ts);
+    stages[std::string(eval::stage_name(s)) + "_jobs_s"] = per_job;
+  }
+  std::cout << "report\n";
+  const std::vector<fs::path> runs = eval::eval_runs(out, jobs);
+  eval::Report report = eval::build_report(runs);
+  for (const auto& w : report.warnings) std::cerr << "report: " << w << "\n";
+  eval::write_report(report, report_out);
+  json training = json::object();
+  for (const auto& t : jobs.train) {
+    std::ifstream in(out / "train" / t.id / "done.json");
+    if (in) training[t.id] = json::parse(in, nullptr, false);
+  }
+  const eval::Machine m = eval::describe_machine();
+  const json summary = {{"plan", plan.name},
+                        {"machine", eval::machine_summary(m)},
+                        {"wall_s", seconds_since(t0)},
+                        {"stages", stages},
+                        {"training", training},
+                        {"failed_jobs", failed},
+                        {"run_dir", out.string()},
+                        {"report", report_out.string()}};
+  std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
+  std::ofstream(report_out / "run.json") << summary.dump(2) << "\n";
+  std::cout << "done in " << summary["wall_s"].get<double>() / 60 << " min; report: "
+            << (report_out / "index.html").string() << "\n";
+  return failed.empty() ? 0 : 1;
+}
+
+void print_jobs(const eval::Plan& plan, const eval::Jobs& jobs) {
+  std::cout << "plan " << plan.name << " (" << plan.tasks.size() << " tasks)\n";
+  std::cout << "data  0  demos: " << plan.data_episodes << " per task, " << plan.data_size << " px, "
+            << plan.data_cameras.size() << " cameras\n";
+  for (size_t i = 0; i < jobs.train.size(); ++i) {
+    const auto& t = jobs.train[i];
+    std::cout << "train " << i << "  " << t.id << ": " << t.config["train"]["steps"] << " steps on "
+              << t.tasks.size() << " tasks\n";
+  }
+  for (size_t i = 0; i < jobs.eval.size(); ++i) {
+    const auto& e = jobs.eval[i];
+    std::cout << "eval  " << i << "  " << e.id << ": " << e.label << " (" << e.group << ", " << e.setting
+              << (e.train >= 0 ? ", from " + jobs.train[e.train].id : std::string()) << ") params "
+              << e.params.dump() << "\n";
+  }
+}
+
+struct SweepArgs {
+  std::string plan, out, stage;
+  int job = -1;
+  bool emit_slurm = false, list = false;
+};
+
+int sweep_main(const SweepArgs& a) {
+  const eval::Plan plan = eval::load_plan_file(a.plan);
+  const eval::Jobs jobs = eval::expand(plan);
+  if (a.list) {
+    print_jobs(plan, jobs);
+    return 0;
+  }
+  if (a.out.empty()) throw InputError("sweep needs --out DIR (the run directory)");
+  const fs::path out = a.out;
+  if (!a.stage.empty()) {  // one job, in this process (a local child or a Slurm array task)
+    if (a.job < 0) throw InputError("--stage needs --job I");
+    eval::run_job(plan, jobs, out, urdf_path(), eval::stage_from_name(a.stage), a.job);
+    return 0;
+  }
+  if (a.job >= 0) throw InputError("--job needs --stage data|train|eval");
+  if (a.emit_slurm) {
+    const fs::path plan_file = claim_run_dir(plan, out);
+    const fs::path self = fs::read_symlink("/proc/self/exe");
+    for (const auto& f : eval::write_slurm(plan, jobs, plan_file, out, self)) std::cout << f.string() << "\n";
+    std::cout << "submit with: bash " << (out / "slurm" / "submit.sh").string() << "\n";
+    return 0;
+  }
+  return execute_plan(plan, out, out / "report");
 }
 
 }  // namespace
 
 void add_run_command(CLI::App& app, Action& action) {
-  auto* cmd = app.add_subcommand("run", "the main job: every pipeline stage that exists, end to end");
-  auto out = std::make_shared<std::string>("runs/latest");
-  cmd->add_option("--out", *out, "run directory");
-  cmd->callback([&action, out] { action = [out] { return run_main(*out); }; });
+  auto* cmd = app.add_subcommand("run", "the main job: demos, training of TUDP and the baseline, evaluation, report");
+  auto preset = std::make_shared<std::string>("quick");
+  auto out = std::make_shared<std::string>();
+  auto report = std::make_shared<std::string>();
+  cmd->add_option("--preset", *preset, "quick (minutes on this machine), paper (the paper's protocol) or a plan file");
+  cmd->add_option("--out", *out, "run directory (default runs/PRESET)");
+  cmd->add_option("--report", *report, "where the report goes (default results/PRESET for quick and paper, else OUT/report)");
+  cmd->callback([&action, preset, out, report] {
+    action = [preset, out, report] {
+      const eval::Plan plan = load_named_plan(*preset);
+      const bool named = *preset == "quick" || *preset == "paper";
+      const fs::path dir = out->empty() ? fs::path("runs") / plan.name : fs::path(*out);
+      const fs::path rep = !report->empty() ? fs::path(*report) : named ? fs::path("results") / plan.name : dir / "report";
+      return execute_plan(plan, dir, rep);
+    };
+  });
+
+  auto* sweep = app.add_subcommand("sweep", "expand a plan into demo, training and evaluation jobs and run them (or emit Slurm)");
+  auto a = std::make_shared<SweepArgs>();
+  sweep->add_option("plan", a->plan, "the plan (YAML; eval/plans/ has the paper's)")->required();
+  sweep->add_option("--out", a->out, "run directory (shared by every job)");
+  sweep->add_flag("--emit-slurm", a->emit_slurm, "write OUT/slurm/*.sbatch and submit.sh instead of running");
+  sweep->add_flag("--list", a->list, "print the jobs and exit");
+  sweep->add_option("--stage", a->stage, "run one job of this stage only (data, train, eval)");
+  sweep->add_option("--job", a->job, "the job's index within its stage (with --stage)")->check(CLI::NonNegativeNumber);
+  sweep->callback([&action, a] { action = [a] { return sweep_main(*a); }; });
 }
 
 }  // namespace tudp::tools

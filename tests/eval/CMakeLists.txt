@@ -9,3 +9,4 @@ tudp_add_test(eval_records_test SOURCES records_test.cpp DEPS tudp_eval_fixtures
 tudp_add_test(eval_report_test SOURCES report_test.cpp DEPS tudp_eval_fixtures)
 tudp_add_test(eval_compare_test SOURCES compare_test.cpp DEPS tudp_eval_fixtures)
 tudp_add_test(eval_rollout_test SOURCES rollout_test.cpp DEPS tudp_eval TIMEOUT 900)
+tudp_add_test(eval_sweep_test SOURCES sweep_test.cpp DEPS tudp_eval)

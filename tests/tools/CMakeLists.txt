@@ -60,3 +60,20 @@ tudp_cli_test(cli_compare_json_has_the_exit_code
   "rm -rf cp3 && ${TUDP_FIXTURES} base cp3/base && ${TUDP_FIXTURES} drop20 cp3/new && ${TUDP_BIN} compare cp3/base cp3/new --json >cp3.json; test $? -eq 3 && grep -q '\"exit_code\": 3' cp3.json && grep -q '\"verdict\": \"REGRESSION\"' cp3.json")
 tudp_cli_test(cli_compare_bad_input_exits_1_naming_it
   "rm -rf cp4 && ${TUDP_FIXTURES} base cp4/base && ${TUDP_BIN} compare cp4/base cp4/nowhere 2>err_cp4.txt; test $? -eq 1 && grep -q \"run 'cp4/nowhere'\" err_cp4.txt && ${TUDP_BIN} compare cp4/base cp4/base --margin 200 2>err_cp4m.txt; test $? -eq 1 && grep -q -- '--margin 200.00: expected percentage points from 0 to 100' err_cp4m.txt")
+
+# sweep and run: a tiny plan end to end (demos, three trainings, seven evaluations, the report), a
+# rerun that adds nothing, the Slurm scripts run through a stand-in sbatch, and bad plans
+set(TUDP_TINY_PLAN ${CMAKE_CURRENT_SOURCE_DIR}/tiny_plan.yaml)
+tudp_cli_test(cli_sweep_runs_a_plan_end_to_end_and_resumes
+  "rm -rf sw && ${TUDP_BIN} sweep ${TUDP_TINY_PLAN} --out sw >sw.txt 2>&1 && for f in success_multi.md success_single.md iterations_multi.md iterations_success_multi.png index.html run.json; do test -s sw/report/$f || exit 1; done && test $(cat sw/eval/*/episodes.jsonl | wc -l) -eq 14 && grep -q 'TUDP N=2' sw/report/iterations_multi.md && grep -q '\"failed_jobs\": \\[\\]' sw/summary.json && ${TUDP_BIN} sweep ${TUDP_TINY_PLAN} --out sw >sw2.txt 2>&1 && test $(cat sw/eval/*/episodes.jsonl | wc -l) -eq 14 && rm -rf fake && mkdir -p fake && printf '#!/bin/sh\\nlog=$(dirname $0)/calls.txt\\necho \"$*\" >> $log\\necho 4$(wc -l < $log)\\n' > fake/sbatch && chmod +x fake/sbatch && ${TUDP_BIN} sweep ${TUDP_TINY_PLAN} --out sw --emit-slurm >/dev/null && grep -q 'array=0-2' sw/slurm/train.sbatch && PATH=$PWD/fake:$PATH bash sw/slurm/submit.sh >/dev/null && grep -q 'dependency=afterok:41 train.sbatch' fake/calls.txt && grep -q 'dependency=afterok:42 eval.sbatch' fake/calls.txt && SLURM_ARRAY_TASK_ID=6 bash sw/slurm/eval.sbatch 2>/dev/null && test $(cat sw/eval/*/episodes.jsonl | wc -l) -eq 14")
+set_tests_properties(cli_sweep_runs_a_plan_end_to_end_and_resumes PROPERTIES TIMEOUT 900)
+tudp_cli_test(cli_sweep_list_prints_the_jobs
+  "${TUDP_BIN} sweep ${TUDP_TINY_PLAN} --list > sl.txt && grep -q '^train 2  ddpm_multi_' sl.txt && grep -q '^eval  6  tudp_multi_iterations_n2: TUDP N=2' sl.txt")
+tudp_cli_test(cli_sweep_unreadable_plan_exits_1_naming_it
+  "${TUDP_BIN} sweep nowhere.yaml --out sw_bad 2>err_sw.txt; test $? -eq 1 && grep -q \"cannot read plan 'nowhere.yaml'\" err_sw.txt && test ! -e sw_bad")
+tudp_cli_test(cli_sweep_unknown_task_exits_1_naming_it
+  "sed 's/turn_tap/frobnicate/' ${TUDP_TINY_PLAN} > bad_plan.yaml && ${TUDP_BIN} sweep bad_plan.yaml --out sw_bad 2>err_sw2.txt; test $? -eq 1 && grep -q \"plan 'bad_plan.yaml'.tasks: unknown task 'frobnicate'\" err_sw2.txt && test ! -e sw_bad")
+tudp_cli_test(cli_run_refuses_a_run_dir_of_another_plan
+  "rm -rf rd && mkdir rd && echo 'name: other' > rd/plan.yaml && ${TUDP_BIN} run --preset ${TUDP_TINY_PLAN} --out rd 2>err_rd.txt; test $? -eq 1 && grep -q 'holds another plan' err_rd.txt && test \"$(cat rd/plan.yaml)\" = 'name: other' && test $(ls rd | wc -l) -eq 1")
+tudp_cli_test(cli_run_unknown_preset_exits_1
+  "${TUDP_BIN} run --preset fastest --out rp_bad 2>err_rp.txt; test $? -eq 1 && grep -q \"preset 'fastest' is neither quick, paper nor an existing YAML plan file\" err_rp.txt && test ! -e rp_bad")

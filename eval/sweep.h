@@ -1,0 +1,116 @@
+// Sweep plans (`tudp-bench sweep PLAN.yaml`, and the presets of `tudp-bench run`): a plan names the
+// data, the training budget and the rows of the tables to fill (methods x settings x ablations x
+// iteration counts x tasks x repeats); expand() turns it into jobs: one data job, one training job per
+// distinct training config (method, cameras, resolved policy config) and one evaluation job per row
+// and setting. Jobs are run one by one by run_job() in any order their stages allow (data, then
+// train, then eval), locally or as a Slurm job array over a shared directory.
+//
+// The plan, as YAML (eval/plans/ and eval/presets/ hold examples):
+//   name: quick                      # required
+//   seed: 0                          # base seed of the dataset (train split) and of every training
+//   workers: 2                       # worker processes of demos and evaluation
+//   tasks: all                       # or a list; the single setting keeps the single-view ones
+//   settings: [multi]                # default of every row (multi: 4 cameras, single: front only)
+//   data: {episodes: 10, size: 128, cameras: [front, left_shoulder, right_shoulder, wrist]}
+//   policy: {...}                    # over policy/config.h's defaults, for every trained row
+//   eval: {episodes: 5, repeats: 1, max_steps: 25}
+//   rows:
+//     - label: TUDP                  # required: the row's name in the tables
+//       policy: tudp                 # required: tudp, ddpm, oracle or random
+//       group: iterations            # main (default), components, radius, variance, iterations
+//       settings: [multi, single]    # default: the plan's
+//       config: {tudp: {radius: 0.2}}  # over the plan's policy (training and inference)
+//       iterations: [1, 2, 5]        # N or K at evaluation, one row each (params.iterations)
+//       early_termination: false     # TUDP at evaluation (default true)
+//       vary: {param: radius, key: tudp.radius, symbol: l, values: [0.4, 0.2]}  # one row per value
+//       params: {...}                # recorded as they are with every episode
+// Rows of the components group get params action_wise, velocity_limit and early_termination from
+// their resolved config; a vary writes its value to params[param]. A row of a family is labelled with
+// its value ("TUDP l=0.4", "TUDP N=5", "DDPM K=10"): the tables key their rows by label.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace tudp::eval {
+
+struct PlanRow {
+  std::string label, policy, group;
+  std::vector<std::string> settings;
+  nlohmann::json config = nlohmann::json::object();
+  nlohmann::json params = nlohmann::json::object();
+  std::vector<int> iterations;  // empty: the checkpoint's
+  bool early_termination = true;
+  std::string vary_param, vary_key, vary_symbol;
+  std::vector<nlohmann::json> vary_values;
+};
+
+struct Plan {
+  std::string name, text, source;
+  std::uint64_t seed = 0;
+  int workers = 2;
+  std::vector<std::string> tasks;  // resolved against the registry
+  std::vector<std::string> settings = {"multi"};
+  int data_episodes = 10, data_size = 128;
+  std::vector<std::string> data_cameras;
+  nlohmann::json policy = nlohmann::json::object();
+  int eval_episodes = 25, eval_repeats = 1, eval_max_steps = 25;
+  std::vector<PlanRow> rows;
+};
+
+// Throws InputError naming `source` and what was expected. Tasks are checked against the registry.
+Plan parse_plan(const std::string& yaml_text, const std::string& source);
+Plan load_plan_file(const std::filesystem::path& file);
+
+enum class Stage { kData, kTrain, kEval };
+const char* stage_name(Stage s);
+Stage stage_from_name(const std::string& name);  // data, train, eval; InputError otherwise
+
+struct TrainJob {
+  std::string id;       // method_setting_hash: the folder under OUT/train
+  std::string setting;  // whose cameras and tasks it trains on
+  std::vector<std::string> tasks;
+  nlohmann::json config;  // the resolved policy config
+};
+
+struct EvalJob {
+  std::string id;  // the folder under OUT/eval
+  std::string label, group, policy, setting;
+  int train = -1;  // index of its training job; -1 for oracle and random
+  std::vector<std::string> tasks;
+  int iterations = 0;
+  bool early_termination = true;
+  nlohmann::json params = nlohmann::json::object();
+};
+
+struct Jobs {
+  std::vector<TrainJob> train;
+  std::vector<EvalJob> eval;
+  int count(Stage s) const;
+};
+
+Jobs expand(const Plan& plan);
+
+// One job of a stage; a rerun continues a killed job (demos, training and records are all resumable).
+// The data job generates OUT/data; a training job needs it, an evaluation job its training job's
+// checkpoint. Throws InputError when what a job needs is missing.
+void run_job(const Plan& plan, const Jobs& jobs, const std::filesystem::path& out, const std::filesystem::path& urdf,
+             Stage stage, int index);
+
+std::filesystem::path data_dir(const std::filesystem::path& out);
+std::filesystem::path checkpoint_path(const std::filesystem::path& out, const TrainJob& job);
+std::filesystem::path eval_dir(const std::filesystem::path& out, const EvalJob& job);
+
+// The run folders the report reads: every evaluation job's folder that exists.
+std::vector<std::filesystem::path> eval_runs(const std::filesystem::path& out, const Jobs& jobs);
+
+// A Slurm job array per stage and a submit script that chains them (afterok), each array task running
+// `binary sweep PLAN --out OUT --stage S --job $SLURM_ARRAY_TASK_ID` against the shared OUT. Returns
+// the files written (under OUT/slurm).
+std::vector<std::filesystem::path> write_slurm(const Plan& plan, const Jobs& jobs, const std::filesystem::path& plan_file,
+                                               const std::filesystem::path& out, const std::filesystem::path& binary);
+
+}  // namespace tudp::eval

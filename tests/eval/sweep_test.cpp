@@ -1,0 +1,149 @@
+// Plans and their expansion into jobs (eval/sweep.h): one training per distinct training config,
+// labels and params that the report's tables need, the shipped plans all valid, and bad plans refused
+// with a message that names the plan and the offending key.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+#include "eval/sweep.h"
+#include "sim/error.h"
+
+namespace tudp::eval {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kSource = TUDP_SOURCE_DIR;
+
+const EvalJob& find_eval(const Jobs& jobs, const std::string& label, const std::string& setting = "multi") {
+  for (const auto& e : jobs.eval)
+    if (e.label == label && e.setting == setting) return e;
+  throw std::runtime_error("no eval job labelled " + label + " in " + setting);
+}
+
+std::string error_of(const std::string& yaml) {
+  try {
+    parse_plan(yaml, "'test.yaml'");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+constexpr const char* kHead = R"(name: t
+tasks: [open_drawer, turn_tap, push_buttons]
+data: {episodes: 2, size: 64}
+eval: {episodes: 1}
+)";
+
+TEST(SweepTest, ThePaperPresetTrainsOncePerDistinctConfig) {
+  const Plan plan = load_plan_file(kSource / "eval" / "presets" / "paper.yaml");
+  const Jobs jobs = expand(plan);
+  // distinct trainings: TUDP and DDPM in both settings; w/o action-wise; w/o velocity limit (shared
+  // by the row that also drops early termination); radius 0.4, 0.2, 0.05 (0.1 is the default);
+  // sigma 1, 0.25, 0.15, 0.05 (0.5 is the default)
+  EXPECT_EQ(jobs.train.size(), 4u + 2u + 3u + 4u);
+  std::set<std::string> ids;
+  for (const auto& e : jobs.eval) EXPECT_TRUE(ids.insert(e.id).second) << "duplicate eval id " << e.id;
+  const EvalJob& main = find_eval(jobs, "TUDP");
+  EXPECT_EQ(main.group, "main");
+  // the components row of the full model, the radius 0.1 row, sigma 0.5 and every N share its training
+  for (const auto& e : jobs.eval) {
+    if (e.policy != "tudp" || e.setting != "multi") continue;
+    const bool shares = e.label == "TUDP" || e.label == "TUDP l=0.1" ||
+                        e.label == "TUDP σ=0.5" || e.group == "iterations" || e.label == "w/o early termination";
+    EXPECT_EQ(e.train == main.train, shares) << e.label;
+  }
+  EXPECT_EQ(find_eval(jobs, "w/o velocity limit").train, find_eval(jobs, "w/o velocity limit and early termination").train);
+  // the components table's params come from the resolved config and the row
+  const EvalJob& no_aw = find_eval(jobs, "w/o action-wise training");
+  EXPECT_EQ(no_aw.params["action_wise"], false);
+  EXPECT_EQ(no_aw.params["velocity_limit"], true);
+  EXPECT_EQ(no_aw.params["early_termination"], true);
+  const EvalJob& no_et = find_eval(jobs, "w/o early termination");
+  EXPECT_FALSE(no_et.early_termination);
+  EXPECT_EQ(no_et.params["early_termination"], false);
+  EXPECT_EQ(jobs.train[no_aw.train].config["tudp"]["action_wise"], false);
+  // families: a label and a numeric param per value
+  EXPECT_EQ(find_eval(jobs, "TUDP l=0.4").params["radius"], 0.4);
+  EXPECT_EQ(jobs.train[find_eval(jobs, "TUDP l=0.4").train].config["tudp"]["radius"], 0.4);
+  EXPECT_EQ(find_eval(jobs, "TUDP N=25").iterations, 25);
+  EXPECT_EQ(find_eval(jobs, "3D Diffuser Actor (DDPM) K=3").params["iterations"], 3);
+  // the single setting: the front camera, the single-view tasks only
+  const EvalJob& single = find_eval(jobs, "TUDP", "single");
+  EXPECT_EQ(jobs.train[single.train].config["model"]["cameras"], nlohmann::json::array({"front"}));
+  EXPECT_LT(single.tasks.size(), plan.tasks.size() + 1);
+  EXPECT_EQ(jobs.train[main.train].config["train"]["steps"], 40000);
+}
+
+TEST(SweepTest, EveryShippedPlanAndPresetIsValid) {
+  int n = 0;
+  for (const char* dir : {"plans", "presets"}) {
+    for (const auto& f : fs::directory_iterator(kSource / "eval" / dir)) {
+      if (f.path().extension() != ".yaml") continue;
+      const Plan p = load_plan_file(f.path());
+      EXPECT_GT(expand(p).eval.size(), 0u) << f.path();
+      ++n;
+    }
+  }
+  EXPECT_GE(n, 6);
+}
+
+TEST(SweepTest, TheQuickPresetCoversEveryRegisteredTaskAndBothMethods) {
+  const Plan p = load_plan_file(kSource / "eval" / "presets" / "quick.yaml");
+  const Jobs jobs = expand(p);
+  EXPECT_EQ(jobs.train.size(), 2u);
+  std::set<std::string> policies;
+  for (const auto& e : jobs.eval) {
+    policies.insert(e.policy);
+    EXPECT_EQ(e.tasks, p.tasks);
+  }
+  EXPECT_EQ(policies, (std::set<std::string>{"oracle", "random", "tudp", "ddpm"}));
+}
+
+TEST(SweepTest, BadPlansAreRefusedNamingThePlanAndTheKey) {
+  EXPECT_NE(error_of("name: t\ntasks: [open_drawer, nope]\nrows: [{label: a, policy: oracle}]\n").find(
+                "plan 'test.yaml'.tasks: unknown task 'nope'"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kHead) + "rows: [{label: a, policy: ppo}]\n").find(
+                "plan 'test.yaml'.rows[0] (a): policy must be tudp, ddpm, oracle or random"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kHead) + "rows: [{label: a, policy: tudp, colour: red}]\n").find(
+                "plan 'test.yaml'.rows[0]: unknown key 'colour'"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kHead) + "rows: [{label: a, policy: tudp, config: {tudp: {radius: -1}}}]\n")
+                .find("rows[0] (a)"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kHead) + "rows: [{label: a, policy: tudp, config: {tudp: {radious: 1}}}]\n")
+                .find("radious"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kHead) + "rows: [{label: a, policy: oracle, iterations: [2]}]\n")
+                .find("only tudp and ddpm rows take iterations"),
+            std::string::npos);
+  EXPECT_NE(error_of(std::string(kHead)).find("rows (a list of the table rows to fill) is required"), std::string::npos);
+  EXPECT_NE(error_of("name: t\ndata: {cameras: [wrist]}\nrows: [{label: a, policy: tudp}]\n")
+                .find("the multi setting needs camera 'front', which data.cameras lacks"),
+            std::string::npos);
+  EXPECT_NE(error_of("name: [unclosed\n").find("plan 'test.yaml' is not valid YAML"), std::string::npos);
+  EXPECT_NE(error_of(std::string(kHead) + "rows: [{label: a, policy: tudp, group: speed}]\n").find("group 'speed'"),
+            std::string::npos);
+  try {
+    load_plan_file("/nonexistent/plan.yaml");
+    ADD_FAILURE() << "an unreadable plan was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot read plan '/nonexistent/plan.yaml'"), std::string::npos);
+  }
+}
+
+TEST(SweepTest, AJobOutsideItsStageIsRefused) {
+  const Plan p = parse_plan(std::string(kHead) + "rows: [{label: a, policy: oracle}]\n", "'t'");
+  const Jobs jobs = expand(p);
+  EXPECT_EQ(jobs.count(Stage::kTrain), 0);
+  EXPECT_THROW(run_job(p, jobs, "/tmp/unused", "/tmp/unused.urdf", Stage::kTrain, 0), InputError);
+  EXPECT_THROW(stage_from_name("deploy"), InputError);
+}
+
+}  // namespace
+}  // namespace tudp::eval
