@@ -75,6 +75,7 @@ void add_bench_command(CLI::App& app, Action& action) {
   add_bench_render(bench, action);
   add_bench_demos(bench, action);
   add_bench_policy(bench, action);
+  add_bench_eval(bench, action);
   auto* physics = bench->add_subcommand(
       "physics", "steps per second of the Panda with free boxes, harness vs raw Bullet");
   auto opts = std::make_shared<sim::PhysicsBenchOptions>();

@@ -1,7 +1,11 @@
 // `tudp-bench eval`: rollouts of a checkpoint, the scripted expert or random poses on the test split,
 // one record per episode in RUN/episodes.jsonl (resumable).
-#include <iostream>
+#include <unistd.h>
 
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "eval/machine.h"
 #include "eval/rollout.h"
 #include "sim/error.h"
 #include "tasks/registry.h"
@@ -49,7 +53,81 @@ int run_eval(const EvalArgs& a) {
   return 0;
 }
 
+struct BenchEvalArgs {
+  std::string checkpoint, tasks = "all";
+  int episodes = 2, workers = 2;
+  bool json = false;
+};
+
+// `bench eval`: episodes per minute of the oracle and of a checkpoint (TUDP by default: the quick
+// run's), in a scratch folder removed afterwards.
+int bench_eval(const BenchEvalArgs& a) {
+  namespace fs = std::filesystem;
+  std::string checkpoint = a.checkpoint;
+  if (checkpoint.empty()) {  // the quick preset's TUDP, when there is one
+    const fs::path train = fs::path("runs") / "quick" / "train";
+    if (fs::exists(train))
+      for (const auto& d : fs::directory_iterator(train))
+        if (d.path().filename().string().rfind("tudp_multi_", 0) == 0 && fs::exists(d.path() / "done.json"))
+          checkpoint = (d.path() / "last.ckpt").string();
+  }
+  const fs::path scratch = fs::temp_directory_path() / ("tudp-bench-eval-" + std::to_string(getpid()));
+  nlohmann::json out = {{"machine", eval::machine_summary(eval::describe_machine())},
+                        {"workers", a.workers},
+                        {"episodes_per_task", a.episodes}};
+  std::vector<std::string> names;
+  for (const tasks::Task* t : tasks::select_tasks(a.tasks)) names.push_back(t->name());
+  out["tasks"] = names;
+  auto measure = [&](const std::string& key, const std::string& policy) {
+    eval::EvalOptions o;
+    o.policy = policy;
+    o.tasks = names;
+    o.episodes = a.episodes;
+    o.workers = a.workers;
+    o.out = scratch / key;
+    o.urdf = assets_dir() / "panda" / "panda.urdf";
+    o.progress = !a.json;
+    if (!a.json) std::cout << "bench eval: " << key << " (" << policy << ")\n";
+    const eval::EvalSummary s = eval::run_evaluation(o);
+    out["episodes_per_min_" + key] = s.episodes_per_min;
+    out["success_" + key] = s.episodes > 0 ? static_cast<double>(s.successes) / s.episodes : 0.0;
+  };
+  try {
+    measure("oracle", "oracle");
+    if (!checkpoint.empty()) {
+      measure("tudp", checkpoint);
+      out["checkpoint"] = checkpoint;
+    } else {
+      out["episodes_per_min_tudp"] = nullptr;
+      out["note"] = "no checkpoint: pass --checkpoint F (or run the quick preset first)";
+    }
+  } catch (...) {
+    fs::remove_all(scratch);
+    throw;
+  }
+  fs::remove_all(scratch);
+  if (a.json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::cout << "oracle: " << out["episodes_per_min_oracle"] << " episodes/min";
+    if (!out["episodes_per_min_tudp"].is_null()) std::cout << ", TUDP: " << out["episodes_per_min_tudp"] << " episodes/min";
+    std::cout << " (" << a.workers << " workers)\n";
+  }
+  return 0;
+}
+
 }  // namespace
+
+void add_bench_eval(CLI::App* bench, Action& action) {
+  auto* cmd = bench->add_subcommand("eval", "episodes per minute of the oracle and of a trained TUDP checkpoint");
+  auto a = std::make_shared<BenchEvalArgs>();
+  cmd->add_option("--checkpoint", a->checkpoint, "a TUDP checkpoint (default: the quick run's, runs/quick)");
+  cmd->add_option("--tasks", a->tasks, "a,b or all");
+  cmd->add_option("--episodes", a->episodes, "test episodes per task")->check(CLI::Range(1, 10000));
+  cmd->add_option("--workers", a->workers, "worker processes")->check(CLI::Range(1, 256));
+  cmd->add_flag("--json", a->json, "print one JSON object");
+  cmd->callback([&action, a] { action = [a] { return bench_eval(*a); }; });
+}
 
 void add_eval_command(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand(
