@@ -244,7 +244,9 @@ EvalSummary run_evaluation(const EvalOptions& o) {
                 {"base_seed", o.base_seed.value},
                 {"label", o.label},
                 {"group", o.group},
-                {"params", o.params}};
+                {"params", o.params},
+                // PROTOCOL.md: an unreachable target or a failed plan ends the episode (PerAct)
+                {"failed_step", "ends the episode"}};
     std::ofstream(o.out / "config.json") << cfg.dump(2) << "\n";
   }
   const auto t0 = Clock::now();

@@ -4,10 +4,12 @@
 // process of this binary (`sweep PLAN --stage S --job I`, the command a Slurm array task runs too), so
 // a crash costs one job, and this process never starts torch's thread pools before it forks. Every
 // stage is resumable: running the same command again continues where a killed run stopped.
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -68,6 +70,7 @@ int run_child(const fs::path& plan_file, const fs::path& out, eval::Stage stage,
   const pid_t pid = fork();
   if (pid < 0) throw InputError("cannot start a job process (fork failed)");
   if (pid == 0) {
+    prctl(PR_SET_PDEATHSIG, SIGTERM);  // a killed sweep takes its job with it
     const char* argv[] = {self.c_str(), "sweep", plan.c_str(), "--out", dir.c_str(), "--stage", st.c_str(),
                           "--job", job.c_str(), nullptr};
     execv(self.c_str(), const_cast<char* const*>(argv));
