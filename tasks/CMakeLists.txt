@@ -5,7 +5,7 @@ tudp_add_library(tudp_tasks
     open_drawer.cpp turn_tap.cpp push_buttons.cpp slide_block_to_color_target.cpp
     stack_blocks.cpp close_jar.cpp
     reach_and_drag.cpp
-    meat_off_grill.cpp
+    meat_off_grill.cpp place_wine_at_rack_location.cpp
     put_item_in_drawer.cpp put_money_in_safe.cpp
   DEPS tudp_sim nlohmann_json::nlohmann_json ${OpenCV_LIBS}
   SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})
