@@ -4,7 +4,7 @@ tudp_add_library(tudp_tasks
     generate.cpp
     open_drawer.cpp turn_tap.cpp push_buttons.cpp slide_block_to_color_target.cpp
     stack_blocks.cpp close_jar.cpp
-    reach_and_drag.cpp
+    reach_and_drag.cpp sweep_to_dustpan_of_size.cpp
     meat_off_grill.cpp place_wine_at_rack_location.cpp
     put_item_in_drawer.cpp put_money_in_safe.cpp
   DEPS tudp_sim nlohmann_json::nlohmann_json ${OpenCV_LIBS}

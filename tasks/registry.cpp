@@ -15,6 +15,7 @@ std::unique_ptr<Task> make_slide_block_to_color_target();
 std::unique_ptr<Task> make_stack_blocks();
 std::unique_ptr<Task> make_close_jar();
 std::unique_ptr<Task> make_reach_and_drag();
+std::unique_ptr<Task> make_sweep_to_dustpan_of_size();
 std::unique_ptr<Task> make_meat_off_grill();
 std::unique_ptr<Task> make_place_wine_at_rack_location();
 std::unique_ptr<Task> make_put_item_in_drawer();
@@ -31,6 +32,7 @@ std::vector<std::unique_ptr<Task>> make_all() {
   v.push_back(make_stack_blocks());
   v.push_back(make_close_jar());
   v.push_back(make_reach_and_drag());
+  v.push_back(make_sweep_to_dustpan_of_size());
   v.push_back(make_meat_off_grill());
   v.push_back(make_place_wine_at_rack_location());
   v.push_back(make_put_item_in_drawer());
