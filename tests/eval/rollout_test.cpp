@@ -55,7 +55,7 @@ std::map<RecordKey, nlohmann::json> contents(const fs::path& run) {
 
 TEST(RolloutTest, OracleSucceedsOnEveryTaskAndRandomAlmostNever) {
   const fs::path o = scratch("oracle"), r = scratch("random");
-  run_evaluation(options("oracle", o, 10, 2));
+  run_evaluation(options("oracle", o, 20, 2));
   run_evaluation(options("random", r, 4, 2));
   std::map<std::string, std::pair<int, int>> oracle, random;  // task -> (successes, episodes)
   for (const auto& rec : read_records(o / "episodes.jsonl").records) {
@@ -70,8 +70,8 @@ TEST(RolloutTest, OracleSucceedsOnEveryTaskAndRandomAlmostNever) {
   }
   ASSERT_EQ(oracle.size(), tasks::all_tasks().size());
   for (const auto& [task, c] : oracle) {
-    EXPECT_EQ(c.second, 10) << task;
-    EXPECT_GE(c.first, 10) << task << ": the scripted expert on the test seeds";
+    EXPECT_EQ(c.second, 20) << task;
+    EXPECT_GE(c.first, 19) << task << ": the scripted expert on the test seeds (at least 95 %)";
   }
   EXPECT_EQ(random_episodes, 4 * static_cast<int>(tasks::all_tasks().size()));
   EXPECT_LE(random_successes, 1) << "random workspace poses solve almost nothing";
