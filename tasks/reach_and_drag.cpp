@@ -1,16 +1,16 @@
 // reach_and_drag
 //
-// Description: a long stick (graspable) leans on a small rest, its tip on the table; a cube (not
-// graspable) sits beside a 2 x 2 grid of coloured squares, one the target. The robot grasps the stick
-// near its raised end (the hand tilted with the stick), lifts it, turns it across the way from the
-// cube to the target and lowers it behind the cube, its tip just over the table, then drags the cube
-// onto the target with the low end of the stick.
+// Description: a long stick (graspable) leans on a small rest beside a cube (not graspable), its tip
+// on the table, lying across the way from the cube to the target: one of a row of four coloured
+// squares. The robot grasps the stick near its raised end (the hand tilted with the stick), lifts
+// it, carries it over behind the cube and lowers it there, its tip just over the table, then drags
+// the cube onto the target with the low end of the stick.
 //
 // Randomizations: the task frame F at a uniform position with x in [0.18, 0.32] and y in [-0.15,
 // 0.15], yaw uniform in [-pi, pi]; everything sits at fixed places in F (RLBench's reach_and_drag
-// moves nothing else): the cube's centre 0.09 m from the target's (its front 1 cm short of the square). Variation v colours the target
-// colors[v] and the three distractor squares colors[(v + 5) % 20], colors[(v + 6) % 20],
-// colors[(v + 7) % 20].
+// moves nothing else): the cube's centre 0.09 m from the target's, its front 1 cm short of the
+// square. Variation v colours the target colors[v] and the three distractor squares
+// colors[(v + 5) % 20], colors[(v + 6) % 20] and colors[(v + 7) % 20].
 //
 // Success: the cube's centre over the target square (within its 0.05 m half width, less than 0.06 m
 // above it) ("cube on the target"). Nothing-grasped is not required (RLBench's condition).
@@ -36,31 +36,31 @@ struct ReachAndDragParams {
   // rest_reach from the tip (both horizontal), rest_depth along the stick, rest_width across
   double rest_height = 0.112, rest_reach = 0.32, rest_depth = 0.03, rest_width = 0.06;
   sim::Rgba rest_color = kLightWood;
-  // where the tip rests on the table (F) and the stick's heading from the tip to the raised end
-  Vec3 tip_F = Vec3(0.19, 0.10, 0.0);
-  double stick_yaw_F = kPi;
-  // the cube
-  // the cube's bottom edges are rounded (cylinders of cube_edge_radius): Bullet's box-box contacts
+  // where the tip rests on the table (F) and the stick's heading from the tip to the raised end:
+  // beside the cube, already across the drag, so that the hand carries it over without turning
+  Vec3 tip_F = Vec3(0.09, -0.275, 0.0);
+  double stick_yaw_F = kPi / 2;
+  // the cube: its bottom edges are rounded (cylinders of cube_edge_radius): Bullet's box-box contacts
   // catch on the edge of a square even 0.1 mm high, and the pushed cube tips over it
-  double cube_half = 0.03, cube_edge_radius = 0.005, cube_mass = 0.1;
+  double cube_half = 0.03, cube_edge_radius = 0.006, cube_mass = 0.1;
   // low: pushed above its friction line, a cube with more friction tips over the square's edge (it
   // slides on a centimetre or two after the stick stops)
   double cube_friction = 0.5;
   sim::Rgba cube_color = kMetal;
-  Vec3 cube_F = Vec3(0.07, -0.24, 0.0);
-  // the squares: the target and three distractors, centres in F
-  // the squares are sunk into the table to `square_rise` over it: a higher edge trips the sliding cube
-  double square_half = 0.05, square_thickness = 0.002, square_rise = 0.0002;
-  Vec3 target_F = Vec3(-0.02, -0.24, 0.0);
-  std::array<Vec3, 3> distractors_F = {Vec3(-0.02, -0.12, 0.0), Vec3(-0.14, -0.24, 0.0),
-                                       Vec3(-0.14, -0.12, 0.0)};
+  Vec3 cube_F = Vec3(-0.04, -0.24, 0.0);
+  // the squares: the target and three distractors, centres in F, sunk into the table to
+  // `square_rise` over it (a higher edge trips the sliding cube)
+  double square_half = 0.05, square_thickness = 0.002, square_rise = 0.0001;
+  Vec3 target_F = Vec3(-0.13, -0.24, 0.0);
+  std::array<Vec3, 3> distractors_F = {Vec3(-0.13, -0.12, 0.0), Vec3(-0.13, 0.0, 0.0),
+                                       Vec3(-0.13, 0.12, 0.0)};
   std::array<int, 3> distractor_offsets = {5, 6, 7};  // colors[(v + k) % 20]
-  double success_height = 0.06;                        // the cube's centre over the target, at most
+  double success_height = 0.06;                       // the cube's centre over the target, at most
   // waypoints (m): the grasp `grasp_reach` (horizontal) from the tip, the approach along the hand
   double grasp_reach = 0.28, approach = 0.07, lift = 0.09;
-  double tip_over_cube = 0.005;  // the tip beyond the cube's far side, across the drag
+  double tip_over_cube = 0.003;  // the tip beyond the cube's far side, across the drag
   double behind_gap = 0.006;     // between the stick and the cube before the drag
-  double tip_clear = 0.006;      // the tip's lowest corner over the table during the drag
+  double tip_clear = 0.004;      // the tip's lowest corner over the table during the drag
   double above = 0.07;           // the tip over the table before it is lowered behind the cube
   SpawnSpec spawn{0.18, 0.32, -0.15, 0.15, -kPi, kPi};
 };
@@ -86,15 +86,16 @@ double wrap(double a) {
 // a cylinder along each bottom edge
 std::vector<sim::ShapeInstance> cube_shapes(const ReachAndDragParams& p) {
   const double a = p.cube_half, r = p.cube_edge_radius;
-  std::vector<sim::ShapeInstance> out = {box(Vec3(a, a, a - r / 2), Vec3(0, 0, r / 2), p.cube_color),
-                                         box(Vec3(a - r, a - r, r / 2), Vec3(0, 0, -a + r / 2), p.cube_color)};
+  std::vector<sim::ShapeInstance> out = {
+      box(Vec3(a, a, a - r / 2), Vec3(0, 0, r / 2), p.cube_color),
+      box(Vec3(a - r, a - r, r / 2), Vec3(0, 0, -a + r / 2), p.cube_color)};
   const sim::Mat3 along_x(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()));
   const sim::Mat3 along_y(Eigen::AngleAxisd(kPi / 2, Vec3::UnitX()));
   for (int side : {-1, 1}) {
-    out.push_back(cylinder(r, 2 * (a - r), sim::make_pose(Vec3(side * (a - r), 0, -a + r), sim::Quat(along_y)),
-                           p.cube_color));
-    out.push_back(cylinder(r, 2 * (a - r), sim::make_pose(Vec3(0, side * (a - r), -a + r), sim::Quat(along_x)),
-                           p.cube_color));
+    out.push_back(cylinder(
+        r, 2 * (a - r), sim::make_pose(Vec3(side * (a - r), 0, -a + r), sim::Quat(along_y)), p.cube_color));
+    out.push_back(cylinder(
+        r, 2 * (a - r), sim::make_pose(Vec3(0, side * (a - r), -a + r), sim::Quat(along_x)), p.cube_color));
   }
   return out;
 }
@@ -113,7 +114,8 @@ class ReachAndDrag : public Task {
   }
   std::vector<std::string> instructions(int v) const override {
     std::vector<std::string> out;
-    for (const auto& t : templates()) out.push_back(fill(t, std::string(colors()[static_cast<size_t>(v)].name)));
+    for (const auto& t : templates())
+      out.push_back(fill(t, std::string(colors()[static_cast<size_t>(v)].name)));
     return out;
   }
   bool single_view() const override { return true; }
@@ -132,7 +134,8 @@ class ReachAndDrag : public Task {
       return world.add_body(b);
     };
     s->target = square("target_square", 0);
-    for (int i = 0; i < 3; ++i) s->distractors[static_cast<size_t>(i)] = square("distractor_square" + std::to_string(i), i + 1);
+    for (int i = 0; i < 3; ++i)
+      s->distractors[static_cast<size_t>(i)] = square("distractor_square" + std::to_string(i), i + 1);
     sim::BodySpec rest;
     rest.name = "stick_rest";
     rest.shapes = {box(Vec3(p.rest_depth / 2, p.rest_width / 2, p.rest_height / 2),
@@ -141,8 +144,8 @@ class ReachAndDrag : public Task {
     s->rest = world.add_body(rest);
     sim::BodySpec stick;
     stick.name = "stick";
-    stick.shapes = {box(Vec3(p.stick_length / 2, p.stick_half_width, p.stick_half_height), Vec3::Zero(),
-                        p.stick_color)};
+    stick.shapes = {
+        box(Vec3(p.stick_length / 2, p.stick_half_width, p.stick_half_height), Vec3::Zero(), p.stick_color)};
     stick.mass_kg = p.stick_mass;
     stick.friction = p.stick_friction;
     stick.graspable = true;
@@ -158,7 +161,8 @@ class ReachAndDrag : public Task {
     return s;
   }
 
-  void init_episode(sim::World& world, TaskScene& scene, int v, const Pose& X_WF, Rng& /*rng*/) const override {
+  void init_episode(sim::World& world, TaskScene& scene, int v, const Pose& X_WF,
+                    Rng& /*rng*/) const override {
     const ReachAndDragParams& p = params_;
     auto& s = static_cast<ReachAndDragScene&>(scene);
     world.set_part_color(world.body_part(s.target), colors()[static_cast<size_t>(v)].rgba);
@@ -181,17 +185,26 @@ class ReachAndDrag : public Task {
     const auto& s = static_cast<const ReachAndDragScene&>(scene);
     const ReachAndDragParams& p = params_;
     const sim::BodyId stick = s.stick, cube = s.cube, target = s.target;
-    const double yaw_change = drag_heading_F() - p.stick_yaw_F;
+    // the stick's heading over the drag, tip to raised end: the drag's direction turned -90 deg
+    auto drag_heading = [cube, target](const sim::World& w) {
+      Vec3 u = w.body_pose(target).translation() - w.body_pose(cube).translation();
+      u.z() = 0;
+      u.normalize();
+      return Vec3(u.y(), -u.x(), 0);
+    };
     // the TCP at the grasp point in S, the fingers across the stick, the hand along -z_S; of the two
     // ways (the hand turned half a turn about its axis) the one that keeps the wrist nearest its
     // middle over the grasp and the drag
-    auto X_ST_grasp = [this, yaw_change](const sim::World& w, sim::BodyId st) {
+    auto X_ST_grasp = [this, drag_heading](const sim::World& w, sim::BodyId st) {
       const Pose X_WS = w.body_pose(st);
+      const Vec3 h = drag_heading(w);
+      const double yaw_change = wrap(std::atan2(h.y(), h.x()) - yaw_of(X_WS));
       const double flip_yaw = wrap(yaw_of(X_WS) + kPi + yaw_change / 2 - kWristYaw);
       const double keep_yaw = wrap(yaw_of(X_WS) + yaw_change / 2 - kWristYaw);
       const bool flip = std::abs(flip_yaw) < std::abs(keep_yaw);
       Pose X = sim::make_pose(Vec3(grasp_along() - params_.stick_length / 2, 0, 0));
-      X.linear() = flip ? sim::Mat3(Eigen::AngleAxisd(kPi, Vec3::UnitY())) : sim::Mat3(Eigen::AngleAxisd(kPi, Vec3::UnitX()));
+      X.linear() = flip ? sim::Mat3(Eigen::AngleAxisd(kPi, Vec3::UnitY()))
+                        : sim::Mat3(Eigen::AngleAxisd(kPi, Vec3::UnitX()));
       return X;
     };
     auto at_stick = [stick, X_ST_grasp](double approach) {
@@ -200,28 +213,30 @@ class ReachAndDrag : public Task {
       };
     };
     auto lifted = [stick, X_ST_grasp, dz = p.lift](const sim::World& w) {
-      const Pose X_WT = w.is_attached(w.body_part(stick)) ? w.tcp_pose()
-                                                           : w.body_pose(stick) * X_ST_grasp(w, stick);
+      const Pose X_WT =
+          w.is_attached(w.body_part(stick)) ? w.tcp_pose() : w.body_pose(stick) * X_ST_grasp(w, stick);
       return sim::make_pose(Vec3(0, 0, dz)) * X_WT;
     };
-    // the TCP that puts the held stick across the drag behind the cube, its tip `tip_z` over the table,
-    // moved `along` the drag (not held, the placement check: the grasp at its nominal place)
-    auto behind_cube = [this, stick, cube, target, X_ST_grasp](double tip_z, bool drag) {
-      return [this, stick, cube, target, X_ST_grasp, tip_z, drag](const sim::World& w) {
+    // the TCP that puts the held stick across the drag behind the cube, its tip `tip_z` over the
+    // table; with `drag`, moved on along the drag until the cube's centre reaches the target's (not
+    // held, the placement check at reset: the grasp at its nominal place)
+    auto behind_cube = [this, stick, cube, target, X_ST_grasp, drag_heading](double tip_z, bool drag) {
+      return [this, stick, cube, target, X_ST_grasp, drag_heading, tip_z, drag](const sim::World& w) {
         const ReachAndDragParams& q = params_;
         const Vec3 c = w.body_pose(cube).translation();
         Vec3 u = w.body_pose(target).translation() - c;
         u.z() = 0;
         u.normalize();
-        const Vec3 h(u.y(), -u.x(), 0);  // the stick's heading, tip to raised end: u turned -90 deg
+        const Vec3 h = drag_heading(w);
         const double table_z = c.z() - q.cube_half;
-        Vec3 tip = c - u * (q.cube_half + q.behind_gap + q.stick_half_width) -
-                   h * (q.cube_half + q.tip_over_cube);
+        Vec3 tip =
+            c - u * (q.cube_half + q.behind_gap + q.stick_half_width) - h * (q.cube_half + q.tip_over_cube);
         tip.z() = table_z + tip_z;
         if (drag) tip += u * ((w.body_pose(target).translation() - c).dot(u) + q.behind_gap);
         const Pose X_WS = sim::yaw_pose(tip, std::atan2(h.y(), h.x())) * stick_from_tip(Vec3::Zero());
-        const Pose X_ST = w.is_attached(w.body_part(stick)) ? Pose(w.body_pose(stick).inverse() * w.tcp_pose())
-                                                             : X_ST_grasp(w, stick);
+        const Pose X_ST = w.is_attached(w.body_part(stick))
+                              ? Pose(w.body_pose(stick).inverse() * w.tcp_pose())
+                              : X_ST_grasp(w, stick);
         return X_WS * X_ST;
       };
     };
@@ -231,8 +246,10 @@ class ReachAndDrag : public Task {
         {"lift the stick", Pose::Identity(), false, true, true, lifted},
         {"the stick over the place behind the cube", Pose::Identity(), false, false, false,
          behind_cube(p.above, false)},
-        {"lower the stick behind the cube", Pose::Identity(), false, true, true, behind_cube(p.tip_clear, false)},
-        {"drag the cube onto the target", Pose::Identity(), false, true, true, behind_cube(p.tip_clear, true)},
+        {"lower the stick behind the cube", Pose::Identity(), false, true, true,
+         behind_cube(p.tip_clear, false)},
+        {"drag the cube onto the target", Pose::Identity(), false, true, true,
+         behind_cube(p.tip_clear, true)},
     };
   }
 
@@ -252,11 +269,6 @@ class ReachAndDrag : public Task {
   double slope() const { return std::atan2(params_.rest_height, params_.rest_reach); }
   // the grasp point along the stick from the tip end (m)
   double grasp_along() const { return params_.grasp_reach / std::cos(slope()); }
-  // the heading of the stick over the drag in F: the drag's direction turned -90 deg
-  double drag_heading_F() const {
-    const Vec3 u = params_.target_F - params_.cube_F;
-    return std::atan2(-u.x(), u.y());
-  }
   // X_HS: the stick's frame in a frame H at its tip's lower corner (x_H the heading, z up), sloped
   // up along the heading, the corner at `corner_H`
   Pose stick_from_tip(const Vec3& corner_H) const {

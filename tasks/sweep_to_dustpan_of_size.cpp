@@ -28,7 +28,7 @@ struct DustpanParams {
   double inner_width, depth;  // between the side walls; from the mouth to the back wall (m)
   double wall_height, wall_thickness = 0.006;
   double floor_thickness = 0.002, lip_length = 0.02;  // the lip ramps from the table up to the floor
-  bool upright_handle;       // tall: a handle rising behind; short: a stub sticking out behind
+  bool upright_handle;  // tall: a handle rising behind; short: a stub sticking out behind
   double handle_length;
   double handle_half = 0.008;
   double handle_tilt = 0.35;  // the upright handle leans back from vertical (rad)
@@ -98,9 +98,9 @@ std::vector<sim::ShapeInstance> dustpan_shapes(const DustpanParams& d, const sim
   out.push_back(box(Vec3(floor_len / 2, wy, d.floor_thickness / 2),
                     Vec3(d.lip_length + floor_len / 2, 0, d.floor_thickness / 2), c));
   for (int side : {-1, 1}) {
-    out.push_back(box(Vec3((d.depth + d.wall_thickness) / 2, d.wall_thickness / 2, d.wall_height / 2),
-                      Vec3((d.depth + d.wall_thickness) / 2, side * (wy - d.wall_thickness / 2), d.wall_height / 2),
-                      c));
+    out.push_back(box(
+        Vec3((d.depth + d.wall_thickness) / 2, d.wall_thickness / 2, d.wall_height / 2),
+        Vec3((d.depth + d.wall_thickness) / 2, side * (wy - d.wall_thickness / 2), d.wall_height / 2), c));
   }
   out.push_back(box(Vec3(d.wall_thickness / 2, wy, d.wall_height / 2),
                     Vec3(d.depth + d.wall_thickness / 2, 0, d.wall_height / 2), c));
@@ -158,13 +158,12 @@ class SweepToDustpanOfSize : public Task {
     sim::BodySpec b;
     b.name = "broom";
     const double handle_z = p.bristle_height + p.block_height;
-    b.shapes = {
-        box(Vec3(p.head_half_length, p.head_half_depth, p.bristle_height / 2), Vec3(0, 0, p.bristle_height / 2),
-            p.bristle_color),
-        box(Vec3(p.head_half_length, p.block_half_depth, p.block_height / 2),
-            Vec3(0, 0, p.bristle_height + p.block_height / 2), kLightWood),
-        box(Vec3(p.handle_half, p.handle_half, p.handle_length / 2), Vec3(0, 0, handle_z + p.handle_length / 2),
-            kWood)};
+    b.shapes = {box(Vec3(p.head_half_length, p.head_half_depth, p.bristle_height / 2),
+                    Vec3(0, 0, p.bristle_height / 2), p.bristle_color),
+                box(Vec3(p.head_half_length, p.block_half_depth, p.block_height / 2),
+                    Vec3(0, 0, p.bristle_height + p.block_height / 2), kLightWood),
+                box(Vec3(p.handle_half, p.handle_half, p.handle_length / 2),
+                    Vec3(0, 0, handle_z + p.handle_length / 2), kWood)};
     b.mass_kg = p.broom_mass;
     b.friction = p.broom_friction;
     b.graspable = true;
@@ -182,8 +181,8 @@ class SweepToDustpanOfSize : public Task {
       world.set_body_pose(s.pans[i], X_WF * sim::yaw_pose(p.mouth_F[i], std::atan2(u.y(), u.x())));
     }
     for (size_t i = 0; i < 5; ++i) {
-      world.set_body_pose(s.dirt[i],
-                          X_WF * sim::yaw_pose(p.dirt_F[i] + Vec3(0, 0, p.dirt_half_height + 1e-4), p.dirt_yaw[i]));
+      world.set_body_pose(s.dirt[i], X_WF * sim::yaw_pose(p.dirt_F[i] + Vec3(0, 0, p.dirt_half_height + 1e-4),
+                                                          p.dirt_yaw[i]));
     }
     world.set_body_pose(s.broom, X_WF * sim::make_pose(p.broom_F + Vec3(0, 0, 1e-4)));
   }
@@ -195,7 +194,9 @@ class SweepToDustpanOfSize : public Task {
     const DustpanParams& d = p.pans[static_cast<size_t>(s.variation)];
     const double top = p.bristle_height + p.block_height + p.handle_length;
     // the hand's yaw for the grasp: the fingers square with the handle, the way nearest yaw 0
-    auto grasp_yaw = [broom](const sim::World& w) { return nearest(yaw_of(w.body_pose(broom)), kPi / 2, 0.0); };
+    auto grasp_yaw = [broom](const sim::World& w) {
+      return nearest(yaw_of(w.body_pose(broom)), kPi / 2, 0.0);
+    };
     auto over_handle = [broom, grasp_yaw, top](double dz) {
       return [broom, grasp_yaw, top, dz](const sim::World& w) {
         return sim::make_pose(w.body_pose(broom) * Vec3(0, 0, top + dz), sim::Quat(tcp_down(grasp_yaw(w))));
@@ -226,16 +227,18 @@ class SweepToDustpanOfSize : public Task {
         if (w.is_attached(w.body_part(broom))) {
           X_BT = X_WB.inverse() * w.tcp_pose();
         } else {
-          X_BT = X_WB.inverse() * sim::make_pose(X_WB * Vec3(0, 0, top - q.grasp_below),
-                                                 sim::Quat(tcp_down(grasp_yaw(w))));
+          X_BT = X_WB.inverse() *
+                 sim::make_pose(X_WB * Vec3(0, 0, top - q.grasp_below), sim::Quat(tcp_down(grasp_yaw(w))));
         }
         return X_WBd * X_BT;
       };
     };
     return {
-        {"above the broom's handle", Pose::Identity(), true, false, false, over_handle(p.approach - p.grasp_below)},
+        {"above the broom's handle", Pose::Identity(), true, false, false,
+         over_handle(p.approach - p.grasp_below)},
         {"grasp the broom's handle", Pose::Identity(), false, true, true, over_handle(-p.grasp_below)},
-        {"the broom square to the dustpan behind the dirt", Pose::Identity(), false, true, true, head_at(std::nullopt)},
+        {"the broom square to the dustpan behind the dirt", Pose::Identity(), false, true, true,
+         head_at(std::nullopt)},
         {"sweep the dirt to the dustpan", Pose::Identity(), false, true, true, head_at(-p.mouth_back)},
         {"sweep the dirt into the dustpan", Pose::Identity(), false, true, true,
          head_at(d.depth - p.pile_room)},
