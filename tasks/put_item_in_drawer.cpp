@@ -7,7 +7,8 @@
 // drawer's tray and releases it 1 cm over the tray's floor, and backs off upwards.
 //
 // Randomizations: the chest's frame F (its front face, handles towards -x_F) at a uniform position
-// with x in [0.23, 0.29] and y in [-0.15, 0.25], yaw uniform in [-pi/8, pi/8]; the block on the
+// with x in [0.23, 0.29] and y in [-0.15, 0.25], yaw uniform in [-pi/8, pi/8]; for the bottom drawer
+// the chest stands 5 cm further back along x_F (see PutItemInDrawerParams::back); the block on the
 // chest's top at a fixed place in F, square with it. Variation v picks the drawer: 0 bottom,
 // 1 middle, 2 top.
 //
@@ -59,6 +60,13 @@ struct PutItemInDrawerParams {
   double drop_gap = 0.01;      // the held item's bottom over the tray's floor at the release
   double retreat = 0.12;       // straight up after the release
   SpawnSpec spawn{0.23, 0.29, -0.15, 0.25, -kPi / 8, kPi / 8};
+  // the chest moved back along x_F (away from the robot) by this much per drawer: opening the bottom
+  // drawer holds the hand level, low and close to the robot's base, and at the spawn's near end the
+  // elbow then runs into its limit (-3.07 rad) while pulling and backing off: the straight lines fail,
+  // the fallback joint paths swing the arm, which squeezes the open fingers (gripper-state keyframes
+  // off the waypoint ends) or pushes the drawer shut again. 5 cm keeps the item on the chest's top
+  // within reach pointing down (7 cm does not)
+  double back[3] = {0.05, 0.0, 0.0};
 };
 
 const char* kPositions[] = {"bottom", "middle", "top"};
@@ -155,13 +163,14 @@ class PutItemInDrawer : public Task {
     return s;
   }
 
-  void init_episode(sim::World& world, TaskScene& scene, int /*variation*/, const Pose& X_WF,
+  void init_episode(sim::World& world, TaskScene& scene, int variation, const Pose& X_WF,
                     Rng& /*rng*/) const override {
     const PutItemInDrawerParams& p = params_;
     auto& s = static_cast<PutItemInDrawerScene&>(scene);
-    world.set_articulation_pose(s.chest, X_WF);
+    const Pose X_WC = X_WF * sim::make_pose(Vec3(p.back[variation], 0, 0));
+    world.set_articulation_pose(s.chest, X_WC);
     for (int i = 0; i < 3; ++i) world.set_joint_position(s.chest, i, 0.0);
-    world.set_body_pose(s.item, X_WF * sim::make_pose(Vec3(p.item_x, p.item_y, top() + p.item_half + 1e-4)));
+    world.set_body_pose(s.item, X_WC * sim::make_pose(Vec3(p.item_x, p.item_y, top() + p.item_half + 1e-4)));
   }
 
   std::vector<Waypoint> waypoints(const sim::World& world, const TaskScene& scene) const override {
