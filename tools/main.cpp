@@ -1,10 +1,29 @@
 // tudp-bench: parses the command line and dispatches to a subcommand; nothing else lives here.
+#include <unistd.h>
+
 #include <cstdio>
+#include <cstdlib>
 
 #include "sim/error.h"
 #include "tools/commands.h"
 
+namespace {
+
+// libgomp (torch's thread pool in Debian's libtorch) reads OMP_WAIT_POLICY once, when it loads, before
+// main. Its default spins waiting threads; on this 2-core VM the spinning went pathological: DDPM
+// training steps grew from 80 ms to 2-3 s (88 % of the time in libgomp's spin loop, perf), and
+// PASSIVE brought them back to 80 ms. So unless the user chose a policy, the binary re-executes
+// itself once with OMP_WAIT_POLICY=PASSIVE.
+void ensure_passive_omp_wait(char** argv) {
+  if (std::getenv("OMP_WAIT_POLICY") != nullptr) return;
+  setenv("OMP_WAIT_POLICY", "PASSIVE", 1);
+  execv("/proc/self/exe", argv);  // on failure, carry on as we are
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
+  ensure_passive_omp_wait(argv);
   CLI::App app{"tudp-bench: a benchmark harness for diffusion policies in robotic manipulation"};
   app.require_subcommand(1);
   app.failure_message(CLI::FailureMessage::help);
