@@ -8,8 +8,8 @@
 // the last 8 mm onto the shelf with most of its length (its centre of mass too) over the shelf.
 //
 // Randomizations: the task frame F (the centre of the notes' spawn box, on the table) at a uniform
-// position with x in [0.05, 0.15] and y in [-0.05, 0.20], yaw uniform in [0, pi/2]; the safe's frame
-// S (the centre of its front face, on the table, the opening towards -x_S) at (0.12, -0.19) of F,
+// position with x in [0.08, 0.15] and y in [-0.05, 0.20], yaw uniform in [0, pi/2]; the safe's frame
+// S (the centre of its front face, on the table, the opening towards -x_S) at (0.14, -0.19) of F,
 // square with it. Per episode, the notes are re-sampled by rejection sampling in the box |x| <= 0.135,
 // |y| <= 0.125 of F (a footprint disc of radius 0.105 m: centres within |x| <= 0.03, |y| <= 0.02), yaw
 // uniform in [0, pi/2] (so that the stack never swings towards the safe). Variation v picks the
@@ -43,7 +43,9 @@ struct PutMoneyInSafeParams {
   double dial_radius = 0.03, dial_length = 0.012;
   sim::Rgba safe_color{0.30F, 0.32F, 0.34F, 1.0F};
   sim::Rgba shelf_color{0.55F, 0.57F, 0.60F, 1.0F};
-  Vec3 safe_offset = Vec3(0.12, -0.19, 0.0);  // S in F
+  // S in F. Far enough from the notes that the hand over a stack turned across (its fingers, 0.2 m
+  // wide, towards the safe) clears the safe's front: nearer, the arm ran into it on the way there
+  Vec3 safe_offset = Vec3(0.14, -0.19, 0.0);
   // the stack of bank notes (its frame at its centre): length (x), width (y, across the fingers),
   // thickness, and a paper band around its middle, proud on the top and sides only (the bottom stays
   // one flat face)
@@ -70,7 +72,11 @@ struct PutMoneyInSafeParams {
                                // the wrist, 4 cm about the tool axis, stay out of the safe)
   double pre_insert = 0.03;    // the stack's front end in front of the safe's face before the slide
   double drop_gap = 0.008;     // the stack's bottom over the shelf while it slides in
-  SpawnSpec spawn{0.05, 0.15, -0.05, 0.20, 0.0, kPi / 2};
+  // x from 0.08: nearer the robot, a grasp at the stack's rear end turned towards the base (0.27 m
+  // in front of it) folds the elbow to its limit, the straight descent to it has no IK, and the
+  // planned fallback sweeps the hand through the stack and knocks it onto its edge (the fingers
+  // close on nothing)
+  SpawnSpec spawn{0.08, 0.15, -0.05, 0.20, 0.0, kPi / 2};
 };
 
 const char* kShelves[] = {"bottom", "middle", "top"};
