@@ -29,5 +29,5 @@ rows:
   - {label: random, policy: random}
   - {label: TUDP, policy: tudp}
   - {label: DDPM, policy: ddpm}
-  - {label: TUDP, policy: tudp, group: iterations, iterations: [1, 2, 5]}
-  - {label: DDPM, policy: ddpm, group: iterations, iterations: [2, 10]}
+  - {label: TUDP, policy: tudp, group: iterations, iterations: [1, 2, 5, 10]}
+  - {label: DDPM, policy: ddpm, group: iterations, iterations: [2, 10, 100]}
