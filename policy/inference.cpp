@@ -20,6 +20,7 @@ class TorchPolicy : public Policy {
   TorchPolicy(PolicyConfig config, Vocabulary vocabulary, const LoadOptions& o)
       : c_(std::move(config)), vocab_(std::move(vocabulary)), device_(choose_device(c_.train.device)) {
     early_ = o.early_termination && c_.tudp.early_termination;
+    if (o.delta >= 0) c_.tudp.delta = o.delta;
     iterations_ = o.iterations > 0
                       ? o.iterations
                       : (c_.train.method == "tudp" ? c_.tudp.iterations : c_.ddpm.inference_steps);
@@ -63,6 +64,7 @@ class TudpPolicy : public TorchPolicy {
       const double step = (next - y).norm().item<double>();
       y = next;
       out.iterations = t + 1;
+      out.steps.push_back(step);
       if (early_ && step < c_.tudp.delta) break;
     }
     const torch::Tensor yc = y.reshape({-1}).cpu(), gc = grip.reshape({-1}).cpu();

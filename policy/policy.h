@@ -41,6 +41,7 @@ struct PolicyOutput {
   sim::Action action;
   int iterations = 0;       // denoising iterations actually run
   double inference_ms = 0;  // encoder included
+  std::vector<double> steps;  // TUDP: the length of each denoising step (what early termination tests)
 };
 
 class Policy {
@@ -62,6 +63,7 @@ struct LoadOptions {
   int iterations = 0;
   std::string method;
   bool early_termination = true;  // TUDP only: stop when a step is below delta
+  double delta = -1;              // TUDP only: overrides the checkpoint's delta when >= 0
 };
 std::unique_ptr<Policy> load_policy(const std::filesystem::path& checkpoint, const LoadOptions& options = {});
 

@@ -2,6 +2,8 @@
 #include "policy/train.h"
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 #include <unistd.h>
 
 #include <fstream>
@@ -171,21 +173,38 @@ TEST(TrainTest, BadInputIsRefusedWithTheShapes) {
 }
 
 TEST(TrainTest, EarlyTerminationReportsTheIterationsUsed) {
+  // Whether a briefly trained field's steps fall below the default delta within N depends on the
+  // training (they did with 6 tasks' vocabulary, not with 12's), so delta is set from the steps of
+  // a full run: early termination must stop exactly at the first step shorter than delta.
   const auto data = samples();
   TrainOptions o;
   o.out = scratch("early");
   o.progress = false;
   const TrainReport r = train_policy(data, eval::task_vocabulary(), small_config("tudp", 200), o);
-  LoadOptions many;
-  many.iterations = 50;
-  auto early = load_policy(r.checkpoint, many);
-  many.early_termination = false;
-  auto full = load_policy(r.checkpoint, many);
-  const PolicyOutput a = early->act(data[0].observation, Seed{5}),
-                     b = full->act(data[0].observation, Seed{5});
-  EXPECT_EQ(b.iterations, 50);
-  EXPECT_LT(a.iterations, 50) << "the field's steps fall below delta before 50 iterations";
-  EXPECT_GE(a.iterations, 1);
+  auto act = [&](double delta, bool early) {
+    LoadOptions l;
+    l.iterations = 50;
+    l.delta = delta;
+    l.early_termination = early;
+    return load_policy(r.checkpoint, l)->act(data[0].observation, Seed{5});
+  };
+  const PolicyOutput full = act(-1, false);
+  EXPECT_EQ(full.iterations, 50);
+  ASSERT_EQ(full.steps.size(), 50u);
+  // a delta between the shortest and the longest step: the expected stop is known exactly
+  const auto [lo, hi] = std::minmax_element(full.steps.begin(), full.steps.end());
+  ASSERT_LT(*lo, *hi);
+  const double delta = 0.5 * (*lo + *hi);
+  const int expected = 1 + static_cast<int>(std::find_if(full.steps.begin(), full.steps.end(),
+                                                         [&](double s) { return s < delta; }) -
+                                            full.steps.begin());
+  const PolicyOutput early = act(delta, true);
+  EXPECT_EQ(early.iterations, expected);
+  EXPECT_EQ(early.steps, std::vector<double>(full.steps.begin(), full.steps.begin() + expected))
+      << "the same seed runs the same steps up to the stop";
+  EXPECT_EQ(act(1e6, true).iterations, 1) << "every step is below a huge delta";
+  EXPECT_EQ(act(0.0, true).iterations, 50) << "no step is below 0";
+  EXPECT_LT(full.steps.back(), full.steps.front()) << "the field's steps shrink as it converges";
 }
 
 }  // namespace
