@@ -198,6 +198,7 @@ EvalSummary run_evaluation(const EvalOptions& o) {
     // the checkpoint is validated here, before any work
     policy::LoadOptions lo;
     lo.iterations = o.iterations;
+    lo.method = o.method;
     auto p = policy::load_policy(o.policy, lo);
     method = p->name();
     const auto want = setting_cameras(o.setting);

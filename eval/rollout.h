@@ -26,6 +26,7 @@ struct EvalOptions {
   int repeats = 1;                // with different policy-noise seeds
   int max_steps = 25;
   int iterations = 0;  // > 0 overrides the checkpoint's N or K
+  std::string method;  // tudp or ddpm: a checkpoint of another method is refused ("" = any)
   bool early_termination = true;
   int workers = 1;
   Seed base_seed{0};  // the dataset's base seed: test episodes are its test split

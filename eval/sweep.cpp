@@ -417,6 +417,7 @@ void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::
       throw InputError("evaluation job " + job.id + " needs the finished training job " + t.id + " (" +
                        report_file(out, t).string() + " is missing)");
     o.policy = checkpoint_path(out, t).string();
+    o.method = job.policy;
   }
   o.tasks = job.tasks;
   o.setting = job.setting;

@@ -15,7 +15,7 @@ namespace tudp::tools {
 namespace {
 
 struct EvalArgs {
-  std::string checkpoint, policy, tasks = "all", setting = "multi", out, label, group;
+  std::string checkpoint, policy, method, tasks = "all", setting = "multi", out, label, group;
   int episodes = 25, repeats = 1, iterations = 0, workers = 1, max_steps = 25;
   std::uint64_t seed = 0;
   bool no_early_termination = false;
@@ -26,6 +26,8 @@ int run_eval(const EvalArgs& a) {
     throw InputError("give exactly one of --checkpoint F and --policy oracle|random");
   eval::EvalOptions o;
   o.policy = a.checkpoint.empty() ? a.policy : a.checkpoint;
+  if (!a.method.empty() && a.checkpoint.empty()) throw InputError("--method goes with --checkpoint");
+  o.method = a.method;
   for (const tasks::Task* t : tasks::select_tasks(a.tasks)) {
     if (a.setting == "single" && !t->single_view()) {
       if (a.tasks == "all") continue;  // the single-view setting has its 10 tasks
@@ -135,6 +137,8 @@ void add_eval_command(CLI::App& app, Action& action) {
   auto a = std::make_shared<EvalArgs>();
   cmd->add_option("--checkpoint", a->checkpoint, "a checkpoint written by train");
   cmd->add_option("--policy", a->policy, "oracle or random")->check(CLI::IsMember({"oracle", "random"}));
+  cmd->add_option("--method", a->method, "tudp or ddpm: refuse a checkpoint of another method")
+      ->check(CLI::IsMember({"tudp", "ddpm"}));
   cmd->add_option("--tasks", a->tasks, "a,b or all");
   cmd->add_option("--setting", a->setting, "multi (4 cameras) or single (front)")
       ->check(CLI::IsMember({"multi", "single"}));
