@@ -1,7 +1,5 @@
 #include "eval/sweep.h"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -23,32 +21,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-// YAML to JSON, scalars typed as YAML would read them (true/false, integers, reals, else strings)
-json to_json_node(const YAML::Node& n) {
-  if (n.IsMap()) {
-    json j = json::object();
-    for (const auto& kv : n) j[kv.first.as<std::string>()] = to_json_node(kv.second);
-    return j;
-  }
-  if (n.IsSequence()) {
-    json j = json::array();
-    for (const auto& e : n) j.push_back(to_json_node(e));
-    return j;
-  }
-  if (n.IsNull()) return nullptr;
-  const std::string s = n.as<std::string>();
-  if (s == "true" || s == "false") return s == "true";
-  try {
-    size_t used = 0;
-    const long long i = std::stoll(s, &used);
-    if (used == s.size()) return i;
-    const double d = std::stod(s, &used);
-    if (used == s.size()) return d;
-  } catch (const std::exception&) {
-  }
-  return s;
-}
 
 const std::set<std::string> kPolicies = {"tudp", "ddpm", "oracle", "random"};
 const std::set<std::string> kGroups = {"main", "components", "radius", "variance", "iterations"};
@@ -191,12 +163,7 @@ fs::path report_file(const fs::path& out, const TrainJob& job) { return out / "t
 }  // namespace
 
 Plan parse_plan(const std::string& text, const std::string& source) {
-  json j;
-  try {
-    j = to_json_node(YAML::Load(text));
-  } catch (const YAML::Exception& e) {
-    throw InputError("plan " + source + " is not valid YAML: " + e.what());
-  }
+  const json j = policy::yaml_text_to_json(text, "plan " + source);
   const std::string where = "plan " + source;
   check_keys(j, {"name", "seed", "workers", "tasks", "settings", "data", "policy", "eval", "rows"}, where);
   Plan p;

@@ -76,6 +76,14 @@ sim::Vec3 get_vec3(const json& j, const char* key, const std::string& source) {
 
 }  // namespace
 
+nlohmann::json yaml_text_to_json(const std::string& text, const std::string& source) {
+  try {
+    return yaml_to_json(YAML::Load(text));
+  } catch (const YAML::Exception& e) {
+    throw InputError(source + " is not valid YAML: " + e.what());
+  }
+}
+
 json to_json(const PolicyConfig& c) {
   return {
       {"model",

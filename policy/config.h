@@ -98,6 +98,10 @@ nlohmann::json to_json(const PolicyConfig& c);
 PolicyConfig config_from_json(const nlohmann::json& j, const std::string& source);
 // A YAML file over the defaults (same schema as to_json). Throws InputError naming the file.
 PolicyConfig load_config_file(const std::filesystem::path& path);
+// YAML text as JSON, scalars typed as YAML reads them (true/false, integers, reals, else strings).
+// Throws InputError "<source> is not valid YAML: ..." when it does not parse.
+nlohmann::json yaml_text_to_json(const std::string& text, const std::string& source);
+
 // Checks ranges (positive sizes, method name, ...); throws InputError naming `source`.
 void validate(const PolicyConfig& c, const std::string& source);
 
