@@ -13,7 +13,7 @@ tudp_cli_test(cli_help_exits_0 "${TUDP_BIN} --help | grep -q 'Subcommands'")
 tudp_cli_test(cli_info_json_has_renderer_and_versions
   "${TUDP_BIN} info --json > info.json && grep -q '\"gl_renderer\"' info.json && grep -q '\"bullet\": \"3.24' info.json")
 tudp_cli_test(cli_missing_assets_is_an_error_naming_the_file
-  "TUDP_ASSETS=/nonexistent ${TUDP_BIN} bench physics --steps 100 2>err.txt; test $? -eq 1 && grep -q '/nonexistent/panda/panda.urdf' err.txt")
+  "TUDP_ASSETS=/nonexistent ${TUDP_BIN} bench physics --steps 100 2>err_assets.txt; test $? -eq 1 && grep -q '/nonexistent/panda/panda.urdf' err_assets.txt")
 
 # render: the files per camera, and clear failures that leave nothing behind
 tudp_cli_test(cli_render_writes_png_and_json_per_camera
@@ -37,11 +37,11 @@ tudp_cli_test(cli_bench_render_json_has_the_figures
 tudp_cli_test(cli_render_task_first_observation
   "rm -rf rt && ${TUDP_BIN} render --out rt --task push_buttons --variation 4 --seed 2 --cameras front --size 64 | grep -q 'instruction: push the maroon button, then push the green button' && test -s rt/front_rgb.png")
 tudp_cli_test(cli_render_unknown_task_is_named
-  "${TUDP_BIN} render --out rt2 --task frobnicate 2>err.txt; test $? -eq 1 && grep -q \"unknown task 'frobnicate'\" err.txt && test ! -e rt2/front_rgb.png")
+  "${TUDP_BIN} render --out rt2 --task frobnicate 2>err_rtask.txt; test $? -eq 1 && grep -q \"unknown task 'frobnicate'\" err_rtask.txt && test ! -e rt2/front_rgb.png")
 tudp_cli_test(cli_tasks_json_lists_registered_tasks
   "${TUDP_BIN} tasks --json > tasks.json && grep -q '\"name\": \"open_drawer\"' tasks.json && grep -q '\"single_view\": true' tasks.json")
 tudp_cli_test(cli_demos_unknown_task_exits_1
-  "${TUDP_BIN} demos --tasks open_drawer,nope --episodes 1 --out ds 2>err.txt; test $? -eq 1 && grep -q \"unknown task 'nope'\" err.txt")
+  "${TUDP_BIN} demos --tasks open_drawer,nope --episodes 1 --out ds 2>err_demos.txt; test $? -eq 1 && grep -q \"unknown task 'nope'\" err_demos.txt")
 
 # report and compare over fixture runs written by eval_write_fixtures (tests/eval/fixtures)
 set(TUDP_FIXTURES $<TARGET_FILE:eval_write_fixtures>)
