@@ -20,6 +20,7 @@ std::unique_ptr<Task> make_meat_off_grill();
 std::unique_ptr<Task> make_place_wine_at_rack_location();
 std::unique_ptr<Task> make_put_item_in_drawer();
 std::unique_ptr<Task> make_put_money_in_safe();
+std::unique_ptr<Task> make_insert_onto_square_peg();
 
 namespace {
 
@@ -37,6 +38,7 @@ std::vector<std::unique_ptr<Task>> make_all() {
   v.push_back(make_place_wine_at_rack_location());
   v.push_back(make_put_item_in_drawer());
   v.push_back(make_put_money_in_safe());
+  v.push_back(make_insert_onto_square_peg());
   return v;
 }
 
