@@ -21,6 +21,7 @@ std::unique_ptr<Task> make_place_wine_at_rack_location();
 std::unique_ptr<Task> make_put_item_in_drawer();
 std::unique_ptr<Task> make_put_money_in_safe();
 std::unique_ptr<Task> make_insert_onto_square_peg();
+std::unique_ptr<Task> make_light_bulb_in();
 
 namespace {
 
@@ -39,6 +40,7 @@ std::vector<std::unique_ptr<Task>> make_all() {
   v.push_back(make_put_item_in_drawer());
   v.push_back(make_put_money_in_safe());
   v.push_back(make_insert_onto_square_peg());
+  v.push_back(make_light_bulb_in());
   return v;
 }
 

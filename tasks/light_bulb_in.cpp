@@ -1,0 +1,287 @@
+// light_bulb_in
+//
+// Description: two bulb holders (cups on a pedestal: a solid foot and a ring of 12 wall staves), each
+// holding a light bulb upright (a screw base below a round glass, graspable), and a lamp (a foot, a
+// post and an upward socket: a cup like a holder's). The robot grasps the bulb of the holder of the
+// variation's colour by its glass (just above the glass's centre, the fingers across it), lifts it
+// out, moves above the lamp, lowers the screw base into the socket, turns the bulb a quarter turn
+// clockwise (seen from above) as if screwing it in, releases it there and backs off.
+//
+// Randomizations: the task frame F (the middle of the keyposes, on the table) at a uniform position
+// with x in [0.10, 0.28] and y in [-0.15, 0.15], yaw uniform in [-pi, pi]. In F, holder 0 stands at
+// (-0.06, 0.09), holder 1 at (-0.06, -0.09), the lamp at (0.08, 0); as in RLBench only the task
+// frame varies. Variation v: the target is holder v % 2, coloured colors[v]; the other holder gets a
+// colour uniform among the 19 others.
+//
+// Success: the target bulb overlaps the success volume in the lamp's socket (a box of half size
+// 4 x 4 x 6 mm centred 8 mm above the socket's floor: where the screw base of a bulb standing in the
+// socket is) ("bulb in the lamp"), and nothing is attached to the gripper ("nothing grasped").
+#include <cmath>
+#include <numbers>
+
+#include "tasks/colors.h"
+#include "tasks/scene_util.h"
+
+namespace tudp::tasks {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+struct LightBulbParams {
+  // the bulb (its frame at the bottom centre of its screw base, the glass up)
+  double screw_r = 0.013, screw_len = 0.028;
+  // the foot contact under the screw base: a small square plate inside the screw's footprint, its
+  // lowest part (a cylinder standing on a face gets one contact point from Bullet and topples like a
+  // pencil on its tip; a box on a box gets four). The screw's cylinder starts `lift_screw` above it
+  double contact_half = 0.009, contact_h = 0.002, lift_screw = 0.001;
+  double glass_r = 0.025, glass_at = 0.051;  // the glass's centre over the bulb's frame
+  double bulb_mass = 0.05, bulb_friction = 0.6;
+  sim::Rgba glass_color{0.96F, 0.95F, 0.82F, 1.0F};
+  sim::Rgba screw_color{0.70F, 0.70F, 0.72F, 1.0F};
+  // a cup (a holder's, the socket's): a solid foot `floor` high under a ring of staves `wall_h` high,
+  // inner radius `cup_inner` (1.5 mm around the screw base), walls `cup_wall` thick. The walls stop
+  // 4 mm under the glass of a bulb standing in the cup
+  double cup_inner = 0.0145, cup_wall = 0.005, wall_h = 0.022;
+  int cup_staves = 12;
+  // the holder's foot, a square block `holder_floor` high: the grasp at a plausible height (0.83 m)
+  double holder_floor = 0.026, holder_foot_half = 0.024;
+  // the holders in F
+  Vec3 holder_at[2] = {Vec3(-0.06, 0.09, 0.0), Vec3(-0.06, -0.09, 0.0)};
+  // the lamp in F: a foot disc, a post, the socket (a cup on a square plate: box on box, as under
+  // the holders' bulbs) on top
+  Vec3 lamp_at = Vec3(0.08, 0.0, 0.0);
+  double lamp_foot_r = 0.05, lamp_foot_h = 0.012, post_r = 0.01;
+  double socket_floor_z = 0.17, socket_floor = 0.006;  // the floor's top over the table, its thickness
+  sim::Rgba lamp_color{0.15F, 0.15F, 0.17F, 1.0F};
+  sim::Rgba socket_color{0.75F, 0.70F, 0.55F, 1.0F};
+  // the success volume, in the lamp's frame over the socket's floor
+  double volume_dz = 0.008;
+  Vec3 volume_half = Vec3(0.004, 0.004, 0.006);
+  // waypoints (m, rad)
+  double grasp_dz = 0.005;    // the TCP over the glass's centre ("just above the glass")
+  double approach = 0.08;     // above the grasp before it
+  double lift = 0.08;         // above the grasp after it (the screw base 6 cm clear of the walls)
+  double above_lamp = 0.06;   // the bulb's bottom over the socket's rim, before lowering
+  double insert_gap = 0.003;  // the bulb's bottom over the socket's floor while it turns
+  double turn = kPi / 2;      // clockwise
+  double retreat = 0.06;
+  SpawnSpec spawn{0.10, 0.28, -0.15, 0.15, -kPi, kPi};
+};
+
+struct LightBulbScene : TaskScene {
+  sim::BodyId holders[2], bulbs[2];
+  sim::BodyId lamp;
+  int other_color = 0;
+};
+
+// Do two oriented boxes overlap? (the separating-axis test, Ericson's Real-Time Collision Detection)
+bool boxes_overlap(const Pose& X_WA, const Vec3& a, const Pose& X_WB, const Vec3& b) {
+  const sim::Mat3 R = X_WA.linear().transpose() * X_WB.linear();
+  const Vec3 t = X_WA.linear().transpose() * (X_WB.translation() - X_WA.translation());
+  const sim::Mat3 AR = R.cwiseAbs().array() + 1e-9;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(t[i]) > a[i] + AR.row(i).dot(b)) return false;
+  }
+  for (int j = 0; j < 3; ++j) {
+    if (std::abs(t.dot(R.col(j))) > a.dot(AR.col(j)) + b[j]) return false;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double ra = a[i1] * AR(i2, j) + a[i2] * AR(i1, j);
+      const double rb = b[j1] * AR(i, j2) + b[j2] * AR(i, j1);
+      if (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) > ra + rb) return false;
+    }
+  }
+  return true;
+}
+
+// Does any shape of the body (its bounding box in the body frame) overlap the box volume at X_WV?
+bool body_in_volume(const sim::World& world, sim::BodyId body, const Pose& X_WV, const Vec3& half) {
+  const sim::PartId part = world.body_part(body);
+  const Pose X_WP = world.part_pose(part);
+  for (const sim::ShapeInstance& s : world.part(part).shapes) {
+    const auto [lo, hi] = sim::shape_bounds(s);
+    if (boxes_overlap(X_WV, half, X_WP * sim::make_pose((lo + hi) / 2), (hi - lo) / 2)) return true;
+  }
+  return false;
+}
+
+// the yaw of a frame's x axis about world z
+double yaw_of(const Pose& X) {
+  return std::atan2(X.linear()(1, 0), X.linear()(0, 0));
+}
+
+// an angle wrapped into (lo, lo + pi]: the gripper looks the same after a half turn
+double wrap_half_turn(double a, double lo) {
+  while (a <= lo) a += kPi;
+  while (a > lo + kPi) a -= kPi;
+  return a;
+}
+
+// the staves of a cup whose floor's top is at `floor_z` in the part frame
+void add_cup_wall(const LightBulbParams& p, double floor_z, const sim::Rgba& color,
+                  std::vector<sim::ShapeInstance>& shapes) {
+  const double r = p.cup_inner + p.cup_wall / 2;  // the staves' centre line
+  const double half_w = (p.cup_inner + p.cup_wall) * std::tan(kPi / p.cup_staves);
+  for (int k = 0; k < p.cup_staves; ++k) {
+    const Pose X = sim::yaw_pose(Vec3::Zero(), 2 * kPi * k / p.cup_staves) *
+                   sim::make_pose(Vec3(r, 0, floor_z + p.wall_h / 2));
+    shapes.push_back(sim::ShapeInstance{sim::Box{Vec3(p.cup_wall / 2, half_w, p.wall_h / 2)}, X, color});
+  }
+}
+
+class LightBulbIn : public Task {
+ public:
+  std::string name() const override { return "light_bulb_in"; }
+  int variations() const override { return 20; }
+  std::vector<std::string> templates() const override {
+    return {"screw in the {} light bulb", "screw the light bulb from the {} holder into the lamp",
+            "pick up the light bulb from the {} stand, lift it up to just above the lamp, then screw it "
+            "down into the lamp in a clockwise fashion",
+            "put the light bulb from the {} casing into the lamp"};
+  }
+  std::vector<std::string> instructions(int v) const override {
+    std::vector<std::string> out;
+    for (const auto& t : templates())
+      out.push_back(fill(t, std::string(colors()[static_cast<size_t>(v)].name)));
+    return out;
+  }
+  bool single_view() const override { return false; }
+  double reference_keyframes() const override { return 7.0; }
+  SpawnSpec spawn() const override { return params_.spawn; }
+
+  std::unique_ptr<TaskScene> build(sim::World& world) const override {
+    const LightBulbParams& p = params_;
+    auto s = std::make_unique<LightBulbScene>();
+    for (int i = 0; i < 2; ++i) {
+      // a holder (its frame on the table at its centre), static, coloured per episode
+      sim::BodySpec h;
+      h.name = "bulb_holder" + std::to_string(i);
+      h.shapes = {box(Vec3(p.holder_foot_half, p.holder_foot_half, p.holder_floor / 2),
+                      Vec3(0, 0, p.holder_floor / 2), sim::Rgba{})};
+      add_cup_wall(p, p.holder_floor, sim::Rgba{}, h.shapes);
+      h.X_W = sim::make_pose(Vec3(0.2 * i, 0, -1.0));  // out of the way until an episode places it
+      s->holders[i] = world.add_body(h);
+
+      sim::BodySpec b;
+      b.name = "bulb" + std::to_string(i);
+      b.shapes = {
+          box(Vec3(p.contact_half, p.contact_half, p.contact_h / 2), Vec3(0, 0, p.contact_h / 2),
+              p.screw_color),
+          cylinder(p.screw_r, p.screw_len - p.lift_screw,
+                   sim::make_pose(Vec3(0, 0, (p.screw_len + p.lift_screw) / 2)), p.screw_color),
+          sim::ShapeInstance{sim::Sphere{p.glass_r}, sim::make_pose(Vec3(0, 0, p.glass_at)), p.glass_color}};
+      b.mass_kg = p.bulb_mass;
+      b.friction = p.bulb_friction;
+      b.graspable = true;
+      b.X_W = sim::make_pose(Vec3(0.2 * i, 0.5, 0.2));  // parked under the table until an episode places it
+      s->bulbs[i] = world.add_body(b);
+    }
+    // the lamp (its frame on the table under the socket), static
+    sim::BodySpec lamp;
+    lamp.name = "lamp";
+    const double floor_lo = p.socket_floor_z - p.socket_floor;
+    lamp.shapes = {
+        cylinder(p.lamp_foot_r, p.lamp_foot_h, sim::make_pose(Vec3(0, 0, p.lamp_foot_h / 2)), p.lamp_color),
+        cylinder(p.post_r, floor_lo - p.lamp_foot_h,
+                 sim::make_pose(Vec3(0, 0, (floor_lo + p.lamp_foot_h) / 2)), p.lamp_color),
+        box(Vec3(p.cup_inner + p.cup_wall, p.cup_inner + p.cup_wall, p.socket_floor / 2),
+            Vec3(0, 0, floor_lo + p.socket_floor / 2), p.socket_color)};
+    add_cup_wall(p, p.socket_floor_z, p.socket_color, lamp.shapes);
+    lamp.X_W = sim::make_pose(Vec3(0, 0.5, -1.0));
+    s->lamp = world.add_body(lamp);
+    return s;
+  }
+
+  void init_episode(sim::World& world, TaskScene& scene, int v, const Pose& X_WF, Rng& rng) const override {
+    const LightBulbParams& p = params_;
+    auto& s = static_cast<LightBulbScene&>(scene);
+    s.other_color = static_cast<int>(rng.below(19));
+    if (s.other_color >= v) ++s.other_color;
+    world.set_part_color(world.body_part(s.holders[v % 2]), colors()[static_cast<size_t>(v)].rgba);
+    world.set_part_color(world.body_part(s.holders[1 - v % 2]),
+                         colors()[static_cast<size_t>(s.other_color)].rgba);
+    for (int i = 0; i < 2; ++i) {
+      world.set_body_pose(s.holders[i], X_WF * sim::make_pose(p.holder_at[i]));
+      world.set_body_pose(s.bulbs[i],
+                          X_WF * sim::make_pose(p.holder_at[i] + Vec3(0, 0, p.holder_floor + 1e-4)));
+    }
+    world.set_body_pose(s.lamp, X_WF * sim::make_pose(p.lamp_at));
+  }
+
+  std::vector<Waypoint> waypoints(const sim::World& /*world*/, const TaskScene& scene) const override {
+    const auto& s = static_cast<const LightBulbScene&>(scene);
+    const LightBulbParams& p = params_;
+    const sim::BodyId bulb = s.bulbs[s.variation % 2], lamp = s.lamp;
+    const double grip = p.glass_at + p.grasp_dz;  // the TCP over the bulb's frame
+    // the fingers close along y of F (the holders' row), so that the hand stays clear of the lamp;
+    // the yaw in (turn/2 - pi/2, turn/2 + pi/2], so that it ends in (-turn/2 - pi/2, -turn/2 + pi/2]
+    // after the clockwise turn
+    const double grasp_yaw = wrap_half_turn(yaw_of(s.X_WF), p.turn / 2 - kPi / 2);
+    // the TCP `dz` over the glass's centre where it is now (a bulb leaning in its cup: over the
+    // glass, not its foot); held, `dz` straight up from where the hand is
+    auto over_bulb = [bulb, grasp_yaw, glass = p.glass_at](double dz) {
+      return [bulb, grasp_yaw, glass, dz](const sim::World& w) {
+        if (w.is_attached(w.body_part(bulb))) {
+          Pose X_WT = w.tcp_pose();
+          X_WT.translation().z() += dz;
+          return X_WT;
+        }
+        return sim::make_pose(w.body_pose(bulb) * Vec3(0, 0, glass) + Vec3(0, 0, dz),
+                              sim::Quat(tcp_down(grasp_yaw)));
+      };
+    };
+    // the TCP that puts the held bulb's frame `dz` over the socket's floor, upright, turned
+    // clockwise by `turn` from where it is (the squeeze tilts the bulb a little in the hand: the hand
+    // goes where that puts the bulb upright). Not held (the placement check at reset): the bulb at its
+    // nominal place in the hand
+    auto over_socket = [this, bulb, lamp, grip, grasp_yaw](double dz, double turn) {
+      return [this, bulb, lamp, grip, grasp_yaw, dz, turn](const sim::World& w) {
+        const Vec3 target = w.body_pose(lamp).translation() + Vec3(0, 0, params_.socket_floor_z + dz);
+        if (!w.is_attached(w.body_part(bulb))) {
+          return sim::make_pose(target + Vec3(0, 0, grip), sim::Quat(tcp_down(grasp_yaw - turn)));
+        }
+        const Pose X_WB = w.body_pose(bulb);
+        return Pose(sim::yaw_pose(target, yaw_of(X_WB) - turn) * X_WB.inverse() * w.tcp_pose());
+      };
+    };
+    return {
+        {"above the bulb", Pose::Identity(), true, false, false, over_bulb(p.grasp_dz + p.approach)},
+        {"grasp the bulb", Pose::Identity(), false, true, true, over_bulb(p.grasp_dz)},
+        {"lift the bulb", Pose::Identity(), false, true, true, over_bulb(p.lift)},
+        {"above the lamp", Pose::Identity(), false, false, false, over_socket(p.wall_h + p.above_lamp, 0.0)},
+        {"lower the bulb into the socket", Pose::Identity(), false, true, true,
+         over_socket(p.insert_gap, 0.0)},
+        {"screw the bulb in and release it", Pose::Identity(), true, true, true,
+         over_socket(p.insert_gap, p.turn)},
+        // straight up from the released bulb, the hand as it is
+        {"back off", Pose::Identity(), true, false, true,
+         [lamp, z = p.socket_floor_z + p.insert_gap + grip + p.retreat](const sim::World& w) {
+           return sim::make_pose(w.body_pose(lamp).translation() + Vec3(0, 0, z),
+                                 sim::Quat(tcp_down(yaw_of(w.tcp_pose()))));
+         }},
+    };
+  }
+
+  Success evaluate(const sim::World& world, const TaskScene& scene) const override {
+    const auto& s = static_cast<const LightBulbScene&>(scene);
+    const LightBulbParams& p = params_;
+    const Pose X_WV = world.body_pose(s.lamp) * sim::make_pose(Vec3(0, 0, p.socket_floor_z + p.volume_dz));
+    const bool in = body_in_volume(world, s.bulbs[s.variation % 2], X_WV, p.volume_half);
+    const bool free = world.attachments().empty();
+    return {in && free, {{"bulb in the lamp", in}, {"nothing grasped", free}}};
+  }
+
+ private:
+  LightBulbParams params_;
+};
+
+}  // namespace
+
+std::unique_ptr<Task> make_light_bulb_in() {
+  return std::make_unique<LightBulbIn>();
+}
+
+}  // namespace tudp::tasks
