@@ -8,5 +8,6 @@ tudp_add_library(tudp_tasks
     meat_off_grill.cpp place_wine_at_rack_location.cpp
     put_item_in_drawer.cpp put_money_in_safe.cpp
     insert_onto_square_peg.cpp light_bulb_in.cpp
+    stack_cups.cpp
   DEPS tudp_sim nlohmann_json::nlohmann_json ${OpenCV_LIBS}
   SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})

@@ -22,6 +22,7 @@ std::unique_ptr<Task> make_put_item_in_drawer();
 std::unique_ptr<Task> make_put_money_in_safe();
 std::unique_ptr<Task> make_insert_onto_square_peg();
 std::unique_ptr<Task> make_light_bulb_in();
+std::unique_ptr<Task> make_stack_cups();
 
 namespace {
 
@@ -41,6 +42,7 @@ std::vector<std::unique_ptr<Task>> make_all() {
   v.push_back(make_put_money_in_safe());
   v.push_back(make_insert_onto_square_peg());
   v.push_back(make_light_bulb_in());
+  v.push_back(make_stack_cups());
   return v;
 }
 
