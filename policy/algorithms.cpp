@@ -7,15 +7,19 @@ namespace tudp::policy::alg {
 torch::Tensor noisy_actions(const torch::Tensor& y_hat, int m, const TudpConfig& c, at::Generator& gen) {
   std::vector<int64_t> shape = y_hat.sizes().vec();
   shape.insert(shape.end() - 1, m);
-  const torch::Tensor n =
-      torch::randn(shape, gen, torch::TensorOptions().dtype(y_hat.dtype())).to(y_hat.device());
+  const auto opts = torch::TensorOptions().dtype(y_hat.dtype());
+  const torch::Tensor n = torch::randn(shape, gen, opts);
+  // the scale of each sample (one per action, [.., M, 1]): sigma, or for the first `near` of each row
+  // l sqrt(2 / D) per axis, so that |y - y_hat| is about l sqrt(2) in any dimension D (l per axis in 2-D)
+  std::vector<int64_t> sshape = shape;
+  sshape.back() = 1;
+  torch::Tensor s = torch::full(sshape, c.sigma, opts);
   const int near = static_cast<int>(std::lround(c.near_fraction * m));
-  std::vector<float> scale(static_cast<size_t>(m), static_cast<float>(c.sigma));
-  for (int i = 0; i < near; ++i) scale[static_cast<size_t>(i)] = static_cast<float>(c.radius);
-  std::vector<int64_t> sshape(shape.size(), 1);
-  sshape[shape.size() - 2] = m;
-  const torch::Tensor s = torch::tensor(scale, y_hat.options()).view(sshape);
-  return y_hat.unsqueeze(-2) + s * n;
+  if (near > 0) {
+    s.narrow(static_cast<int64_t>(s.dim()) - 2, 0, near)
+        .fill_(c.radius * std::sqrt(2.0 / static_cast<double>(shape.back())));
+  }
+  return y_hat.unsqueeze(-2) + (s * n).to(y_hat.device());
 }
 
 torch::Tensor conditional_field(const torch::Tensor& y, const torch::Tensor& y_hat, const TudpConfig& c) {
@@ -41,7 +45,8 @@ torch::Tensor score_loss(const torch::Tensor& logits, const torch::Tensor& label
 
 torch::Tensor noise_loss(const torch::Tensor& pred, const torch::Tensor& target, const TudpConfig& c) {
   const torch::Tensor d = pred - target;
-  return c.noise_loss == "squared" ? d.pow(2).sum(-1) : d.norm(2, -1);
+  const torch::Tensor sq = d.pow(2).sum(-1);
+  return c.noise_loss == "squared" ? sq : torch::sqrt(sq + 1e-12);  // the norm, with a gradient at 0
 }
 
 Denoised tudp_denoise(const std::function<torch::Tensor(const torch::Tensor&)>& field, torch::Tensor y0,

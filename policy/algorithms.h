@@ -13,7 +13,8 @@ namespace tudp::policy::alg {
 
 // ---- TUDP ----
 // noisy training actions around y_hat [.., D] (M per row, [.., M, D]): y = y_hat + s n with s = sigma,
-// or s = l for a near_fraction of them (the first ones of each row)
+// or, for a near_fraction of them (the first ones of each row), s = l sqrt(2 / D): about l sqrt(2) away
+// in any dimension D
 torch::Tensor noisy_actions(const torch::Tensor& y_hat, int m, const TudpConfig& c, at::Generator& gen);
 // the conditional field: v (y - y_hat) / max(v, ||y - y_hat||), or y - y_hat without the limit
 torch::Tensor conditional_field(const torch::Tensor& y, const torch::Tensor& y_hat, const TudpConfig& c);

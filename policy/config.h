@@ -35,9 +35,12 @@ struct TudpConfig {
   double m = -20.0;             // the score label's slope (the paper: m < -10)
   double delta = 0.01;          // early termination threshold
   double w_open = 0.4;          // weight of the gripper (and collision) BCE terms
-  // the norm in L_noise = E||eps_theta - lambda eps(y|y_hat)||: "squared" (a mean field, in which the
-  // other modes' bias that lambda removes exists) or "norm" (a median field)
-  std::string noise_loss = "squared";
+  // the norm in L_noise = E||eps_theta - lambda eps(y|y_hat)||: "norm", the paper's (a median field),
+  // or "squared" (a mean field, in which the other modes' bias that lambda removes is plainest; the toy
+  // tests use it). On 10 demos of open_drawer, 1,000 steps, the norm ended TUDP's keyframes 1.0 cm off
+  // (median), where squared stayed at several cm: squared lets the far samples, whose targets are large,
+  // outweigh the near ones that place the action
+  std::string noise_loss = "norm";
   // the score branch's loss against its soft label: "l1" (the paper's E|s - s_hat|) or "bce". L1 on a
   // sigmoid stops learning once the sigmoid saturates, and where almost every label is 0 it does:
   // on the toy problem the branch collapsed to 0 at two of three successful actions. BCE with soft
@@ -49,17 +52,20 @@ struct TudpConfig {
   bool early_termination = true;  // false: always N iterations (ablation)
   double phase1_fraction = 0.3;   // of the training steps spent on the discrimination branch
   bool finetune_encoder = true;   // phase 2 trains the encoder too (else it is frozen after phase 1)
-  int noisy_per_observation = 8;  // M: noisy actions per encoded observation per step
-  // Of phase 1's training noise, this fraction is drawn at the scale of the neighbourhood (sigma = l)
-  // instead of sigma: with sigma alone almost no sample lands within l of its label (2 % in 2-D,
-  // none in 9-D), and the score branch never learns where a successful action is (our choice; the
-  // paper is silent; 0 restores the plain sampling). Phase 2 samples at sigma, as the paper does.
+  int noisy_per_observation = 16;  // M: noisy actions per encoded observation per step
+  // Of phase 1's training noise, this fraction is drawn near the label instead of at sigma: at
+  // l sqrt(2 / D) per axis, so |y - y_hat| is about l sqrt(2) in any dimension D (l per axis in the 2-D
+  // toy). With sigma alone almost no sample lands within l of its label (2 % in 2-D, none in 9-D), and
+  // the score branch never learns where a successful action is; a per-axis scale of l, used before,
+  // put the 9-D samples at about 3l, outside too (our choice; the paper is silent; 0 restores the
+  // plain sampling).
   double near_fraction = 0.25;
-  // The same for phase 2 (and for the ablation without phase 1): a share of the field's training
-  // noise at scale l. At sigma alone, in 9-D, |y - y_hat| is about 1.5: the velocity-limited target is
-  // then a unit direction almost everywhere and says little about where y_hat is; trained for 1,000
-  // steps on 10 demos the field ended 4.6 cm off on average, against 0.5 cm for the baseline.
-  double field_near_fraction = 0.25;
+  // The same for phase 2 (and for the ablation without phase 1). At sigma alone, in 9-D,
+  // |y - y_hat| is about 1.5: the velocity-limited target is then a unit direction almost everywhere
+  // and the head never sees the field where the last iteration needs it, next to y_hat. On 10 demos
+  // of open_drawer (1,000 steps, norm loss), a quarter at 3l left TUDP's keyframes several cm off; half
+  // at l sqrt(2) brought them to 1.0 cm, with M = 16
+  double field_near_fraction = 0.5;
   bool init_normal = true;  // y_0 ~ N(0, I) in the normalised space (else uniform in [-1, 1])
 };
 

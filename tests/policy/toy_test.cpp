@@ -40,6 +40,15 @@ struct Toy {
   torch::nn::Sequential field = mlp(2, 2), score = mlp(2, 1);
 };
 
+// the defaults, but the squared norm in L_noise: its minimiser is the mean field of the paper's
+// analysis, whose bias at the successful actions (without lambda) these tests measure; the default
+// norm gives a median field, whose bias is smaller and harder to see
+TudpConfig toy_config() {
+  TudpConfig c;
+  c.noise_loss = "squared";
+  return c;
+}
+
 // TUDP's two phases on the toy (or phase 2 alone with lambda = 1 when !action_wise)
 Toy train_tudp(const TudpConfig& c, int steps, std::uint64_t seed) {
   torch::manual_seed(seed);
@@ -80,7 +89,7 @@ Toy train_tudp(const TudpConfig& c, int steps, std::uint64_t seed) {
 }
 
 TEST(ToyTest, TudpDenoisesToASuccessfulActionWithinFiveIterations) {
-  TudpConfig c;
+  TudpConfig c = toy_config();
   Toy t = train_tudp(c, 2000, 1);
   torch::NoGradGuard g;
   at::Generator gen = at::detail::createCPUGenerator(99);
@@ -97,7 +106,7 @@ TEST(ToyTest, TudpDenoisesToASuccessfulActionWithinFiveIterations) {
 }
 
 TEST(ToyTest, WithoutActionWiseTrainingTheFieldIsBiasedAtTheSuccessfulActions) {
-  TudpConfig with, without;
+  TudpConfig with = toy_config(), without = toy_config();
   without.action_wise = false;
   Toy b = train_tudp(without, 2500, 2), a = train_tudp(with, 2500, 2);
   torch::NoGradGuard g;
@@ -133,7 +142,7 @@ TEST(ToyTest, WithoutActionWiseTrainingTheFieldIsBiasedAtTheSuccessfulActions) {
 }
 
 TEST(ToyTest, DdpmWithTwoDdimStepsEndsFartherThanTudpWithTwoIterations) {
-  TudpConfig c;
+  TudpConfig c = toy_config();
   Toy t = train_tudp(c, 2000, 3);
   // the baseline: eps(x_t, t) on the same labels, 100 timesteps
   torch::manual_seed(3);
@@ -168,7 +177,7 @@ TEST(ToyTest, DdpmWithTwoDdimStepsEndsFartherThanTudpWithTwoIterations) {
 }
 
 TEST(ToyTest, ConditionalFieldIsVelocityLimited) {
-  TudpConfig c;
+  TudpConfig c = toy_config();
   const torch::Tensor y = torch::tensor({{3.0F, 4.0F}, {0.1F, 0.0F}}), y_hat = torch::zeros({2, 2});
   const torch::Tensor f = alg::conditional_field(y, y_hat, c);
   EXPECT_NEAR(f[0].norm().item<double>(), 0.5, 1e-6) << "far away: the step is v";

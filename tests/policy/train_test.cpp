@@ -88,8 +88,8 @@ TEST(TrainTest, LearnsTheKeyframePositionsOfTenDemos) {
   EXPECT_LT(d.last_loss, 0.5 * d.first_loss) << "the loss falls: " << d.first_loss << " -> " << d.last_loss;
   EXPECT_LT(median_error(*load_policy(d.checkpoint), data), 0.02)
       << "the baseline's median keyframe position error";
-  // TUDP learns its field more slowly (see the notes of issue 6): 600 steps, 10 iterations
-  PolicyConfig c = small_config("tudp", 600);
+  // TUDP learns its field more slowly than the baseline its noise: 1,000 steps, 10 iterations
+  PolicyConfig c = small_config("tudp", 1000);
   c.train.lr = 3e-3;
   c.tudp.phase1_fraction = 0.2;
   c.tudp.iterations = 10;
@@ -97,7 +97,7 @@ TEST(TrainTest, LearnsTheKeyframePositionsOfTenDemos) {
   const TrainReport t = train_policy(data, eval::task_vocabulary(), c, o);
   EXPECT_LT(t.last_loss, 0.8 * t.first_loss)
       << "phase 2's loss falls: " << t.first_loss << " -> " << t.last_loss;
-  EXPECT_LT(median_error(*load_policy(t.checkpoint), data), 0.07) << "TUDP's median keyframe position error";
+  EXPECT_LT(median_error(*load_policy(t.checkpoint), data), 0.02) << "TUDP's median keyframe position error";
 }
 
 TEST(TrainTest, SaveLoadGivesIdenticalOutputsAndResumeEqualsOneRun) {
