@@ -7,6 +7,7 @@ tudp_add_library(tudp_tasks
     reach_and_drag.cpp sweep_to_dustpan_of_size.cpp
     meat_off_grill.cpp place_wine_at_rack_location.cpp
     put_item_in_drawer.cpp put_money_in_safe.cpp
+    put_groceries_in_cupboard.cpp
     insert_onto_square_peg.cpp light_bulb_in.cpp
     stack_cups.cpp
   DEPS tudp_sim nlohmann_json::nlohmann_json ${OpenCV_LIBS}

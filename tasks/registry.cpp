@@ -20,6 +20,7 @@ std::unique_ptr<Task> make_meat_off_grill();
 std::unique_ptr<Task> make_place_wine_at_rack_location();
 std::unique_ptr<Task> make_put_item_in_drawer();
 std::unique_ptr<Task> make_put_money_in_safe();
+std::unique_ptr<Task> make_put_groceries_in_cupboard();
 std::unique_ptr<Task> make_insert_onto_square_peg();
 std::unique_ptr<Task> make_light_bulb_in();
 std::unique_ptr<Task> make_stack_cups();
@@ -40,6 +41,7 @@ std::vector<std::unique_ptr<Task>> make_all() {
   v.push_back(make_place_wine_at_rack_location());
   v.push_back(make_put_item_in_drawer());
   v.push_back(make_put_money_in_safe());
+  v.push_back(make_put_groceries_in_cupboard());
   v.push_back(make_insert_onto_square_peg());
   v.push_back(make_light_bulb_in());
   v.push_back(make_stack_cups());
