@@ -9,6 +9,6 @@ tudp_add_library(tudp_tasks
     put_item_in_drawer.cpp put_money_in_safe.cpp
     put_groceries_in_cupboard.cpp
     insert_onto_square_peg.cpp light_bulb_in.cpp
-    stack_cups.cpp
+    stack_cups.cpp place_shape_in_shape_sorter.cpp
   DEPS tudp_sim nlohmann_json::nlohmann_json ${OpenCV_LIBS}
   SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})

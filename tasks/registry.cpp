@@ -24,6 +24,7 @@ std::unique_ptr<Task> make_put_groceries_in_cupboard();
 std::unique_ptr<Task> make_insert_onto_square_peg();
 std::unique_ptr<Task> make_light_bulb_in();
 std::unique_ptr<Task> make_stack_cups();
+std::unique_ptr<Task> make_place_shape_in_shape_sorter();
 
 namespace {
 
@@ -45,6 +46,7 @@ std::vector<std::unique_ptr<Task>> make_all() {
   v.push_back(make_insert_onto_square_peg());
   v.push_back(make_light_bulb_in());
   v.push_back(make_stack_cups());
+  v.push_back(make_place_shape_in_shape_sorter());
   return v;
 }
 
