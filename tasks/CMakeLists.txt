@@ -10,5 +10,6 @@ tudp_add_library(tudp_tasks
     put_groceries_in_cupboard.cpp
     insert_onto_square_peg.cpp light_bulb_in.cpp
     stack_cups.cpp place_shape_in_shape_sorter.cpp
+    place_cups.cpp
   DEPS tudp_sim nlohmann_json::nlohmann_json ${OpenCV_LIBS}
   SYSTEM_INCLUDES ${OpenCV_INCLUDE_DIRS})

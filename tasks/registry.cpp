@@ -25,6 +25,7 @@ std::unique_ptr<Task> make_insert_onto_square_peg();
 std::unique_ptr<Task> make_light_bulb_in();
 std::unique_ptr<Task> make_stack_cups();
 std::unique_ptr<Task> make_place_shape_in_shape_sorter();
+std::unique_ptr<Task> make_place_cups();
 
 namespace {
 
@@ -47,6 +48,7 @@ std::vector<std::unique_ptr<Task>> make_all() {
   v.push_back(make_light_bulb_in());
   v.push_back(make_stack_cups());
   v.push_back(make_place_shape_in_shape_sorter());
+  v.push_back(make_place_cups());
   return v;
 }
 
