@@ -40,6 +40,8 @@ tudp_cli_test(cli_render_unknown_task_is_named
   "${TUDP_BIN} render --out rt2 --task frobnicate 2>err_rtask.txt; test $? -eq 1 && grep -q \"unknown task 'frobnicate'\" err_rtask.txt && test ! -e rt2/front_rgb.png")
 tudp_cli_test(cli_tasks_json_lists_registered_tasks
   "${TUDP_BIN} tasks --json > tasks.json && grep -q '\"name\": \"open_drawer\"' tasks.json && grep -q '\"single_view\": true' tasks.json")
+tudp_cli_test(cli_tasks_lists_the_18_tasks_and_249_variations
+  "${TUDP_BIN} tasks > tasks.txt && grep -qx '18 tasks, 249 variations' tasks.txt && ${TUDP_BIN} tasks --json > tasks18.json && test $(grep -c '\"variations\"' tasks18.json) -eq 18")
 tudp_cli_test(cli_demos_unknown_task_exits_1
   "${TUDP_BIN} demos --tasks open_drawer,nope --episodes 1 --out ds 2>err_demos.txt; test $? -eq 1 && grep -q \"unknown task 'nope'\" err_demos.txt")
 
