@@ -74,11 +74,6 @@ struct MeatOffGrillScene : TaskScene {
   sim::BodyId meats[2];  // chicken, steak
 };
 
-// the yaw of a frame's x axis about world z
-double yaw_of(const Pose& X) {
-  return std::atan2(X.linear()(1, 0), X.linear()(0, 0));
-}
-
 // an angle wrapped into (-pi/2, pi/2]: the hand looks the same after a half turn
 double wrap_half_turn(double a) {
   while (a <= -kPi / 2) a += kPi;

@@ -71,11 +71,6 @@ struct PlaceWineScene : TaskScene {
   sim::BodyId rack, stand, bottle;
 };
 
-// the yaw of a frame's x axis about world z
-double yaw_of(const Pose& X) {
-  return std::atan2(X.linear()(1, 0), X.linear()(0, 0));
-}
-
 // the V saddles' bottom line over the table, and the top of what carries them
 double saddle_apex(const PlaceWineParams& p) {
   return p.slot_h - p.body_r * std::sqrt(2.0);

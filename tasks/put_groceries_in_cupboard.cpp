@@ -128,11 +128,6 @@ struct PutGroceriesInCupboardScene : TaskScene {
   std::vector<sim::BodyId> items;
 };
 
-// the yaw of a frame's x axis about world z
-double yaw_of(const Pose& X) {
-  return std::atan2(X.linear()(1, 0), X.linear()(0, 0));
-}
-
 // an angle wrapped into (-pi/2, pi/2]: the hand looks the same after a half turn
 double wrap_half(double a) {
   while (a <= -kPi / 2) a += kPi;

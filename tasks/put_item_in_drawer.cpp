@@ -126,11 +126,6 @@ sim::ArticulationSpec chest_spec(const PutItemInDrawerParams& p) {
   return a;
 }
 
-// the yaw of a frame's x axis about world z
-double yaw_of(const Pose& X) {
-  return std::atan2(X.linear()(1, 0), X.linear()(0, 0));
-}
-
 class PutItemInDrawer : public Task {
  public:
   std::string name() const override { return "put_item_in_drawer"; }

@@ -86,11 +86,6 @@ struct PutMoneyInSafeScene : TaskScene {
   sim::BodyId notes;
 };
 
-// the yaw of a frame's x axis about world z
-double yaw_of(const Pose& X) {
-  return std::atan2(X.linear()(1, 0), X.linear()(0, 0));
-}
-
 // the safe: walls, roof, floor (the bottom shelf), two shelf plates, the door swung open to the -y side
 sim::BodySpec safe_spec(const PutMoneyInSafeParams& p) {
   sim::BodySpec b;

@@ -70,11 +70,6 @@ struct ReachAndDragScene : TaskScene {
   std::array<sim::BodyId, 3> distractors;
 };
 
-// the yaw of a frame's x axis about world z
-double yaw_of(const Pose& X) {
-  return std::atan2(X.linear()(1, 0), X.linear()(0, 0));
-}
-
 // an angle wrapped into (-pi, pi]
 double wrap(double a) {
   while (a <= -kPi) a += 2 * kPi;

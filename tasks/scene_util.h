@@ -1,6 +1,8 @@
 // Small helpers the task files share: shapes, colours, and TCP orientations.
 #pragma once
 
+#include <cmath>
+
 #include "sim/shape.h"
 #include "sim/world.h"
 #include "tasks/task.h"
@@ -29,6 +31,48 @@ inline sim::Mat3 tcp_horizontal(const Vec3& approach) {
   R.col(1) = y;
   R.col(2) = z;
   return R;
+}
+
+// the yaw of a frame's x axis about world z
+inline double yaw_of(const Pose& X) {
+  return std::atan2(X.linear()(1, 0), X.linear()(0, 0));
+}
+
+// Do two oriented boxes (half extents a at X_WA, b at X_WB) overlap? The separating-axis test
+// (Ericson, Real-Time Collision Detection).
+inline bool boxes_overlap(const Pose& X_WA, const Vec3& a, const Pose& X_WB, const Vec3& b) {
+  const sim::Mat3 R = X_WA.linear().transpose() * X_WB.linear();
+  const Vec3 t = X_WA.linear().transpose() * (X_WB.translation() - X_WA.translation());
+  const sim::Mat3 AR = R.cwiseAbs().array() + 1e-9;
+  for (int i = 0; i < 3; ++i) {
+    if (std::abs(t[i]) > a[i] + AR.row(i).dot(b)) return false;
+  }
+  for (int j = 0; j < 3; ++j) {
+    if (std::abs(t.dot(R.col(j))) > a.dot(AR.col(j)) + b[j]) return false;
+  }
+  for (int i = 0; i < 3; ++i) {
+    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
+    for (int j = 0; j < 3; ++j) {
+      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
+      const double ra = a[i1] * AR(i2, j) + a[i2] * AR(i1, j);
+      const double rb = b[j1] * AR(i, j2) + b[j2] * AR(i, j1);
+      if (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) > ra + rb) return false;
+    }
+  }
+  return true;
+}
+
+// Does any shape of the body (its bounding box in the body frame, exact for boxes) overlap the box
+// volume of half extents `half` at X_WV? Cheaper than sim::part_overlaps_box's exact shapes, and
+// what the tasks' success volumes were tuned against.
+inline bool body_in_volume(const sim::World& world, sim::BodyId body, const Pose& X_WV, const Vec3& half) {
+  const sim::PartId part = world.body_part(body);
+  const Pose X_WP = world.part_pose(part);
+  for (const sim::ShapeInstance& s : world.part(part).shapes) {
+    const auto [lo, hi] = sim::shape_bounds(s);
+    if (boxes_overlap(X_WV, half, X_WP * sim::make_pose((lo + hi) / 2), (hi - lo) / 2)) return true;
+  }
+  return false;
 }
 
 inline constexpr sim::Rgba kWood{0.55F, 0.38F, 0.22F, 1.0F};

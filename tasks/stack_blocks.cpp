@@ -67,12 +67,6 @@ struct StackBlocksScene : TaskScene {
   int distractor_color = 0;
 };
 
-// the yaw of a body's x axis about world z
-double yaw_of(const Pose& X) {
-  const Vec3 x = X.linear().col(0);
-  return std::atan2(x.y(), x.x());
-}
-
 // an angle wrapped to (-pi/4, pi/4]: a square block looks the same every quarter turn
 double wrap_quarter(double a) {
   const double q = kPi / 2;
@@ -96,41 +90,6 @@ double grasp_yaw(const sim::World& w, sim::BodyId block, sim::BodyId platform) {
   const double a = wrap_quarter(yaw_of(X_WB));
   return across(a, a > 0 ? a - kPi / 2 : a + kPi / 2,
                 w.body_pose(platform).translation() - X_WB.translation());
-}
-
-// Do two oriented boxes overlap? (the separating-axis test, Ericson's Real-Time Collision Detection)
-bool boxes_overlap(const Pose& X_WA, const Vec3& a, const Pose& X_WB, const Vec3& b) {
-  const sim::Mat3 R = X_WA.linear().transpose() * X_WB.linear();
-  const Vec3 t = X_WA.linear().transpose() * (X_WB.translation() - X_WA.translation());
-  const sim::Mat3 AR = R.cwiseAbs().array() + 1e-9;
-  for (int i = 0; i < 3; ++i) {
-    if (std::abs(t[i]) > a[i] + AR.row(i).dot(b)) return false;
-  }
-  for (int j = 0; j < 3; ++j) {
-    if (std::abs(t.dot(R.col(j))) > a.dot(AR.col(j)) + b[j]) return false;
-  }
-  for (int i = 0; i < 3; ++i) {
-    const int i1 = (i + 1) % 3, i2 = (i + 2) % 3;
-    for (int j = 0; j < 3; ++j) {
-      const int j1 = (j + 1) % 3, j2 = (j + 2) % 3;
-      const double ra = a[i1] * AR(i2, j) + a[i2] * AR(i1, j);
-      const double rb = b[j1] * AR(i, j2) + b[j2] * AR(i, j1);
-      if (std::abs(t[i2] * R(i1, j) - t[i1] * R(i2, j)) > ra + rb) return false;
-    }
-  }
-  return true;
-}
-
-// Does any shape of the body (its bounds in the body frame: exact for the blocks' boxes) overlap
-// the box volume at X_WV?
-bool body_in_volume(const sim::World& world, sim::BodyId body, const Pose& X_WV, const Vec3& half) {
-  const sim::PartId part = world.body_part(body);
-  const Pose X_WP = world.part_pose(part);
-  for (const sim::ShapeInstance& s : world.part(part).shapes) {
-    const auto [lo, hi] = sim::shape_bounds(s);
-    if (boxes_overlap(X_WV, half, X_WP * sim::make_pose((lo + hi) / 2), (hi - lo) / 2)) return true;
-  }
-  return false;
 }
 
 class StackBlocks : public Task {

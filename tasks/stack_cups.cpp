@@ -77,11 +77,6 @@ struct StackCupsScene : TaskScene {
   int colors[3] = {0, 0, 0};
 };
 
-// the yaw of a frame's x axis about world z
-double yaw_of(const Pose& X) {
-  return std::atan2(X.linear()(1, 0), X.linear()(0, 0));
-}
-
 // an angle wrapped into (-pi/2, pi/2]: the gripper looks the same after a half turn
 double wrap_half_turn(double a) {
   while (a <= -kPi / 2) a += kPi;

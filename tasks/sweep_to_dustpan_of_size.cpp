@@ -73,11 +73,6 @@ struct SweepScene : TaskScene {
   std::array<sim::BodyId, 2> pans;
 };
 
-// the yaw of a frame's x axis about world z
-double yaw_of(const Pose& X) {
-  return std::atan2(X.linear()(1, 0), X.linear()(0, 0));
-}
-
 // the angle a + k * period nearest to `near`
 double nearest(double a, double period, double near) {
   return a + period * std::round((near - a) / period);
