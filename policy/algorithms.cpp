@@ -29,6 +29,11 @@ torch::Tensor conditional_field(const torch::Tensor& y, const torch::Tensor& y_h
   return c.velocity_limit * d / torch::clamp_min(n, c.velocity_limit);
 }
 
+torch::Tensor field_from_output(const torch::Tensor& y, const torch::Tensor& out, const TudpConfig& c) {
+  if (c.field_output == "direct") return out;
+  return conditional_field(y, out, c);
+}
+
 torch::Tensor score_label(const torch::Tensor& y, const torch::Tensor& y_hat, const TudpConfig& c) {
   return torch::exp(c.m * torch::relu((y - y_hat).norm(2, -1) - c.radius));
 }

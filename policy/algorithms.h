@@ -18,6 +18,11 @@ namespace tudp::policy::alg {
 torch::Tensor noisy_actions(const torch::Tensor& y_hat, int m, const TudpConfig& c, at::Generator& gen);
 // the conditional field: v (y - y_hat) / max(v, ||y - y_hat||), or y - y_hat without the limit
 torch::Tensor conditional_field(const torch::Tensor& y, const torch::Tensor& y_hat, const TudpConfig& c);
+// eps_theta from the unified branch's output `out` at y (both [.., D]), per c.field_output: "direct"
+// returns out; "target" reads out as the point D the field leads to: the limited field
+// v (y - D) / max(v, ||y - D||), or y - D without the velocity limit (so D = y_hat gives exactly
+// conditional_field(y, y_hat))
+torch::Tensor field_from_output(const torch::Tensor& y, const torch::Tensor& out, const TudpConfig& c);
 // the discrimination label exp(m relu(||y - y_hat|| - l)), over the last dimension
 torch::Tensor score_label(const torch::Tensor& y, const torch::Tensor& y_hat, const TudpConfig& c);
 // lambda = 1 - s sgn(||y_hat - y|| - l)

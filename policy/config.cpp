@@ -107,6 +107,7 @@ json to_json(const PolicyConfig& c) {
         {"w_open", c.tudp.w_open},
         {"noise_loss", c.tudp.noise_loss},
         {"score_loss", c.tudp.score_loss},
+        {"field_output", c.tudp.field_output},
         {"iterations", c.tudp.iterations},
         {"action_wise", c.tudp.action_wise},
         {"velocity_limited", c.tudp.velocity_limited},
@@ -163,6 +164,7 @@ PolicyConfig config_from_json(const json& j, const std::string& source) {
   c.tudp.w_open = get<double>(t, "w_open");
   c.tudp.noise_loss = get<std::string>(t, "noise_loss");
   c.tudp.score_loss = get<std::string>(t, "score_loss");
+  c.tudp.field_output = get<std::string>(t, "field_output");
   c.tudp.iterations = get<int>(t, "iterations");
   c.tudp.action_wise = get<bool>(t, "action_wise");
   c.tudp.velocity_limited = get<bool>(t, "velocity_limited");
@@ -233,6 +235,8 @@ void validate(const PolicyConfig& c, const std::string& source) {
   need(c.tudp.noise_loss == "squared" || c.tudp.noise_loss == "norm",
        "tudp.noise_loss must be squared or norm");
   need(c.tudp.score_loss == "l1" || c.tudp.score_loss == "bce", "tudp.score_loss must be l1 or bce");
+  need(c.tudp.field_output == "target" || c.tudp.field_output == "direct",
+       "tudp.field_output must be target or direct");
   need(c.tudp.iterations >= 1 && c.tudp.noisy_per_observation >= 1,
        "tudp.iterations and noisy_per_observation must be >= 1");
   need(c.tudp.near_fraction >= 0 && c.tudp.near_fraction <= 1 && c.tudp.field_near_fraction >= 0 &&

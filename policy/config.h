@@ -46,7 +46,21 @@ struct TudpConfig {
   // on the toy problem the branch collapsed to 0 at two of three successful actions. BCE with soft
   // labels keeps its gradient (s - s_hat) and learned them all.
   std::string score_loss = "bce";
-  int iterations = 5;             // N at inference
+  // What the unified branch's last layer gives: "target", a point D(x, y) that the field leads to,
+  // with eps_theta = v (y - D) / max(v, ||y - D||) (y - D without the velocity limit), or "direct",
+  // eps_theta itself. Every target of L_noise (lambda eps(y | y_hat), lambda in [0, 2)) lies in the
+  // ball of radius v that "target" spans, and a single successful action needs only D = y_hat,
+  // constant in y. "direct" must bend its output at |y - y_hat| = v around a y_hat it infers from
+  // the observation: on 10 demos of open_drawer (400 steps) it learned an almost linear field whose
+  // slope next to y_hat was 0.4 instead of 1, which left the fixed point of the iteration 3 cm from
+  // the label (median keyframe error 4-6 cm); "target" had a slope of 0.95, a fixed point 1 cm away
+  // and 1.2-1.3 cm median error (our choice; the paper does not describe its output layer)
+  std::string field_output = "target";
+  // N at inference. y_0 ~ N(0, I) in 9-D starts about 3.3 from the label (sqrt(9 + |y_hat|^2), the
+  // 6-D rotation alone has norm sqrt(2)), and each step is at most v = 0.5 long, so 7 steps are
+  // needed before the last one lands: at N = 5 TUDP stopped 17 cm from the label (median, 10
+  // open_drawer demos), at N = 10 it stopped early at 8-9 iterations, 0.4-1 cm from it
+  int iterations = 10;
   bool action_wise = true;        // false: no phase 1, lambda = 1 (ablation)
   bool velocity_limited = true;   // false: eps = y - y_hat (ablation)
   bool early_termination = true;  // false: always N iterations (ablation)

@@ -58,7 +58,8 @@ class TudpPolicy : public TorchPolicy {
     torch::Tensor grip;
     PolicyOutput out;
     for (int t = 0; t < iterations_; ++t) {
-      auto [eps, gl] = net_->field(e, y);
+      auto [out_y, gl] = net_->field(e, y);
+      const torch::Tensor eps = alg::field_from_output(y, out_y, c_.tudp);
       grip = gl;
       const torch::Tensor next = y - eps;
       const double step = (next - y).norm().item<double>();
@@ -123,7 +124,7 @@ std::unique_ptr<Policy> load_policy(const std::filesystem::path& checkpoint, con
     throw InputError("checkpoint '" + checkpoint.string() + "' is of method '" + method + "', expected '" +
                      options.method + "'");
   }
-  PolicyConfig config = config_from_json(meta.at("config"), "checkpoint '" + checkpoint.string() + "'");
+  PolicyConfig config = config_from_json(checkpoint_config(meta), "checkpoint '" + checkpoint.string() + "'");
   Vocabulary vocabulary = Vocabulary::from_words(meta.at("vocabulary").get<std::vector<std::string>>());
   limit_blas_threads();
   set_torch_threads(config.train.threads > 0

@@ -86,7 +86,8 @@ TORCH_MODULE(Encoder);
 // each with its own fusion module over the shared encoder.
 struct TudpNetImpl : torch::nn::Module {
   TudpNetImpl(const ModelConfig& c, int vocabulary_size);
-  // eps [B, M, 9] and gripper logits [B, M, 2] (open, ignore collisions)
+  // the unified branch's output [B, M, 9] (eps, or the point it leads to: alg::field_from_output)
+  // and gripper logits [B, M, 2] (open, ignore collisions)
   std::pair<torch::Tensor, torch::Tensor> field(const Encoded& e, const torch::Tensor& y);
   torch::Tensor score_logits(const Encoded& e, const torch::Tensor& y);  // [B, M]; s = sigmoid
   Encoder encoder{nullptr};

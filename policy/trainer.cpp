@@ -79,7 +79,8 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
         torch::NoGradGuard g;
         lambda = alg::action_weight(torch::sigmoid(tudp_net->score_logits(e, y)), y, y_hat, t);
       }
-      const auto [eps, grip] = tudp_net->field(e, y);
+      const auto [raw, grip] = tudp_net->field(e, y);
+      const torch::Tensor eps = alg::field_from_output(y, raw, t);
       const torch::Tensor noise =
           alg::noise_loss(eps, lambda.unsqueeze(-1) * alg::conditional_field(y, y_hat, t), t).mean();
       const torch::Tensor g =
@@ -169,11 +170,25 @@ json read_checkpoint_meta(const fs::path& path) {
   return j;
 }
 
+json checkpoint_config(const json& meta) {
+  json c = meta.at("config");
+  if (c.contains("tudp") && c["tudp"].is_object() && !c["tudp"].contains("field_output")) {
+    c["tudp"]["field_output"] = "direct";
+  }
+  return c;
+}
+
 json Trainer::load(const fs::path& path) {
   const json meta = read_checkpoint_meta(path);
   if (meta.value("method", "") != c_.train.method) {
     throw InputError("checkpoint '" + path.string() + "' is of method '" + meta.value("method", "?") +
                      "', expected '" + c_.train.method + "'");
+  }
+  // the same weights read through another output layer would be another policy
+  const std::string output = checkpoint_config(meta).value("/tudp/field_output"_json_pointer, "direct");
+  if (c_.train.method == "tudp" && output != c_.tudp.field_output) {
+    throw InputError("checkpoint '" + path.string() + "' was trained with tudp.field_output '" + output +
+                     "', expected '" + c_.tudp.field_output + "'");
   }
   torch::serialize::InputArchive archive, model, optim;
   archive.load_from(path.string(), device_);

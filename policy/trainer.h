@@ -51,5 +51,8 @@ class Trainer {
 // Reads a checkpoint's meta without building the model; InputError naming the file when it is
 // missing, truncated or foreign.
 nlohmann::json read_checkpoint_meta(const std::filesystem::path& path);
+// The resolved config a checkpoint's meta records, with what checkpoints written before a setting
+// existed were trained with: tudp.field_output "direct".
+nlohmann::json checkpoint_config(const nlohmann::json& meta);
 
 }  // namespace tudp::policy

@@ -37,15 +37,22 @@ torch::Tensor nearest(const torch::Tensor& y) {
 }
 
 struct Toy {
-  torch::nn::Sequential field = mlp(2, 2), score = mlp(2, 1);
+  torch::nn::Sequential net = mlp(2, 2), score = mlp(2, 1);
+  TudpConfig c;
+  // eps_theta(y): the MLP's output read as the config's field_output says
+  torch::Tensor field(const torch::Tensor& y) { return alg::field_from_output(y, net->forward(y), c); }
 };
 
 // the defaults, but the squared norm in L_noise: its minimiser is the mean field of the paper's
 // analysis, whose bias at the successful actions (without lambda) these tests measure; the default
-// norm gives a median field, whose bias is smaller and harder to see
+// norm gives a median field, whose bias is smaller and harder to see. The MLP's output is the field
+// itself (field_output "direct"): these tests are about the field the paper defines, not the output
+// layer of our network (with "target" the MLP's point D came out biased by about 0.03 at each mode,
+// lambda or not, on the toy's sigma-only phase-2 samples)
 TudpConfig toy_config() {
   TudpConfig c;
   c.noise_loss = "squared";
+  c.field_output = "direct";
   return c;
 }
 
@@ -54,6 +61,7 @@ Toy train_tudp(const TudpConfig& c, int steps, std::uint64_t seed) {
   torch::manual_seed(seed);
   at::Generator gen = at::detail::createCPUGenerator(seed);
   Toy t;
+  t.c = c;
   if (c.action_wise) {
     torch::optim::Adam opt(t.score->parameters(), torch::optim::AdamOptions(2e-3));
     for (int s = 0; s < steps; ++s) {
@@ -67,7 +75,7 @@ Toy train_tudp(const TudpConfig& c, int steps, std::uint64_t seed) {
       opt.step();
     }
   }
-  torch::optim::Adam opt(t.field->parameters(), torch::optim::AdamOptions(2e-3));
+  torch::optim::Adam opt(t.net->parameters(), torch::optim::AdamOptions(2e-3));
   TudpConfig plain = c;  // phase 2 samples at sigma only: the paper's setting, in which its bias shows
   plain.near_fraction = 0.0;
   for (int s = 0; s < steps; ++s) {
@@ -80,7 +88,7 @@ Toy train_tudp(const TudpConfig& c, int steps, std::uint64_t seed) {
       lambda = alg::action_weight(torch::sigmoid(t.score->forward(y).squeeze(-1)), y, y_hat, c);
     }
     const torch::Tensor target = lambda.unsqueeze(-1) * alg::conditional_field(y, y_hat, c);
-    const torch::Tensor loss = alg::noise_loss(t.field->forward(y), target, c).mean();
+    const torch::Tensor loss = alg::noise_loss(t.field(y), target, c).mean();
     opt.zero_grad();
     loss.backward();
     opt.step();
@@ -95,7 +103,7 @@ TEST(ToyTest, TudpDenoisesToASuccessfulActionWithinFiveIterations) {
   at::Generator gen = at::detail::createCPUGenerator(99);
   // starts spread over the normalised action space
   const torch::Tensor y0 = torch::rand({1000, 2}, gen) * 2 - 1;
-  auto field = [&](const torch::Tensor& y) { return t.field->forward(y); };
+  auto field = [&](const torch::Tensor& y) { return t.field(y); };
   const alg::Denoised d = alg::tudp_denoise(field, y0, 5, c.delta, false);
   const double within = (nearest(d.y) < c.radius).to(torch::kFloat).mean().item<double>();
   EXPECT_GE(within, 0.95) << "fraction of starts within l of a successful action after 5 iterations";
@@ -119,7 +127,7 @@ TEST(ToyTest, WithoutActionWiseTrainingTheFieldIsBiasedAtTheSuccessfulActions) {
   auto bias = [&](Toy& t) {
     double sum = 0;
     for (int k = 0; k < 3; ++k)
-      sum += t.field->forward(modes()[k].unsqueeze(0) + disc).mean(0).norm().item<double>();
+      sum += t.field(modes()[k].unsqueeze(0) + disc).mean(0).norm().item<double>();
     return sum / 3;
   };
   const double bias_without = bias(b);
@@ -129,7 +137,7 @@ TEST(ToyTest, WithoutActionWiseTrainingTheFieldIsBiasedAtTheSuccessfulActions) {
   at::Generator sg = at::detail::createCPUGenerator(11);
   const torch::Tensor y0 = torch::rand({1000, 2}, sg) * 2 - 1;
   auto end_within = [&](Toy& t, double r) {
-    auto field = [&](const torch::Tensor& y) { return t.field->forward(y); };
+    auto field = [&](const torch::Tensor& y) { return t.field(y); };
     return (nearest(alg::tudp_denoise(field, y0, 20, 0.0, false).y) < r)
         .to(torch::kFloat)
         .mean()
@@ -170,7 +178,7 @@ TEST(ToyTest, DdpmWithTwoDdimStepsEndsFartherThanTudpWithTwoIterations) {
   };
   const double ddim2 = nearest(alg::diffusion_sample(eps, x, 2, table, sg)).mean().item<double>();
   const double ddpm100 = nearest(alg::diffusion_sample(eps, x, 100, table, sg)).mean().item<double>();
-  auto field = [&](const torch::Tensor& y) { return t.field->forward(y); };
+  auto field = [&](const torch::Tensor& y) { return t.field(y); };
   const double tudp2 = nearest(alg::tudp_denoise(field, x, 2, c.delta, false).y).mean().item<double>();
   EXPECT_GT(ddim2, tudp2) << "DDIM 2 steps " << ddim2 << " vs TUDP 2 iterations " << tudp2;
   EXPECT_LT(ddpm100, ddim2) << "the baseline itself improves with steps (" << ddpm100 << ")";
@@ -184,6 +192,23 @@ TEST(ToyTest, ConditionalFieldIsVelocityLimited) {
   EXPECT_NEAR(f[1][0].item<double>(), 0.1, 1e-6) << "close: the full distance, one step home";
   EXPECT_NEAR(alg::score_label(y, y_hat, c)[1].item<double>(), 1.0, 1e-6);
   EXPECT_LT(alg::score_label(y, y_hat, c)[0].item<double>(), 1e-20);
+}
+
+TEST(ToyTest, TargetOutputIsTheLimitedFieldTowardsThePoint) {
+  // the network's output read as the point the field leads to: at y_hat it gives exactly the
+  // conditional field, within v however far the point; "direct" passes the output through
+  TudpConfig c;
+  ASSERT_EQ(c.field_output, "target") << "the default";
+  at::Generator gen = at::detail::createCPUGenerator(3);
+  const torch::Tensor y = torch::randn({64, 9}, gen) * 2, y_hat = torch::randn({64, 9}, gen);
+  EXPECT_TRUE(torch::allclose(alg::field_from_output(y, y_hat, c), alg::conditional_field(y, y_hat, c)));
+  EXPECT_LE(alg::field_from_output(y, y_hat * 100, c).norm(2, -1).max().item<double>(), 0.5 + 1e-6);
+  const torch::Tensor near = y + 0.1 * torch::randn({64, 9}, gen).clamp(-1, 1) / 3;
+  EXPECT_TRUE(torch::allclose(alg::field_from_output(near, y, c), near - y)) << "within v: one step to the point";
+  c.velocity_limited = false;
+  EXPECT_TRUE(torch::allclose(alg::field_from_output(y, y_hat, c), y - y_hat)) << "no limit: y - D";
+  c.field_output = "direct";
+  EXPECT_TRUE(torch::equal(alg::field_from_output(y, y_hat, c), y_hat));
 }
 
 }  // namespace

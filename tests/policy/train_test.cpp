@@ -88,11 +88,12 @@ TEST(TrainTest, LearnsTheKeyframePositionsOfTenDemos) {
   EXPECT_LT(d.last_loss, 0.5 * d.first_loss) << "the loss falls: " << d.first_loss << " -> " << d.last_loss;
   EXPECT_LT(median_error(*load_policy(d.checkpoint), data), 0.02)
       << "the baseline's median keyframe position error";
-  // TUDP learns its field more slowly than the baseline its noise: 1,000 steps, 10 iterations
-  PolicyConfig c = small_config("tudp", 1000);
+  // TUDP: 400 steps too, a tenth of them on the discrimination branch (its lambda is about 1
+  // everywhere on these single-mode labels; phase 2 places the action), N = 10
+  PolicyConfig c = small_config("tudp", 400);
   c.train.lr = 3e-3;
-  c.tudp.phase1_fraction = 0.2;
-  c.tudp.iterations = 10;
+  c.tudp.phase1_fraction = 0.1;
+  ASSERT_EQ(c.tudp.iterations, 10);
   o.out = scratch("learn_tudp");
   const TrainReport t = train_policy(data, eval::task_vocabulary(), c, o);
   EXPECT_LT(t.last_loss, 0.8 * t.first_loss)
@@ -170,6 +171,18 @@ TEST(TrainTest, BadInputIsRefusedWithTheShapes) {
   std::ofstream(foreign) << "not a checkpoint";
   EXPECT_THROW(load_policy(foreign), InputError);
   EXPECT_THROW(load_policy(o.out / "missing.ckpt"), InputError);
+  // resuming it with the unified branch's output read another way
+  PolicyConfig direct = small_config("tudp", 4);
+  direct.tudp.field_output = "direct";
+  TrainOptions resume = o;
+  resume.resume = true;
+  try {
+    train_policy(data, eval::task_vocabulary(), direct, resume);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("field_output 'target', expected 'direct'"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(TrainTest, EarlyTerminationReportsTheIterationsUsed) {
