@@ -4,7 +4,6 @@
 
 #include <chrono>
 #include <filesystem>
-#include <thread>
 
 #include "policy/data.h"
 #include "policy/torch_runtime.h"
@@ -42,10 +41,7 @@ Observation synthetic_observation(const ModelConfig& c, Rng& rng) {
 }  // namespace
 
 PolicyTimings time_policy(const PolicyConfig& config, const std::vector<int>& iterations, int repeats) {
-  limit_blas_threads();
-  set_torch_threads(config.train.threads > 0
-                        ? config.train.threads
-                        : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+  prepare_cpu_runtime(config.train.threads);
   const torch::Device device = choose_device(config.train.device);
   const Vocabulary vocab({"open the top drawer"});
   Rng rng(Seed{config.train.seed});

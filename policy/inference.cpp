@@ -1,7 +1,6 @@
 // The trained policies behind policy.h: TUDP's time-unified iterative denoising and the baseline's
 // DDPM/DDIM sampling, both encoding the observation once per action.
 #include <chrono>
-#include <thread>
 
 #include "policy/algorithms.h"
 #include "policy/data.h"
@@ -126,10 +125,7 @@ std::unique_ptr<Policy> load_policy(const std::filesystem::path& checkpoint, con
   }
   PolicyConfig config = config_from_json(checkpoint_config(meta), "checkpoint '" + checkpoint.string() + "'");
   Vocabulary vocabulary = Vocabulary::from_words(meta.at("vocabulary").get<std::vector<std::string>>());
-  limit_blas_threads();
-  set_torch_threads(config.train.threads > 0
-                        ? config.train.threads
-                        : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+  prepare_cpu_runtime(config.train.threads);
   // the trainer builds the same network and reads the archive into it
   Trainer trainer(config, vocabulary.size(), choose_device(config.train.device));
   trainer.load(checkpoint);

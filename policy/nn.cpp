@@ -28,24 +28,42 @@ Batch Batch::index(const torch::Tensor& rows) const {
   return b;
 }
 
-torch::Tensor rope3d(const torch::Tensor& x, const torch::Tensor& pos) {
-  // x [B, H, L, D]; pos [B, L, 3] in normalised workspace units (about [-1, 1])
-  // three even parts, one per axis; dimensions left over (D not a multiple of 6) pass unrotated
-  const int64_t D = x.size(3), part = (D / 3) & ~int64_t{1}, half = part / 2;
-  const auto opts = x.options();
+Rotary rotary_tables(const torch::Tensor& pos, int64_t D) {
+  // pos [B, L, 3] in normalised workspace units (about [-1, 1]); three even parts of D, one per
+  // axis, each rotated pairwise (first half with second half) at geometric frequencies; dimensions
+  // left over (D not a multiple of 6) pass unrotated
+  const int64_t part = (D / 3) & ~int64_t{1}, half = part / 2, rest = D - 3 * part;
+  const int64_t B = pos.size(0), L = pos.size(1);
+  const auto opts = pos.options();
   // wavelengths from 2 workspace units down to about 1 cm of the 1 m workspace
   const torch::Tensor freq =
       torch::pow(100.0, -torch::arange(half, opts) / std::max<int64_t>(1, half - 1)) * M_PI;
-  std::vector<torch::Tensor> out;
-  for (int64_t axis = 0; axis < 3; ++axis) {
-    const torch::Tensor a = pos.select(2, axis).unsqueeze(1).unsqueeze(-1) * freq;  // [B, 1, L, half]
-    const torch::Tensor c = torch::cos(a), s = torch::sin(a);
-    const torch::Tensor xp = x.narrow(3, axis * part, part);
-    const torch::Tensor x1 = xp.narrow(3, 0, half), x2 = xp.narrow(3, half, half);
-    out.push_back(torch::cat({x1 * c - x2 * s, x1 * s + x2 * c}, 3));
+  const torch::Tensor a = pos.unsqueeze(-1) * freq;  // [B, L, 3, half]
+  const torch::Tensor c = torch::cos(a), s = torch::sin(a);
+  Rotary r;
+  r.cos = torch::cat({c, c}, -1).reshape({B, L, 3 * part});
+  r.sin = torch::cat({-s, s}, -1).reshape({B, L, 3 * part});
+  if (rest > 0) {
+    r.cos = torch::cat({r.cos, torch::ones({B, L, rest}, opts)}, -1);
+    r.sin = torch::cat({r.sin, torch::zeros({B, L, rest}, opts)}, -1);
   }
-  if (3 * part < D) out.push_back(x.narrow(3, 3 * part, D - 3 * part));
-  return torch::cat(out, 3);
+  r.cos = r.cos.unsqueeze(1);
+  r.sin = r.sin.unsqueeze(1);
+  std::vector<int64_t> swap(static_cast<size_t>(D));
+  for (int64_t i = 0; i < D; ++i) {
+    const int64_t axis = i / std::max<int64_t>(1, part), k = i - axis * part;
+    swap[static_cast<size_t>(i)] = i >= 3 * part ? i : axis * part + (k < half ? k + half : k - half);
+  }
+  r.swap = torch::tensor(swap, torch::TensorOptions().dtype(torch::kLong).device(pos.device()));
+  return r;
+}
+
+torch::Tensor rotate(const torch::Tensor& x, const Rotary& r) {
+  return x * r.cos + x.index_select(3, r.swap) * r.sin;
+}
+
+torch::Tensor rope3d(const torch::Tensor& x, const torch::Tensor& pos) {
+  return rotate(x, rotary_tables(pos, x.size(3)));
 }
 
 CrossAttentionImpl::CrossAttentionImpl(int width, int heads_, bool rotary_) : heads(heads_), rotary(rotary_) {
@@ -56,14 +74,13 @@ CrossAttentionImpl::CrossAttentionImpl(int width, int heads_, bool rotary_) : he
 }
 
 torch::Tensor CrossAttentionImpl::forward(const torch::Tensor& q_in, const torch::Tensor& kv,
-                                          const torch::Tensor& q_pos, const torch::Tensor& kv_pos,
-                                          const torch::Tensor& pad) {
+                                          const Rotary& q_rot, const Rotary& kv_rot, const torch::Tensor& pad) {
   const int64_t B = q_in.size(0), M = q_in.size(1), N = kv.size(1), W = q_in.size(2), D = W / heads;
   auto split = [&](const torch::Tensor& t, int64_t L) { return t.view({B, L, heads, D}).transpose(1, 2); };
   torch::Tensor q = split(wq(q_in), M), k = split(wk(kv), N), v = split(wv(kv), N);
   if (rotary) {
-    q = rope3d(q, q_pos);
-    k = rope3d(k, kv_pos);
+    q = rotate(q, q_rot);
+    k = rotate(k, kv_rot);
   }
   torch::Tensor logits =
       torch::matmul(q, k.transpose(2, 3)) / std::sqrt(static_cast<double>(D));  // [B, H, M, N]
@@ -82,20 +99,20 @@ FusionLayerImpl::FusionLayerImpl(int width, int heads, int ffn_mult) {
   ff2 = register_module("ff2", torch::nn::Linear(width * ffn_mult, width));
 }
 
-torch::Tensor FusionLayerImpl::forward(torch::Tensor q, const torch::Tensor& q_pos, const Encoded& e,
+torch::Tensor FusionLayerImpl::forward(torch::Tensor q, const Rotary& q_rot, const Encoded& e,
                                        const torch::Tensor& film) {
   auto modulate = [&](const torch::Tensor& x) {
     if (!film.defined()) return x;
     const auto ss = film.chunk(2, -1);
     return x * (1 + ss[0]) + ss[1];
   };
-  q = q + scene(modulate(n1(q)), e.scene, q_pos, e.scene_pos, torch::Tensor());
-  q = q + context(modulate(n2(q)), e.context, torch::Tensor(), torch::Tensor(), e.context_pad);
+  q = q + scene(modulate(n1(q)), e.scene, q_rot, e.scene_rotary, torch::Tensor());
+  q = q + context(modulate(n2(q)), e.context, Rotary(), Rotary(), e.context_pad);
   q = q + ff2(torch::gelu(ff1(modulate(n3(q)))));
   return q;
 }
 
-FusionImpl::FusionImpl(const ModelConfig& c) {
+FusionImpl::FusionImpl(const ModelConfig& c) : head_width(c.width / c.heads) {
   embed = register_module("embed", torch::nn::Linear(kActionDim, c.width));
   layers = register_module("layers", torch::nn::ModuleList());
   for (int i = 0; i < c.cross_layers; ++i) layers->push_back(FusionLayer(c.width, c.heads, c.ffn_mult));
@@ -104,14 +121,14 @@ FusionImpl::FusionImpl(const ModelConfig& c) {
 
 torch::Tensor FusionImpl::forward(const torch::Tensor& y, const Encoded& e, const torch::Tensor& film) {
   // the action's query sits at its own (normalised) position
-  const torch::Tensor pos = y.narrow(2, 0, 3);
+  const Rotary rot = rotary_tables(y.narrow(2, 0, 3), head_width);
   torch::Tensor q = embed(y);
-  for (const auto& layer : *layers) q = layer->as<FusionLayer>()->forward(q, pos, e, film);
+  for (const auto& layer : *layers) q = layer->as<FusionLayer>()->forward(q, rot, e, film);
   return out_norm(q);
 }
 
 EncoderImpl::EncoderImpl(const ModelConfig& c, int vocabulary_size)
-    : cameras(static_cast<int>(c.cameras.size())) {
+    : cameras(static_cast<int>(c.cameras.size())), head_width(c.width / c.heads) {
   const int w = c.width;
   c1 = register_module("c1", torch::nn::Conv2d(torch::nn::Conv2dOptions(6, 16, 3).stride(2).padding(1)));
   c2 = register_module("c2", torch::nn::Conv2d(torch::nn::Conv2dOptions(16, 32, 3).stride(2).padding(1)));
@@ -140,6 +157,7 @@ Encoded EncoderImpl::forward(const Batch& b) {
                     .view({B, C, 3, T})
                     .permute({0, 1, 3, 2})
                     .reshape({B, C * T, 3});
+  e.scene_rotary = rotary_tables(e.scene_pos, head_width);
   const torch::Tensor lang = words(b.words) + word_pos.unsqueeze(0);
   const torch::Tensor hist = proprio(b.history);
   e.context = torch::cat({lang, hist}, 1);

@@ -25,24 +25,39 @@ struct Batch {
   Batch index(const torch::Tensor& rows) const;
 };
 
+// The rotation of rope3d for a set of positions, as full-width tables: x rotated is
+// x * cos + swap(x) * sin, swap exchanging the two halves of each axis' part (leftover dimensions:
+// cos 1, sin 0). Computed once per set of positions and shared by every layer and branch.
+struct Rotary {
+  torch::Tensor cos, sin;  // [B, 1, L, D]
+  torch::Tensor swap;      // [D] int64, the permutation
+  bool defined() const { return cos.defined(); }
+};
+// the tables for positions pos [B, L, 3] and head width D
+Rotary rotary_tables(const torch::Tensor& pos, int64_t D);
+// x [B, heads, L, D] rotated by the tables of its L positions
+torch::Tensor rotate(const torch::Tensor& x, const Rotary& r);
+
 // What the encoder gives the fusion modules.
 struct Encoded {
   torch::Tensor scene;        // [B, N, W]
   torch::Tensor scene_pos;    // [B, N, 3] normalised
+  Rotary scene_rotary;        // of scene_pos, for the head width
   torch::Tensor context;      // [B, Lc, W] instruction words and history
   torch::Tensor context_pad;  // [B, Lc] bool, true = padding
 };
 
 // x [B, heads, L, D] rotated by positions pos [B, L, 3]: D is split into three equal even parts, one
 // per axis, each rotated pairwise at geometric frequencies (leftover dimensions pass unrotated);
-// q.k then depends on relative positions only.
+// q.k then depends on relative positions only. rotate(x, rotary_tables(pos, D)).
 torch::Tensor rope3d(const torch::Tensor& x, const torch::Tensor& pos);
 
 struct CrossAttentionImpl : torch::nn::Module {
   CrossAttentionImpl(int width, int heads, bool rotary);
-  // q [B, M, W] attends to kv [B, N, W]; positions for rotary; pad [B, N] true = ignore (optional)
-  torch::Tensor forward(const torch::Tensor& q, const torch::Tensor& kv, const torch::Tensor& q_pos,
-                        const torch::Tensor& kv_pos, const torch::Tensor& pad);
+  // q [B, M, W] attends to kv [B, N, W]; their rotations when rotary; pad [B, N] true = ignore
+  // (optional)
+  torch::Tensor forward(const torch::Tensor& q, const torch::Tensor& kv, const Rotary& q_rot,
+                        const Rotary& kv_rot, const torch::Tensor& pad);
   torch::nn::Linear wq{nullptr}, wk{nullptr}, wv{nullptr}, wo{nullptr};
   int heads;
   bool rotary;
@@ -52,8 +67,7 @@ TORCH_MODULE(CrossAttention);
 struct FusionLayerImpl : torch::nn::Module {
   FusionLayerImpl(int width, int heads, int ffn_mult);
   // film: [B, M, 2W] scale and shift of the query after each norm (the baseline's timestep), or undefined
-  torch::Tensor forward(torch::Tensor q, const torch::Tensor& q_pos, const Encoded& e,
-                        const torch::Tensor& film);
+  torch::Tensor forward(torch::Tensor q, const Rotary& q_rot, const Encoded& e, const torch::Tensor& film);
   torch::nn::LayerNorm n1{nullptr}, n2{nullptr}, n3{nullptr};
   CrossAttention scene{nullptr}, context{nullptr};
   torch::nn::Linear ff1{nullptr}, ff2{nullptr};
@@ -67,6 +81,7 @@ struct FusionImpl : torch::nn::Module {
   torch::nn::Linear embed{nullptr};
   torch::nn::ModuleList layers;
   torch::nn::LayerNorm out_norm{nullptr};
+  int64_t head_width;
 };
 TORCH_MODULE(Fusion);
 
@@ -79,6 +94,7 @@ struct EncoderImpl : torch::nn::Module {
   torch::nn::Embedding words{nullptr};
   torch::nn::Linear proprio{nullptr};
   int cameras;
+  int64_t head_width;
 };
 TORCH_MODULE(Encoder);
 

@@ -2,8 +2,14 @@
 
 #include <ATen/Parallel.h>
 #include <dlfcn.h>
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
 #include <torch/cuda.h>
 #include <torch/version.h>
+
+#include <algorithm>
+#include <thread>
 
 namespace tudp::policy {
 
@@ -26,6 +32,19 @@ void set_torch_threads(int n) {
 void limit_blas_threads() {
   using SetThreads = void (*)(int);
   if (auto* f = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) f(1);
+}
+
+void keep_freed_memory() {
+#if defined(__GLIBC__)
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
+#endif
+}
+
+void prepare_cpu_runtime(int threads) {
+  limit_blas_threads();
+  keep_freed_memory();
+  set_torch_threads(threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
 }
 
 }  // namespace tudp::policy

@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <thread>
 
 #include "policy/data.h"
 #include "policy/torch_runtime.h"
@@ -16,10 +15,6 @@ namespace fs = std::filesystem;
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-int thread_count(const TrainConfig& t) {
-  return t.threads > 0 ? t.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-}
 
 nn::Batch whole_dataset(const std::vector<Sample>& samples, const Vocabulary& v, const ModelConfig& c) {
   std::vector<const Observation*> obs;
@@ -57,8 +52,7 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
                          const PolicyConfig& config, const TrainOptions& options) {
   validate(config, "the training config");
   if (samples.empty()) throw InputError("no training samples (is the dataset empty?)");
-  limit_blas_threads();
-  set_torch_threads(thread_count(config.train));
+  prepare_cpu_runtime(config.train.threads);
   const torch::Device device = choose_device(config.train.device);
   fs::create_directories(options.out);
   const nn::Batch data = whole_dataset(samples, vocabulary, config.model);

@@ -1,0 +1,46 @@
+// The networks' pieces that have mathematics of their own: the rotary 3-D position encoding.
+#include "policy/nn.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace tudp::policy::nn {
+namespace {
+
+TEST(NnTest, RotaryEncodingRotatesEachAxisPairByItsPositionAndFrequency) {
+  // head width 16: three parts of 4 (pairs (0, 2), (1, 3) of each part), 4 dimensions unrotated
+  at::Generator gen = at::detail::createCPUGenerator(1);
+  const torch::Tensor x = torch::randn({1, 1, 2, 16}, gen), pos = torch::randn({1, 2, 3}, gen);
+  const torch::Tensor r = rope3d(x, pos);
+  for (int l = 0; l < 2; ++l) {
+    for (int axis = 0; axis < 3; ++axis) {
+      for (int i = 0; i < 2; ++i) {
+        const double f = std::pow(100.0, -static_cast<double>(i)) * M_PI;  // half = 2: 100^(-i / 1)
+        const double a = pos[0][l][axis].item<double>() * f;
+        const int j = axis * 4 + i, k = j + 2;
+        const double x1 = x[0][0][l][j].item<double>(), x2 = x[0][0][l][k].item<double>();
+        EXPECT_NEAR(r[0][0][l][j].item<double>(), x1 * std::cos(a) - x2 * std::sin(a), 1e-5);
+        EXPECT_NEAR(r[0][0][l][k].item<double>(), x1 * std::sin(a) + x2 * std::cos(a), 1e-5);
+      }
+    }
+    for (int j = 12; j < 16; ++j) EXPECT_EQ(r[0][0][l][j].item<float>(), x[0][0][l][j].item<float>());
+  }
+}
+
+TEST(NnTest, RotaryAttentionLogitsDependOnRelativePositionsOnly) {
+  at::Generator gen = at::detail::createCPUGenerator(2);
+  const torch::Tensor q = torch::randn({2, 4, 5, 16}, gen), k = torch::randn({2, 4, 7, 16}, gen);
+  const torch::Tensor qp = torch::rand({2, 5, 3}, gen) * 2 - 1, kp = torch::rand({2, 7, 3}, gen) * 2 - 1;
+  const torch::Tensor shift = torch::tensor({0.3F, -0.7F, 0.45F}).view({1, 1, 3});
+  auto logits = [](const torch::Tensor& a, const torch::Tensor& b) { return torch::matmul(a, b.transpose(2, 3)); };
+  const torch::Tensor l0 = logits(rope3d(q, qp), rope3d(k, kp));
+  const torch::Tensor l1 = logits(rope3d(q, qp + shift), rope3d(k, kp + shift));
+  EXPECT_TRUE(torch::allclose(l0, l1, 1e-4, 1e-4)) << "a common shift leaves every logit";
+  EXPECT_FALSE(torch::allclose(l0, logits(rope3d(q, qp + shift), rope3d(k, kp)), 1e-3, 1e-3))
+      << "a shift of the queries alone changes them";
+  EXPECT_TRUE(torch::allclose(rope3d(q, qp).norm(2, -1), q.norm(2, -1), 1e-5, 1e-5)) << "a rotation";
+}
+
+}  // namespace
+}  // namespace tudp::policy::nn
