@@ -109,10 +109,7 @@ class CloseJar : public Task {
             "pick up the lid from the table and put it on the {} jar"};
   }
   std::vector<std::string> instructions(int v) const override {
-    std::vector<std::string> out;
-    for (const auto& t : templates())
-      out.push_back(fill(t, std::string(colors()[static_cast<size_t>(v)].name)));
-    return out;
+    return fill_all(templates(), std::string(colors()[static_cast<size_t>(v)].name));
   }
   bool single_view() const override { return true; }
   double reference_keyframes() const override { return 6.0; }

@@ -104,10 +104,7 @@ class LightBulbIn : public Task {
             "put the light bulb from the {} casing into the lamp"};
   }
   std::vector<std::string> instructions(int v) const override {
-    std::vector<std::string> out;
-    for (const auto& t : templates())
-      out.push_back(fill(t, std::string(colors()[static_cast<size_t>(v)].name)));
-    return out;
+    return fill_all(templates(), std::string(colors()[static_cast<size_t>(v)].name));
   }
   bool single_view() const override { return false; }
   double reference_keyframes() const override { return 7.0; }

@@ -191,9 +191,7 @@ class MeatOffGrill : public Task {
             "remove the {} from the grill and set it down to the side"};
   }
   std::vector<std::string> instructions(int v) const override {
-    std::vector<std::string> out;
-    for (const auto& t : templates()) out.push_back(fill(t, kMeats[v]));
-    return out;
+    return fill_all(templates(), kMeats[v]);
   }
   bool single_view() const override { return true; }
   double reference_keyframes() const override { return 5.0; }

@@ -91,9 +91,7 @@ class OpenDrawer : public Task {
             "slide the {} drawer open"};
   }
   std::vector<std::string> instructions(int v) const override {
-    std::vector<std::string> out;
-    for (const auto& t : templates()) out.push_back(fill(t, kPositions[v]));
-    return out;
+    return fill_all(templates(), kPositions[v]);
   }
   bool single_view() const override { return true; }
   double reference_keyframes() const override { return 3.0; }

@@ -299,9 +299,7 @@ class PlaceShapeInShapeSorter : public Task {
             "place the {} into its slot in the shape sorter", "slot the {} into the shape sorter"};
   }
   std::vector<std::string> instructions(int v) const override {
-    std::vector<std::string> out;
-    for (const auto& t : templates()) out.push_back(fill(t, kShapeNames[v]));
-    return out;
+    return fill_all(templates(), kShapeNames[v]);
   }
   bool single_view() const override { return false; }
   double reference_keyframes() const override { return 5.0; }

@@ -169,9 +169,7 @@ class PlaceWineAtRackLocation : public Task {
             "grasp the bottle and put it away on the {}"};
   }
   std::vector<std::string> instructions(int v) const override {
-    std::vector<std::string> out;
-    for (const auto& t : templates()) out.push_back(fill(t, kLocations[v]));
-    return out;
+    return fill_all(templates(), kLocations[v]);
   }
   bool single_view() const override { return false; }
   double reference_keyframes() const override { return 5.0; }

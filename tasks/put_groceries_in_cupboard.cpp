@@ -224,9 +224,7 @@ class PutGroceriesInCupboard : public Task {
             "move the {} to the bottom shelf", "put away the {} in the cupboard"};
   }
   std::vector<std::string> instructions(int v) const override {
-    std::vector<std::string> out;
-    for (const auto& t : templates()) out.push_back(fill(t, params_.items[static_cast<size_t>(v)].name));
-    return out;
+    return fill_all(templates(), params_.items[static_cast<size_t>(v)].name);
   }
   bool single_view() const override { return false; }
   double reference_keyframes() const override { return 5.0; }

@@ -135,9 +135,7 @@ class PutItemInDrawer : public Task {
             "open the {} drawer and place the block inside of it", "leave the block in the {} drawer"};
   }
   std::vector<std::string> instructions(int v) const override {
-    std::vector<std::string> out;
-    for (const auto& t : templates()) out.push_back(fill(t, kPositions[v]));
-    return out;
+    return fill_all(templates(), kPositions[v]);
   }
   bool single_view() const override { return true; }
   double reference_keyframes() const override { return 12.0; }

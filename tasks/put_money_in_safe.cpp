@@ -130,9 +130,7 @@ class PutMoneyInSafe : public Task {
             "place the stack of bank notes on the {} shelf of the safe"};
   }
   std::vector<std::string> instructions(int v) const override {
-    std::vector<std::string> out;
-    for (const auto& t : templates()) out.push_back(fill(t, kShelves[v]));
-    return out;
+    return fill_all(templates(), kShelves[v]);
   }
   bool single_view() const override { return false; }
   double reference_keyframes() const override { return 5.0; }

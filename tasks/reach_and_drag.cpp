@@ -108,10 +108,7 @@ class ReachAndDrag : public Task {
             "the {} target"};
   }
   std::vector<std::string> instructions(int v) const override {
-    std::vector<std::string> out;
-    for (const auto& t : templates())
-      out.push_back(fill(t, std::string(colors()[static_cast<size_t>(v)].name)));
-    return out;
+    return fill_all(templates(), std::string(colors()[static_cast<size_t>(v)].name));
   }
   bool single_view() const override { return true; }
   double reference_keyframes() const override { return 6.0; }

@@ -2,6 +2,8 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
+#include <string>
 
 #include "sim/shape.h"
 #include "sim/world.h"
@@ -73,6 +75,33 @@ inline bool body_in_volume(const sim::World& world, sim::BodyId body, const Pose
     if (boxes_overlap(X_WV, half, X_WP * sim::make_pose((lo + hi) / 2), (hi - lo) / 2)) return true;
   }
   return false;
+}
+
+// A convex prism (one convex hull for dynamics): a regular `sides`-gon of circumradius r, from z0 to
+// z1, its first vertex at angle a0. Triangles wound counter-clockwise seen from outside. (Bullet's
+// cylinders touch a flat table at one or two points and rock; a prism stands on its face.)
+inline std::shared_ptr<const sim::TriMesh> prism(double r, double z0, double z1, int sides, double a0,
+                                                 const std::string& source) {
+  auto m = std::make_shared<sim::TriMesh>();
+  m->source = source;
+  const auto n = static_cast<std::uint32_t>(sides);
+  for (const double z : {z0, z1}) {
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const double a = a0 + 2 * M_PI * k / sides;
+      m->vertices.emplace_back(static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)),
+                               static_cast<float>(z));
+    }
+  }
+  for (std::uint32_t k = 1; k + 1 < n; ++k) {
+    m->triangles.push_back({0, k + 1, k});          // bottom, seen from below
+    m->triangles.push_back({n, n + k, n + k + 1});  // top
+  }
+  for (std::uint32_t k = 0; k < n; ++k) {
+    const std::uint32_t j = (k + 1) % n;
+    m->triangles.push_back({k, j, n + j});
+    m->triangles.push_back({k, n + j, n + k});
+  }
+  return m;
 }
 
 inline constexpr sim::Rgba kWood{0.55F, 0.38F, 0.22F, 1.0F};

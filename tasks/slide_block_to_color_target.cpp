@@ -56,9 +56,7 @@ class SlideBlockToColorTarget : public Task {
             "cover the {} target with the block by pushing the block in its direction"};
   }
   std::vector<std::string> instructions(int v) const override {
-    std::vector<std::string> out;
-    for (const auto& t : templates()) out.push_back(fill(t, kTargets[v].name));
-    return out;
+    return fill_all(templates(), kTargets[v].name);
   }
   bool single_view() const override { return true; }
   double reference_keyframes() const override { return 4.7; }

@@ -84,33 +84,6 @@ double wrap_half_turn(double a) {
   return a;
 }
 
-// A convex prism (one convex hull for dynamics): a regular `sides`-gon of circumradius r, from z0 to
-// z1, its first vertex at angle a0. Triangles wound counter-clockwise seen from outside. (Bullet's
-// cylinders touch a flat table at one or two points and rock; a prism stands on its face.)
-std::shared_ptr<const sim::TriMesh> prism(double r, double z0, double z1, int sides, double a0,
-                                          const std::string& source) {
-  auto m = std::make_shared<sim::TriMesh>();
-  m->source = source;
-  const auto n = static_cast<std::uint32_t>(sides);
-  for (const double z : {z0, z1}) {
-    for (std::uint32_t k = 0; k < n; ++k) {
-      const double a = a0 + 2 * kPi * k / sides;
-      m->vertices.emplace_back(static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)),
-                               static_cast<float>(z));
-    }
-  }
-  for (std::uint32_t k = 1; k + 1 < n; ++k) {
-    m->triangles.push_back({0, k + 1, k});          // bottom, seen from below
-    m->triangles.push_back({n, n + k, n + k + 1});  // top
-  }
-  for (std::uint32_t k = 0; k < n; ++k) {
-    const std::uint32_t j = (k + 1) % n;
-    m->triangles.push_back({k, j, n + j});
-    m->triangles.push_back({k, n + j, n + k});
-  }
-  return m;
-}
-
 // a tapered cup: the bottom disc and the ring of wall pieces, its frame at the bottom centre
 sim::BodySpec cup_spec(const StackCupsParams& p, int i) {
   sim::BodySpec b;
@@ -154,10 +127,7 @@ class StackCups : public Task {
             "keeping the {} cup on the table, stack the other two onto it"};
   }
   std::vector<std::string> instructions(int v) const override {
-    std::vector<std::string> out;
-    for (const auto& t : templates())
-      out.push_back(fill(t, std::string(colors()[static_cast<size_t>(v)].name)));
-    return out;
+    return fill_all(templates(), std::string(colors()[static_cast<size_t>(v)].name));
   }
   bool single_view() const override { return false; }
   double reference_keyframes() const override { return 10.0; }

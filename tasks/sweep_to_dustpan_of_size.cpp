@@ -122,9 +122,7 @@ class SweepToDustpanOfSize : public Task {
             "use the broom to brush the dirt into the {} dustpan", "clean up the dirt with the {} pan"};
   }
   std::vector<std::string> instructions(int v) const override {
-    std::vector<std::string> out;
-    for (const auto& t : templates()) out.push_back(fill(t, kSizes[v]));
-    return out;
+    return fill_all(templates(), kSizes[v]);
   }
   bool single_view() const override { return true; }
   double reference_keyframes() const override { return 4.6; }

@@ -10,4 +10,11 @@ std::string fill(const std::string& templ, const std::string& word) {
   return out;
 }
 
+std::vector<std::string> fill_all(const std::vector<std::string>& templates, const std::string& word) {
+  std::vector<std::string> out;
+  out.reserve(templates.size());
+  for (const std::string& t : templates) out.push_back(fill(t, word));
+  return out;
+}
+
 }  // namespace tudp::tasks

@@ -87,5 +87,7 @@ class Task {
 
 // fills "{}" in a template with `word`
 std::string fill(const std::string& templ, const std::string& word);
+// every template filled with `word`, in order (what most tasks' instructions(v) are)
+std::vector<std::string> fill_all(const std::vector<std::string>& templates, const std::string& word);
 
 }  // namespace tudp::tasks

@@ -82,9 +82,7 @@ class TurnTap : public Task {
     return {"turn {} tap", "rotate the {} tap", "grasp the {} tap and turn it"};
   }
   std::vector<std::string> instructions(int v) const override {
-    std::vector<std::string> out;
-    for (const auto& t : templates()) out.push_back(fill(t, kSides[v]));
-    return out;
+    return fill_all(templates(), kSides[v]);
   }
   bool single_view() const override { return true; }
   double reference_keyframes() const override { return 2.0; }
