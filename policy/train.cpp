@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <sstream>
 
 #include "policy/data.h"
 #include "policy/torch_runtime.h"
@@ -59,6 +60,11 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
 
   Trainer trainer(config, vocabulary.size(), device);
   int start = 0;
+  struct Logged {
+    int phase;
+    double loss, ms;
+  };
+  std::vector<Logged> logged;
   const fs::path last = options.out / "last.ckpt";
   const fs::path curve_path = options.out / "curve.csv";
   if (options.resume && fs::exists(last)) {
@@ -67,7 +73,25 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
     std::ifstream in(curve_path);
     std::string line, kept;
     for (bool header = true; std::getline(in, line); header = false) {
-      if (header || std::stoi(line.substr(0, line.find(','))) <= start) kept += line + "\n";
+      if (header) {
+        kept += line + "\n";
+        continue;
+      }
+      // step,phase,loss,score,noise,gripper,ms
+      std::vector<double> v;
+      std::stringstream fields(line);
+      try {
+        for (std::string f; std::getline(fields, f, ',');) v.push_back(std::stod(f));
+      } catch (const std::exception&) {
+        v.clear();
+      }
+      if (v.size() != 7) {
+        throw InputError("'" + curve_path.string() + "' has a line that is not step,phase,loss,score,noise," +
+                         "gripper,ms: '" + line + "'");
+      }
+      if (v[0] > start) continue;
+      kept += line + "\n";
+      logged.push_back({static_cast<int>(v[1]), v[2], v[6]});
     }
     std::ofstream(curve_path) << kept;
   } else {
@@ -81,7 +105,6 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
 
   TrainReport report;
   report.device = device.str();
-  std::vector<std::pair<int, double>> logged;  // (phase, loss)
   const auto t0 = Clock::now();
   for (int step = start; step < config.train.steps; ++step) {
     const auto s0 = Clock::now();
@@ -93,7 +116,7 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
       curve << done << "," << l.phase << "," << l.total << "," << l.score << "," << l.noise << ","
             << l.gripper << "," << ms << "\n";
       curve.flush();
-      logged.emplace_back(l.phase, l.total);
+      logged.push_back({l.phase, l.total, ms});
     }
     if (done % config.train.checkpoint_every == 0 || done == config.train.steps) {
       trainer.save(options.out / ("step_" + std::to_string(done) + ".ckpt"), done, vocabulary);
@@ -110,10 +133,14 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   }
   if (options.progress) std::fprintf(stderr, "\n");
   report.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  report.ms_per_step = report.steps > 0 ? 1000.0 * report.wall_s / report.steps : 0.0;
+  if (report.steps > 0) {
+    report.ms_per_step = 1000.0 * report.wall_s / report.steps;
+  } else if (!logged.empty()) {
+    for (const Logged& l : logged) report.ms_per_step += l.ms / static_cast<double>(logged.size());
+  }
   std::vector<double> last_phase;
-  for (const auto& [phase, loss] : logged) {
-    if (phase == logged.back().first) last_phase.push_back(loss);
+  for (const Logged& l : logged) {
+    if (l.phase == logged.back().phase) last_phase.push_back(l.loss);
   }
   if (!last_phase.empty()) {
     const size_t k = std::max<size_t>(1, last_phase.size() / 10);

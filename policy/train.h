@@ -24,9 +24,10 @@ struct TrainOptions {
 struct TrainReport {
   int steps = 0;
   double wall_s = 0;
-  double ms_per_step = 0;  // mean over this run's steps
+  // mean over this invocation's steps (one that resumed a finished run: over the curve's logged steps)
+  double ms_per_step = 0;
   // the loss at the start and at the end of the last phase (TUDP: phase 2), means of the first and
-  // last 10 % of its logged steps
+  // last 10 % of its logged steps, over the whole run (a resumed one: the curve kept from before too)
   double first_loss = 0, last_loss = 0;
   std::filesystem::path checkpoint;
   std::string device;

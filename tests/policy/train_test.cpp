@@ -120,6 +120,14 @@ TEST(TrainTest, SaveLoadGivesIdenticalOutputsAndResumeEqualsOneRun) {
     part.resume = true;
     const TrainReport b = train_policy(data, vocab, c, part);
     EXPECT_EQ(b.steps, 6);
+    EXPECT_NEAR(b.first_loss, a.first_loss, 1e-5 * a.first_loss) << method << ": from the kept curve";
+    EXPECT_NEAR(b.last_loss, a.last_loss, 1e-5 * a.last_loss) << method;
+    // resuming the finished run trains nothing and reports the run's figures from its curve
+    const TrainReport again = train_policy(data, vocab, c, part);
+    EXPECT_EQ(again.steps, 0);
+    EXPECT_NEAR(again.first_loss, a.first_loss, 1e-5 * a.first_loss) << method;
+    EXPECT_NEAR(again.last_loss, a.last_loss, 1e-5 * a.last_loss) << method;
+    EXPECT_GT(again.ms_per_step, 0) << method;
     auto pa = load_policy(a.checkpoint), pa2 = load_policy(a.checkpoint), pb = load_policy(b.checkpoint);
     const Observation& o = data[3].observation;
     const auto x = pa->act(o, Seed{42}).action.to_array(), y = pa2->act(o, Seed{42}).action.to_array();
