@@ -73,7 +73,9 @@ int run_child(const fs::path& plan_file, const fs::path& out, eval::Stage stage,
     prctl(PR_SET_PDEATHSIG, SIGTERM);  // a killed sweep takes its job with it
     const char* argv[] = {self.c_str(), "sweep", plan.c_str(), "--out", dir.c_str(), "--stage", st.c_str(),
                           "--job", job.c_str(), nullptr};
-    execv(self.c_str(), const_cast<char* const*>(argv));
+    // through the kernel's link to the running file, not its path: a binary rebuilt (replaced) while a
+    // run goes on still runs every job, the same code from the first job to the last
+    execv("/proc/self/exe", const_cast<char* const*>(argv));
     std::perror("exec tudp-bench");
     _exit(127);
   }
