@@ -31,7 +31,6 @@ struct Batch {
 struct Rotary {
   torch::Tensor cos, sin;  // [B, 1, L, D]
   torch::Tensor swap;      // [D] int64, the permutation
-  bool defined() const { return cos.defined(); }
 };
 // the tables for positions pos [B, L, 3] and head width D
 Rotary rotary_tables(const torch::Tensor& pos, int64_t D);
