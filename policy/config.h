@@ -77,8 +77,9 @@ struct TudpConfig {
   // The same for phase 2 (and for the ablation without phase 1). At sigma alone, in 9-D,
   // |y - y_hat| is about 1.5: the velocity-limited target is then a unit direction almost everywhere
   // and the head never sees the field where the last iteration needs it, next to y_hat. On 10 demos
-  // of open_drawer (1,000 steps, norm loss), a quarter at 3l left TUDP's keyframes several cm off; half
-  // at l sqrt(2) brought them to 1.0 cm, with M = 16
+  // of open_drawer (1,000 steps, norm loss, direct output), a quarter at 3l left TUDP's keyframes
+  // several cm off; half at l sqrt(2) brought them to 1.0 cm, with M = 16. With the target output
+  // (400 steps, two seeds): none 1.5 / 2.2 cm, a quarter 0.9 / 0.8 cm, half 0.6 / 1.0 cm
   double field_near_fraction = 0.5;
   bool init_normal = true;  // y_0 ~ N(0, I) in the normalised space (else uniform in [-1, 1])
 };
