@@ -21,7 +21,7 @@
 #include <string>
 
 #include "sim/collision.h"
-#include "tasks/scene_util.h"
+#include "tasks/chest.h"
 
 namespace tudp::tasks {
 namespace {
@@ -29,13 +29,7 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 struct PutItemInDrawerParams {
-  // the chest (as open_drawer's): carcass depth (x of F) and width (y of F), heights, wall thickness
-  double depth = 0.26, width = 0.34;
-  double plinth = 0.10, drawer_h = 0.11, gap = 0.005, wall = 0.012;
-  double drawer_travel = 0.22;  // joint limit (m)
-  double drawer_mass = 0.5, drawer_damping = 2.0, drawer_friction = 0.5;
-  double handle_len = 0.10, handle_r = 0.01, handle_offset = 0.035;  // bar in front of the face
-  double tray_floor = 0.004;                                         // half thickness of the floor
+  ChestParams chest;  // open_drawer's chest of drawers, its frame F
   // the item: a cube on the chest's top, its centre at (item_x, item_y) of F
   double item_half = 0.025, item_mass = 0.1, item_friction = 0.8;
   double item_x = 0.035, item_y = 0.0;  // near the front edge: the back of the top is out of reach
@@ -69,62 +63,10 @@ struct PutItemInDrawerParams {
   double back[3] = {0.05, 0.0, 0.0};
 };
 
-const char* kPositions[] = {"bottom", "middle", "top"};
-
 struct PutItemInDrawerScene : TaskScene {
   sim::ArticulationId chest;
   sim::BodyId item;
 };
-
-// the chest of open_drawer: the carcass as the fixed base, each drawer a prismatic link opening along
-// -x whose frame is the centre of its front face
-sim::ArticulationSpec chest_spec(const PutItemInDrawerParams& p) {
-  sim::ArticulationSpec a;
-  a.name = "drawer_chest";
-  const double h = p.plinth + 3 * p.drawer_h + p.wall;
-  const double d = p.depth, w = p.width, t = p.wall;
-  a.base_shapes = {
-      box(Vec3(d / 2, w / 2, p.plinth / 2), Vec3(d / 2, 0, p.plinth / 2), kWood),  // plinth
-      box(Vec3(d / 2, t / 2, h / 2), Vec3(d / 2, (w - t) / 2, h / 2), kWood),      // sides
-      box(Vec3(d / 2, t / 2, h / 2), Vec3(d / 2, -(w - t) / 2, h / 2), kWood),
-      box(Vec3(d / 2, w / 2, t / 2), Vec3(d / 2, 0, h - t / 2), kWood),  // top
-      box(Vec3(t / 2, w / 2, h / 2), Vec3(d - t / 2, 0, h / 2), kWood),  // back
-  };
-  for (int i = 1; i < 3; ++i) {  // dividers
-    a.base_shapes.push_back(
-        box(Vec3(d / 2, w / 2 - t, 0.003), Vec3(d / 2, 0, p.plinth + i * p.drawer_h), kWood));
-  }
-  for (int i = 0; i < 3; ++i) {
-    sim::ArticulationLinkSpec l;
-    l.name = std::string(kPositions[i]) + "_drawer";
-    l.joint = sim::JointType::kPrismatic;
-    l.X_PJ = sim::make_pose(Vec3(0, 0, p.plinth + (i + 0.5) * p.drawer_h));
-    l.axis = -Vec3::UnitX();
-    l.lower = 0.0;
-    l.upper = p.drawer_travel;
-    l.damping = p.drawer_damping;
-    l.friction = p.drawer_friction;
-    l.mass_kg = p.drawer_mass;
-    l.graspable = true;
-    const double fh = p.drawer_h - 2 * p.gap, iw = w - 2 * t - 2 * p.gap, id = d - 2 * t;
-    const double f = p.tray_floor;
-    l.shapes = {
-        box(Vec3(t / 2, iw / 2, fh / 2), Vec3(t / 2, 0, 0), kLightWood),               // front panel
-        box(Vec3(id / 2, iw / 2, f), Vec3(id / 2 + t, 0, -fh / 2 + f), kLightWood),  // tray floor
-        box(Vec3(id / 2, 0.005, fh * 0.3), Vec3(id / 2 + t, iw / 2 - 0.005, -fh * 0.2), kLightWood),
-        box(Vec3(id / 2, 0.005, fh * 0.3), Vec3(id / 2 + t, -iw / 2 + 0.005, -fh * 0.2), kLightWood),
-        box(Vec3(0.005, iw / 2, fh * 0.3), Vec3(id + t - 0.005, 0, -fh * 0.2), kLightWood),
-        cylinder(p.handle_r, p.handle_len,
-                 sim::make_pose(Vec3(-p.handle_offset, 0, 0),
-                                sim::Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitX()))),
-                 kMetal),
-        box(Vec3(p.handle_offset / 2, 0.006, 0.006), Vec3(-p.handle_offset / 2, 0.04, 0), kMetal),
-        box(Vec3(p.handle_offset / 2, 0.006, 0.006), Vec3(-p.handle_offset / 2, -0.04, 0), kMetal),
-    };
-    a.links.push_back(l);
-  }
-  return a;
-}
 
 class PutItemInDrawer : public Task {
  public:
@@ -135,7 +77,7 @@ class PutItemInDrawer : public Task {
             "open the {} drawer and place the block inside of it", "leave the block in the {} drawer"};
   }
   std::vector<std::string> instructions(int v) const override {
-    return fill_all(templates(), kPositions[v]);
+    return fill_all(templates(), kDrawerNames[v]);
   }
   bool single_view() const override { return true; }
   double reference_keyframes() const override { return 12.0; }
@@ -144,7 +86,7 @@ class PutItemInDrawer : public Task {
   std::unique_ptr<TaskScene> build(sim::World& world) const override {
     const PutItemInDrawerParams& p = params_;
     auto s = std::make_unique<PutItemInDrawerScene>();
-    s->chest = world.add_articulation(chest_spec(p));
+    s->chest = world.add_articulation(chest_of_drawers(p.chest, "drawer_chest"));
     sim::BodySpec item;
     item.name = "drawer_item";
     item.shapes = {box(Vec3::Constant(p.item_half), Vec3::Zero(), p.item_color)};
@@ -172,12 +114,12 @@ class PutItemInDrawer : public Task {
     const int v = s.variation;
     const sim::ArticulationId chest = s.chest;
     const sim::BodyId item = s.item;
-    const double t = p.wall;
+    const double t = p.chest.wall;
 
     // opening the drawer: as open_drawer, from the drawer's pose at the start of the demo
     const Pose X_WD = world.part_pose(world.articulation_part(chest, v));  // its front face
     const Vec3 out = -(X_WD.linear() * Vec3::UnitX());                      // the pull direction
-    const Vec3 handle = X_WD * Vec3(-p.handle_offset, 0, 0);
+    const Vec3 handle = X_WD * Vec3(-p.chest.handle_offset, 0, 0);
     const Pose grasp = sim::make_pose(handle, sim::Quat(tcp_horizontal(-out)));
     auto at = [&](double along, double up) {
       Pose X = grasp;
@@ -206,7 +148,8 @@ class PutItemInDrawer : public Task {
         const double open = held ? w.joint_position(chest, v) : q.pull;
         // in the drawer's frame at q = 0 (the carcass's face): the tray's floor and the drop point
         const double x = std::max(-q.drop_x, -open + t + q.item_half + 0.01);
-        const Vec3 c = X_WB * Vec3(x, q.item_y, q.plinth + (v + 0.5) * q.drawer_h + floor() + q.item_half + dz);
+        const double z = q.chest.plinth + (v + 0.5) * q.chest.drawer_h + floor() + q.item_half + dz;
+        const Vec3 c = X_WB * Vec3(x, q.item_y, z);
         if (!held) {
           return sim::make_pose(c + Vec3(0, 0, q.grasp_dz), sim::Quat(tcp_down(yaw_of(X_WB))));
         }
@@ -234,7 +177,8 @@ class PutItemInDrawer : public Task {
     wps.push_back({"grasp the item", Pose::Identity(), false, true, true, over_item(p.grasp_dz)});
     wps.push_back({"lift the item", Pose::Identity(), false, true, true, over_item(p.grasp_dz + p.lift)});
     wps.push_back({"above the drawer", Pose::Identity(), false, true, true,
-                   over_tray(top() + p.above_top - (p.plinth + (v + 0.5) * p.drawer_h + floor()))});
+                   over_tray(top() + p.above_top -
+                             (p.chest.plinth + (v + 0.5) * p.chest.drawer_h + floor()))});
     wps.push_back({"lower the item into the drawer", Pose::Identity(), true, true, true, over_tray(p.drop_gap)});
     // straight up from the release, the hand as it is
     wps.push_back({"back off", Pose::Identity(), true, true, true, [retreat = p.retreat](const sim::World& w) {
@@ -250,29 +194,37 @@ class PutItemInDrawer : public Task {
     const sim::PartId drawer = world.articulation_part(s.chest, s.variation);
     const Pose X_WV = world.part_pose(drawer) * sim::make_pose(volume_centre());
     const bool in = sim::part_overlaps_box(world, world.body_part(s.item), X_WV, volume_half());
-    return {in, {{std::string("item in the ") + kPositions[s.variation] + " drawer", in}}};
+    return {in, {{std::string("item in the ") + kDrawerNames[s.variation] + " drawer", in}}};
   }
 
  private:
   // the chest's top in F
-  double top() const { return params_.plinth + 3 * params_.drawer_h + params_.wall; }
+  double top() const {
+    const ChestParams& c = params_.chest;
+    return c.plinth + 3 * c.drawer_h + c.wall;
+  }
   // the top of a tray's floor in its drawer's frame
-  double floor() const { return -(params_.drawer_h - 2 * params_.gap) / 2 + 2 * params_.tray_floor; }
+  double floor() const {
+    const ChestParams& c = params_.chest;
+    return -(c.drawer_h - 2 * c.gap) / 2 + 2 * c.tray_floor;
+  }
   // the success volume in the drawer's link frame: the tray's inside, from its floor to
   // `volume_over` above its walls, shrunk by `volume_inset` a side
   Vec3 volume_half() const {
     const PutItemInDrawerParams& p = params_;
-    const double fh = p.drawer_h - 2 * p.gap, iw = p.width - 2 * p.wall - 2 * p.gap, id = p.depth - 2 * p.wall;
+    const ChestParams& c = p.chest;
+    const double fh = c.drawer_h - 2 * c.gap, iw = c.width - 2 * c.wall - 2 * c.gap, id = c.depth - 2 * c.wall;
     const double inner_w = iw - 0.02;  // between the side walls (1 cm each)
-    const double lo = -fh / 2 + 2 * p.tray_floor, hi = 0.1 * fh + p.volume_over;
+    const double lo = -fh / 2 + 2 * c.tray_floor, hi = 0.1 * fh + p.volume_over;
     return Vec3((id - 0.01) / 2 - p.volume_inset, inner_w / 2 - p.volume_inset, (hi - lo) / 2);
   }
   Vec3 volume_centre() const {
     const PutItemInDrawerParams& p = params_;
-    const double fh = p.drawer_h - 2 * p.gap, id = p.depth - 2 * p.wall;
-    const double lo = -fh / 2 + 2 * p.tray_floor, hi = 0.1 * fh + p.volume_over;
+    const ChestParams& c = p.chest;
+    const double fh = c.drawer_h - 2 * c.gap, id = c.depth - 2 * c.wall;
+    const double lo = -fh / 2 + 2 * c.tray_floor, hi = 0.1 * fh + p.volume_over;
     // between the front panel (to x = wall) and the back wall (from x = id + wall - 0.01)
-    return Vec3(p.wall + (id - 0.01) / 2, 0, (lo + hi) / 2);
+    return Vec3(c.wall + (id - 0.01) / 2, 0, (lo + hi) / 2);
   }
   PutItemInDrawerParams params_;
 };
