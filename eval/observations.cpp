@@ -92,6 +92,7 @@ std::vector<policy::Sample> load_training_samples(const fs::path& data, const Sa
         Rng r(seed_hash(e.meta.seed, "instruction", {static_cast<std::uint64_t>(frame)}));
         s.observation.instruction =
             e.meta.instructions[static_cast<size_t>(r.below(e.meta.instructions.size()))];
+        s.paraphrases = e.meta.instructions;
         s.observation.task = e.meta.task;
         s.observation.variation = e.meta.variation;
         out.push_back(std::move(s));

@@ -59,7 +59,7 @@ Layout layout_of(const LinePlot& p) {
     }
   if (xs.empty()) xs = {0.0, 1.0};
   const double lo = *xs.begin(), hi = *xs.rbegin();
-  l.log_x = lo > 0 && hi >= 8 * lo;
+  l.log_x = p.log_x.value_or(lo > 0 && hi >= 8 * lo) && lo > 0;
   const double t0 = l.log_x ? std::log10(lo) : lo, t1 = l.log_x ? std::log10(hi) : hi;
   const double pad = t1 > t0 ? 0.06 * (t1 - t0) : 1.0;
   l.x0 = t0 - pad;

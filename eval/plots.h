@@ -23,6 +23,7 @@ struct LinePlot {
   std::string title, x_label, y_label;
   std::vector<Series> series;
   std::optional<double> y_lo, y_hi;  // fixed y range (e.g. 0..100 %); else from 0 to the data's top
+  std::optional<bool> log_x;         // force the x axis linear or logarithmic; else the rule above
 };
 
 // a complete SVG document (800 x 480 user units)

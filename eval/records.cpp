@@ -131,6 +131,7 @@ void to_json(json& j, const EpisodeRecord& r) {
        {"iterations_used", r.iterations_used},
        {"inference_ms", r.inference_ms},
        {"wall_s", r.wall_s}};
+  if (!r.failure_detail.empty()) j["failure_detail"] = r.failure_detail;
 }
 
 void from_json(const json& j, EpisodeRecord& r) {
@@ -187,6 +188,9 @@ void from_json(const json& j, EpisodeRecord& r) {
     r.inference_ms.push_back(need_number(t, "'inference_ms'"));
   r.wall_s = need_number(need(j, "wall_s"), "'wall_s'");
   if (r.wall_s < 0) throw InputError("'wall_s': expected seconds >= 0, got " + std::to_string(r.wall_s));
+  r.failure_detail = j.contains("failure_detail") ? need_string(j, "failure_detail") : "";
+  if (!r.failure_detail.empty() && r.success)
+    throw InputError("'failure_detail' on a successful episode: expected it only with a failure");
 }
 
 RecordKey record_key(const EpisodeRecord& r) {

@@ -36,6 +36,8 @@
 //   iterations_used  array    denoising iterations actually used per step (int); `steps` entries
 //   inference_ms     array    policy inference time per step (ms); `steps` entries
 //   wall_s           number   the episode's wall time (s), >= 0
+//   failure_detail   string   optional, only on failures: what ended the episode, e.g. "action position
+//                             x = 0.74 m is above the workspace's x bound 0.7 (...)"
 #pragma once
 
 #include <array>
@@ -88,6 +90,7 @@ struct EpisodeRecord {
   std::vector<int> iterations_used;            // per step
   std::vector<double> inference_ms;            // per step, ms
   double wall_s = 0;                           // s
+  std::string failure_detail;                  // the motion layer's reason, for a failure ("" if none)
 
   // the ablation family, with "" read as "main"
   const std::string& group_or_main() const;

@@ -79,6 +79,7 @@ EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& 
   auto finish = [&](bool success, Failure f) {
     r.success = success;
     r.failure = success ? Failure::kNone : f;
+    if (success) r.failure_detail.clear();
     for (const auto& c : env.evaluate().conditions) r.conditions.push_back({c.name, c.met});
     r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
     return r;
@@ -123,6 +124,7 @@ EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& 
     r.steps = step + 1;
     history.push_back(world.tcp_pose());
     if (env.evaluate().success) return finish(true, Failure::kNone);
+    r.failure_detail = res.ok() ? std::string() : res.detail;
     // PerAct: an invalid action or a failed plan ends the episode; a physics fault too
     if (res.failure == sim::MotionFailure::kInvalidAction) return finish(false, Failure::kInvalidAction);
     if (res.failure == sim::MotionFailure::kUnreachable || res.failure == sim::MotionFailure::kNoPath) {

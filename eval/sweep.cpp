@@ -1,5 +1,7 @@
 #include "eval/sweep.h"
 
+#include "eval/curves.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -188,8 +190,9 @@ Plan parse_plan(const std::string& text, const std::string& source) {
   }
   if (j.contains("settings")) p.settings = string_list(j["settings"], where + ".settings");
   const json data = j.value("data", json::object());
-  check_keys(data, {"episodes", "size", "cameras"}, where + ".data");
+  check_keys(data, {"episodes", "val_episodes", "size", "cameras"}, where + ".data");
   p.data_episodes = int_field(data, "episodes", 10, 1, where + ".data");
+  p.data_val_episodes = int_field(data, "val_episodes", 0, 0, where + ".data");
   p.data_size = int_field(data, "size", 128, 16, where + ".data");
   p.data_cameras = data.contains("cameras") ? string_list(data["cameras"], where + ".data.cameras")
                                             : setting_cameras("multi");
@@ -331,6 +334,7 @@ Jobs expand(const Plan& plan) {
 }
 
 fs::path data_dir(const fs::path& out) { return out / "data"; }
+fs::path val_data_dir(const fs::path& out) { return out / "data_val"; }
 fs::path checkpoint_path(const fs::path& out, const TrainJob& job) { return out / "train" / job.id / "last.ckpt"; }
 fs::path eval_dir(const fs::path& out, const EvalJob& job) { return out / "eval" / job.id; }
 
@@ -348,9 +352,15 @@ void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::
     g.base_seed = Seed{plan.seed};
     g.write.image_size = plan.data_size;
     g.write.cameras = plan.data_cameras;
-    const tasks::GenerateReport r = tasks::generate_demos(g);
     int failed = 0;
-    for (const auto& [task, tr] : r.tasks) failed += tr.failed;
+    for (const auto& [task, tr] : tasks::generate_demos(g).tasks) failed += tr.failed;
+    if (plan.data_val_episodes > 0) {
+      // the validation split, for the keyframe errors training writes (never the test split)
+      g.out = val_data_dir(out);
+      g.split = tasks::Split::kVal;
+      g.episodes = plan.data_val_episodes;
+      for (const auto& [task, tr] : tasks::generate_demos(g).tasks) failed += tr.failed;
+    }
     if (failed > 0) throw InputError(std::to_string(failed) + " demo episode(s) failed; rerun to retry them");
     return;
   }
@@ -368,10 +378,27 @@ void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::
     policy::TrainOptions to;
     to.out = out / "train" / job.id;
     to.resume = true;
+    if (plan.data_val_episodes > 0) to.validation = load_training_samples(val_data_dir(out), so);
     const policy::TrainReport r = policy::train_policy(samples, task_vocabulary(), c, to);
-    const json done = {{"job", job.id},          {"setting", job.setting},       {"steps", c.train.steps},
-                       {"samples", samples.size()}, {"wall_s", r.wall_s},        {"ms_per_step", r.ms_per_step},
-                       {"first_loss", r.first_loss}, {"last_loss", r.last_loss}, {"device", r.device}};
+    write_training_plots(to.out);
+    json done = {{"job", job.id},          {"setting", job.setting},       {"steps", c.train.steps},
+                 {"samples", samples.size()}, {"wall_s", r.wall_s},        {"ms_per_step", r.ms_per_step},
+                 {"first_loss", r.first_loss}, {"last_loss", r.last_loss}, {"device", r.device}};
+    // the last probe's keyframe errors per task, training and validation samples
+    auto errors = [](const std::vector<policy::KeyframeErrors>& list) {
+      json j = json::object();
+      for (const auto& e : list) {
+        j[e.task] = {{"samples", e.samples},
+                     {"position_median_cm", e.position_median_cm},
+                     {"position_p90_cm", e.position_p90_cm},
+                     {"rotation_median_deg", e.rotation_median_deg},
+                     {"open_accuracy", e.open_accuracy},
+                     {"iterations_mean", e.iterations_mean}};
+      }
+      return j;
+    };
+    if (!r.train_errors.empty()) done["train_errors"] = errors(r.train_errors);
+    if (!r.validation_errors.empty()) done["validation_errors"] = errors(r.validation_errors);
     std::ofstream(report_file(out, job)) << done.dump(2) << "\n";
     return;
   }

@@ -12,6 +12,8 @@
 //   tasks: all                       # or a list; the single setting keeps the single-view ones
 //   settings: [multi]                # default of every row (multi: 4 cameras, single: front only)
 //   data: {episodes: 10, size: 128, cameras: [front, left_shoulder, right_shoulder, wrist]}
+//                                    # val_episodes: N adds N demos per task of the val split, whose
+//                                    # keyframe errors training writes (policy.train.probe_every)
 //   policy: {...}                    # over policy/config.h's defaults, for every trained row
 //   eval: {episodes: 5, repeats: 1, max_steps: 25}
 //   rows:
@@ -55,6 +57,7 @@ struct Plan {
   std::vector<std::string> tasks;  // resolved against the registry
   std::vector<std::string> settings = {"multi"};
   int data_episodes = 10, data_size = 128;
+  int data_val_episodes = 0;  // demos per task of the val split (training's keyframe errors), 0 = none
   std::vector<std::string> data_cameras;
   nlohmann::json policy = nlohmann::json::object();
   int eval_episodes = 25, eval_repeats = 1, eval_max_steps = 25;
@@ -101,6 +104,7 @@ void run_job(const Plan& plan, const Jobs& jobs, const std::filesystem::path& ou
              Stage stage, int index);
 
 std::filesystem::path data_dir(const std::filesystem::path& out);
+std::filesystem::path val_data_dir(const std::filesystem::path& out);  // the val split's demos
 std::filesystem::path checkpoint_path(const std::filesystem::path& out, const TrainJob& job);
 std::filesystem::path eval_dir(const std::filesystem::path& out, const EvalJob& job);
 

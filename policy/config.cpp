@@ -97,7 +97,9 @@ json to_json(const PolicyConfig& c) {
         {"history", c.model.history},
         {"max_words", c.model.max_words},
         {"workspace_lo", vec3(c.model.workspace_lo)},
-        {"workspace_hi", vec3(c.model.workspace_hi)}}},
+        {"workspace_hi", vec3(c.model.workspace_hi)},
+        {"position_readout", c.model.position_readout},
+        {"offset_scale", c.model.offset_scale}}},
       {"tudp",
        {{"sigma", c.tudp.sigma},
         {"velocity_limit", c.tudp.velocity_limit},
@@ -117,22 +119,33 @@ json to_json(const PolicyConfig& c) {
         {"noisy_per_observation", c.tudp.noisy_per_observation},
         {"near_fraction", c.tudp.near_fraction},
         {"field_near_fraction", c.tudp.field_near_fraction},
-        {"init_normal", c.tudp.init_normal}}},
+        {"init_normal", c.tudp.init_normal},
+        {"start_fraction", c.tudp.start_fraction}}},
       {"ddpm",
        {{"train_timesteps", c.ddpm.train_timesteps},
         {"inference_steps", c.ddpm.inference_steps},
         {"position_weight", c.ddpm.position_weight},
         {"rotation_weight", c.ddpm.rotation_weight},
         {"w_open", c.ddpm.w_open},
-        {"noisy_per_observation", c.ddpm.noisy_per_observation}}},
+        {"noisy_per_observation", c.ddpm.noisy_per_observation},
+        {"prediction", c.ddpm.prediction}}},
       {"train",
        {{"method", c.train.method},
         {"steps", c.train.steps},
         {"batch", c.train.batch},
         {"lr", c.train.lr},
         {"weight_decay", c.train.weight_decay},
+        {"warmup_steps", c.train.warmup_steps},
+        {"schedule", c.train.schedule},
+        {"lr_floor", c.train.lr_floor},
+        {"per_phase", c.train.per_phase},
+        {"shift_m", c.train.shift_m},
+        {"yaw_deg", c.train.yaw_deg},
+        {"paraphrases", c.train.paraphrases},
         {"checkpoint_every", c.train.checkpoint_every},
         {"log_every", c.train.log_every},
+        {"probe_every", c.train.probe_every},
+        {"probe_samples", c.train.probe_samples},
         {"seed", c.train.seed},
         {"threads", c.train.threads},
         {"device", c.train.device}}},
@@ -155,6 +168,8 @@ PolicyConfig config_from_json(const json& j, const std::string& source) {
   c.model.max_words = get<int>(m, "max_words");
   c.model.workspace_lo = get_vec3(m, "workspace_lo", source);
   c.model.workspace_hi = get_vec3(m, "workspace_hi", source);
+  c.model.position_readout = get<std::string>(m, "position_readout");
+  c.model.offset_scale = get<double>(m, "offset_scale");
   const json& t = full["tudp"];
   c.tudp.sigma = get<double>(t, "sigma");
   c.tudp.velocity_limit = get<double>(t, "velocity_limit");
@@ -175,6 +190,7 @@ PolicyConfig config_from_json(const json& j, const std::string& source) {
   c.tudp.near_fraction = get<double>(t, "near_fraction");
   c.tudp.field_near_fraction = get<double>(t, "field_near_fraction");
   c.tudp.init_normal = get<bool>(t, "init_normal");
+  c.tudp.start_fraction = get<double>(t, "start_fraction");
   const json& d = full["ddpm"];
   c.ddpm.train_timesteps = get<int>(d, "train_timesteps");
   c.ddpm.inference_steps = get<int>(d, "inference_steps");
@@ -182,14 +198,24 @@ PolicyConfig config_from_json(const json& j, const std::string& source) {
   c.ddpm.rotation_weight = get<double>(d, "rotation_weight");
   c.ddpm.w_open = get<double>(d, "w_open");
   c.ddpm.noisy_per_observation = get<int>(d, "noisy_per_observation");
+  c.ddpm.prediction = get<std::string>(d, "prediction");
   const json& tr = full["train"];
   c.train.method = get<std::string>(tr, "method");
   c.train.steps = get<int>(tr, "steps");
   c.train.batch = get<int>(tr, "batch");
   c.train.lr = get<double>(tr, "lr");
   c.train.weight_decay = get<double>(tr, "weight_decay");
+  c.train.warmup_steps = get<int>(tr, "warmup_steps");
+  c.train.schedule = get<std::string>(tr, "schedule");
+  c.train.lr_floor = get<double>(tr, "lr_floor");
+  c.train.per_phase = get<bool>(tr, "per_phase");
+  c.train.shift_m = get<double>(tr, "shift_m");
+  c.train.yaw_deg = get<double>(tr, "yaw_deg");
+  c.train.paraphrases = get<bool>(tr, "paraphrases");
   c.train.checkpoint_every = get<int>(tr, "checkpoint_every");
   c.train.log_every = get<int>(tr, "log_every");
+  c.train.probe_every = get<int>(tr, "probe_every");
+  c.train.probe_samples = get<int>(tr, "probe_samples");
   c.train.seed = get<std::uint64_t>(tr, "seed");
   c.train.threads = get<int>(tr, "threads");
   c.train.device = get<std::string>(tr, "device");
@@ -242,6 +268,8 @@ void validate(const PolicyConfig& c, const std::string& source) {
   need(c.tudp.near_fraction >= 0 && c.tudp.near_fraction <= 1 && c.tudp.field_near_fraction >= 0 &&
            c.tudp.field_near_fraction <= 1,
        "tudp.near_fraction and field_near_fraction must be in [0, 1]");
+  need(c.tudp.start_fraction >= 0 && c.tudp.start_fraction + c.tudp.field_near_fraction <= 1,
+       "tudp.start_fraction must be >= 0 and, with field_near_fraction, at most 1");
   need(c.tudp.phase1_fraction >= 0 && c.tudp.phase1_fraction < 1, "tudp.phase1_fraction must be in [0, 1)");
   need(c.ddpm.train_timesteps >= 2 && c.ddpm.inference_steps >= 1 &&
            c.ddpm.inference_steps <= c.ddpm.train_timesteps,
@@ -249,6 +277,22 @@ void validate(const PolicyConfig& c, const std::string& source) {
   need(c.train.steps >= 1 && c.train.batch >= 1 && c.train.lr > 0 && c.train.checkpoint_every >= 1 &&
            c.train.log_every >= 1,
        "train: steps, batch, lr, checkpoint_every and log_every must be positive");
+  need(c.model.position_readout == "anchored" || c.model.position_readout == "absolute",
+       "model.position_readout must be anchored or absolute");
+  need(c.model.offset_scale > 0, "model.offset_scale must be > 0");
+  need(c.ddpm.prediction == "epsilon" || c.ddpm.prediction == "sample", "ddpm.prediction must be epsilon or sample");
+  if (c.model.position_readout == "anchored") {
+    need(c.train.method != "tudp" || c.tudp.field_output == "target",
+         "model.position_readout anchored needs tudp.field_output target (an anchor is a point, not a field)");
+    need(c.train.method != "ddpm" || c.ddpm.prediction == "sample",
+         "model.position_readout anchored needs ddpm.prediction sample (an anchor is a point, not noise)");
+  }
+  need(c.train.probe_every >= 0 && c.train.probe_samples >= 1, "train: probe_every >= 0, probe_samples >= 1");
+  need(c.train.warmup_steps >= 0 && c.train.lr_floor >= 0 && c.train.lr_floor <= 1,
+       "train: warmup_steps >= 0 and lr_floor in [0, 1]");
+  need(c.train.schedule == "cosine" || c.train.schedule == "constant", "train.schedule must be cosine or constant");
+  need(c.train.shift_m >= 0 && c.train.yaw_deg >= 0 && c.train.yaw_deg <= 180,
+       "train: shift_m >= 0 and yaw_deg in [0, 180]");
   need(c.train.device == "auto" || c.train.device == "cpu" || c.train.device == "cuda",
        "train.device must be auto, cpu or cuda");
 }

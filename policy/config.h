@@ -26,6 +26,16 @@ struct ModelConfig {
   // the action space: positions normalised to [-1, 1] by these bounds (m, world frame)
   sim::Vec3 workspace_lo = sim::Vec3(-0.3, -0.5, 0.6);
   sim::Vec3 workspace_hi = sim::Vec3(0.7, 0.5, 1.6);
+  // How the action's position comes out of the last fusion layer: "anchored", a point of the scene
+  // chosen by attention (the softmax-weighted mean of the scene tokens' and the past keyframes'
+  // positions, the query against each anchor's feature and position) plus a bounded offset
+  // (offset_scale tanh(.), normalised units), or "absolute", regressed by a linear layer. Act3D, RVT
+  // and PerAct choose the position among scene locations; an absolute regression from 10 demos
+  // learned the demos' positions, not where the handle is (our choice of a continuous form, so that
+  // both denoising formulations keep a point output; TUDP needs field_output target, the baseline
+  // ddpm.prediction sample)
+  std::string position_readout = "anchored";
+  double offset_scale = 0.5;
 };
 
 struct TudpConfig {
@@ -82,6 +92,11 @@ struct TudpConfig {
   // (400 steps, two seeds): none 1.5 / 2.2 cm, a quarter 0.9 / 0.8 cm, half 0.6 / 1.0 cm
   double field_near_fraction = 0.5;
   bool init_normal = true;  // y_0 ~ N(0, I) in the normalised space (else uniform in [-1, 1])
+  // Of phase 2's samples, this fraction (the last of each row) is drawn from the inference start
+  // distribution itself (y_0 above, independent of the label), about 3.3 from the label in 9-D, where
+  // the sigma samples (about 1.5 away) never reach: the first iterations run where the field was
+  // trained (our choice; 0 = the paper's sampling)
+  double start_fraction = 0.0;
 };
 
 struct DdpmConfig {
@@ -91,6 +106,10 @@ struct DdpmConfig {
   double rotation_weight = 10.0;
   double w_open = 0.4;
   int noisy_per_observation = 8;
+  // what the network predicts: "epsilon" (the noise, 3D Diffuser Actor's choice) or "sample" (x0,
+  // from which the noise is derived, eps = (x_t - sqrt(abar) x0) / sqrt(1 - abar)); the L1 loss is on
+  // what is predicted. model.position_readout anchored needs "sample": an anchor is a point, not noise
+  std::string prediction = "sample";
 };
 
 struct TrainConfig {
@@ -99,8 +118,28 @@ struct TrainConfig {
   int batch = 32;
   double lr = 1e-4;
   double weight_decay = 1e-4;
+  // the learning rate: a linear warm-up over warmup_steps, then "cosine" decay to lr_floor * lr, or
+  // "constant". With per_phase (TUDP), each phase runs its own warm-up and decay, so phase 2's fresh
+  // field branch does not start at a rate already decayed by phase 1
+  int warmup_steps = 0;
+  std::string schedule = "cosine";
+  double lr_floor = 0.0;
+  bool per_phase = false;
+  // augmentation: each step shifts every sample's scene, past poses and target by one random offset,
+  // uniform in +-shift_m on x and y (metres), and turns them about the vertical axis through the robot's
+  // base by up to +-yaw_deg (the images' colours stay; the points move). 0 = off
+  double shift_m = 0.0;
+  double yaw_deg = 0.0;
+  // each step draws each sample's instruction among its episode's paraphrases (else the one fixed when
+  // the dataset was read)
+  bool paraphrases = false;
   int checkpoint_every = 500;
   int log_every = 10;
+  // every this many steps (and at the end) training predicts its validation samples and up to
+  // probe_samples of its training samples and writes their keyframe errors (probe.csv, curve.csv);
+  // 0 = never
+  int probe_every = 0;
+  int probe_samples = 128;
   std::uint64_t seed = 0;
   int threads = 0;              // torch intra-op threads; 0 = the core count
   std::string device = "auto";  // auto (CUDA when available), cpu, cuda

@@ -5,6 +5,7 @@
 #include "policy/algorithms.h"
 #include "policy/data.h"
 #include "policy/policy.h"
+#include "policy/predict.h"
 #include "policy/torch_runtime.h"
 #include "policy/trainer.h"
 #include "sim/error.h"
@@ -32,6 +33,14 @@ class TorchPolicy : public Policy {
     check_observation(o, c_.model.cameras, c_.model.image_size);
     return make_batch({&o}, {}, vocab_, c_.model).to(device_);
   }
+  // the action of a batch of one
+  PolicyOutput output(const Predicted& p) const {
+    const torch::Tensor y = p.y.reshape({-1}).cpu().contiguous(), g = p.grip.reshape({-1}).cpu();
+    PolicyOutput out;
+    out.action = to_action(y.data_ptr<float>(), g[0].item<float>(), g[1].item<float>(), c_.model);
+    out.iterations = static_cast<int>(p.iterations[0].item<int64_t>());
+    return out;
+  }
   PolicyConfig c_;
   Vocabulary vocab_;
   torch::Device device_;
@@ -51,24 +60,10 @@ class TudpPolicy : public TorchPolicy {
     torch::NoGradGuard g;
     const nn::Encoded e = net_->encoder(batch(o));
     at::Generator gen = at::detail::createCPUGenerator(seed.value);
-    torch::Tensor y = c_.tudp.init_normal ? torch::randn({1, 1, nn::kActionDim}, gen)
-                                          : torch::rand({1, 1, nn::kActionDim}, gen) * 2 - 1;
-    y = y.to(device_);
-    torch::Tensor grip;
-    PolicyOutput out;
-    for (int t = 0; t < iterations_; ++t) {
-      auto [out_y, gl] = net_->field(e, y);
-      const torch::Tensor eps = alg::field_from_output(y, out_y, c_.tudp);
-      grip = gl;
-      const torch::Tensor next = y - eps;
-      const double step = (next - y).norm().item<double>();
-      y = next;
-      out.iterations = t + 1;
-      out.steps.push_back(step);
-      if (early_ && step < c_.tudp.delta) break;
-    }
-    const torch::Tensor yc = y.reshape({-1}).cpu(), gc = grip.reshape({-1}).cpu();
-    out.action = to_action(yc.data_ptr<float>(), gc[0].item<float>(), gc[1].item<float>(), c_.model);
+    const Predicted p = predict_tudp(net_, c_.tudp, e, iterations_, early_, c_.tudp.delta, gen, device_);
+    PolicyOutput out = output(p);
+    const torch::Tensor steps = p.steps.select(1, 0).cpu();
+    for (int t = 0; t < out.iterations; ++t) out.steps.push_back(steps[t].item<double>());
     out.inference_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     return out;
   }
@@ -90,21 +85,7 @@ class DdpmPolicy : public TorchPolicy {
     torch::NoGradGuard g;
     const nn::Encoded e = net_->encoder(batch(o));
     at::Generator gen = at::detail::createCPUGenerator(seed.value);
-    const torch::Tensor x0 = torch::randn({1, 1, nn::kActionDim}, gen).to(device_);
-    auto eps = [&](const torch::Tensor& x, int64_t t) {
-      return net_
-          ->forward(e, x, torch::full({1, 1}, t, torch::TensorOptions().dtype(torch::kLong).device(device_)))
-          .first;
-    };
-    const int steps = std::min(iterations_, c_.ddpm.train_timesteps);
-    const torch::Tensor x = alg::diffusion_sample(eps, x0, steps, table_, gen);
-    const torch::Tensor grip =
-        net_->forward(e, x, torch::zeros({1, 1}, torch::TensorOptions().dtype(torch::kLong).device(device_)))
-            .second;
-    const torch::Tensor xc = x.reshape({-1}).cpu(), gc = grip.reshape({-1}).cpu();
-    PolicyOutput out;
-    out.action = to_action(xc.data_ptr<float>(), gc[0].item<float>(), gc[1].item<float>(), c_.model);
-    out.iterations = steps;
+    PolicyOutput out = output(predict_ddpm(net_, c_.ddpm, table_, e, iterations_, gen, device_));
     out.inference_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     return out;
   }

@@ -14,6 +14,8 @@ Batch Batch::to(const torch::Device& d) const {
   if (target.defined()) b.target = target.to(d);
   if (open.defined()) b.open = open.to(d);
   if (collide.defined()) b.collide = collide.to(d);
+  if (paraphrase_words.defined()) b.paraphrase_words = paraphrase_words.to(d);
+  if (paraphrase_count.defined()) b.paraphrase_count = paraphrase_count.to(d);
   return b;
 }
 
@@ -25,6 +27,8 @@ Batch Batch::index(const torch::Tensor& rows) const {
   if (target.defined()) b.target = target.index_select(0, rows);
   if (open.defined()) b.open = open.index_select(0, rows);
   if (collide.defined()) b.collide = collide.index_select(0, rows);
+  if (paraphrase_words.defined()) b.paraphrase_words = paraphrase_words.index_select(0, rows);
+  if (paraphrase_count.defined()) b.paraphrase_count = paraphrase_count.index_select(0, rows);
   return b;
 }
 
@@ -163,7 +167,31 @@ Encoded EncoderImpl::forward(const Batch& b) {
   e.context = torch::cat({lang, hist}, 1);
   e.context_pad = torch::cat(
       {b.words.eq(0), torch::zeros({B, b.history.size(1)}, b.words.options().dtype(torch::kBool))}, 1);
+  e.anchor = torch::cat({e.scene, hist}, 1);
+  e.anchor_pos = torch::cat({e.scene_pos, b.history.narrow(2, 0, 3)}, 1);
   return e;
+}
+
+AnchorReadoutImpl::AnchorReadoutImpl(int width, double offset_scale) : scale(offset_scale) {
+  wq = register_module("wq", torch::nn::Linear(width, width));
+  wk = register_module("wk", torch::nn::Linear(width, width));
+  pos1 = register_module("pos1", torch::nn::Linear(3, width));
+  pos2 = register_module("pos2", torch::nn::Linear(width, width));
+  offset = register_module("offset", torch::nn::Linear(width, 3));
+  // start with no offset: the first positions are anchors themselves
+  torch::NoGradGuard g;
+  offset->weight.mul_(0.1);
+  offset->bias.zero_();
+}
+
+torch::Tensor AnchorReadoutImpl::forward(const torch::Tensor& h, const Encoded& e) {
+  // each anchor's key from its feature and its position, so that a query can prefer "the lowest
+  // handle" as well as "a handle"
+  const torch::Tensor k = wk(e.anchor) + pos2(torch::gelu(pos1(e.anchor_pos)));  // [B, A, W]
+  const torch::Tensor logits =
+      torch::matmul(wq(h), k.transpose(1, 2)) / std::sqrt(static_cast<double>(h.size(2)));  // [B, M, A]
+  const torch::Tensor point = torch::matmul(torch::softmax(logits, -1), e.anchor_pos);     // [B, M, 3]
+  return point + scale * torch::tanh(offset(h));
 }
 
 TudpNetImpl::TudpNetImpl(const ModelConfig& c, int vocabulary_size) {
@@ -173,11 +201,14 @@ TudpNetImpl::TudpNetImpl(const ModelConfig& c, int vocabulary_size) {
   eps_out = register_module("eps_out", torch::nn::Linear(c.width, kActionDim));
   grip_out = register_module("grip_out", torch::nn::Linear(c.width, 2));
   score_out = register_module("score_out", torch::nn::Linear(c.width, 1));
+  if (c.position_readout == "anchored") anchor = register_module("anchor", AnchorReadout(c.width, c.offset_scale));
 }
 
 std::pair<torch::Tensor, torch::Tensor> TudpNetImpl::field(const Encoded& e, const torch::Tensor& y) {
   const torch::Tensor h = eps_fusion(y, e, torch::Tensor());
-  return {eps_out(h), grip_out(h)};
+  torch::Tensor out = eps_out(h);
+  if (anchor) out = torch::cat({anchor(h, e), out.narrow(2, 3, kActionDim - 3)}, 2);
+  return {out, grip_out(h)};
 }
 
 torch::Tensor TudpNetImpl::score_logits(const Encoded& e, const torch::Tensor& y) {
@@ -191,6 +222,7 @@ DdpmNetImpl::DdpmNetImpl(const ModelConfig& c, int vocabulary_size) : width(c.wi
   t2 = register_module("t2", torch::nn::Linear(c.width, 2 * c.width));
   eps_out = register_module("eps_out", torch::nn::Linear(c.width, kActionDim));
   grip_out = register_module("grip_out", torch::nn::Linear(c.width, 2));
+  if (c.position_readout == "anchored") anchor = register_module("anchor", AnchorReadout(c.width, c.offset_scale));
 }
 
 std::pair<torch::Tensor, torch::Tensor> DdpmNetImpl::forward(const Encoded& e, const torch::Tensor& y,
@@ -202,7 +234,9 @@ std::pair<torch::Tensor, torch::Tensor> DdpmNetImpl::forward(const Encoded& e, c
   const torch::Tensor emb = torch::cat({torch::sin(a), torch::cos(a)}, -1);
   const torch::Tensor film = t2(torch::silu(t1(emb)));
   const torch::Tensor h = fusion(y, e, film);
-  return {eps_out(h), grip_out(h)};
+  torch::Tensor out = eps_out(h);
+  if (anchor) out = torch::cat({anchor(h, e), out.narrow(2, 3, kActionDim - 3)}, 2);
+  return {out, grip_out(h)};
 }
 
 }  // namespace tudp::policy::nn

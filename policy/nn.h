@@ -21,6 +21,9 @@ struct Batch {
   torch::Tensor target;   // [B, 9] normalised action
   torch::Tensor open;     // [B] 1 = open
   torch::Tensor collide;  // [B] 1 = ignore collisions
+  // training only, when the samples carry their episodes' paraphrases: [B, P, L] word ids of each
+  // and [B] how many each has (the rest of P is padding)
+  torch::Tensor paraphrase_words, paraphrase_count;
   Batch to(const torch::Device& d) const;
   Batch index(const torch::Tensor& rows) const;
 };
@@ -44,7 +47,21 @@ struct Encoded {
   Rotary scene_rotary;        // of scene_pos, for the head width
   torch::Tensor context;      // [B, Lc, W] instruction words and history
   torch::Tensor context_pad;  // [B, Lc] bool, true = padding
+  // what an anchored position readout chooses among: the scene tokens and the past keyframe poses
+  torch::Tensor anchor;      // [B, N + H, W] features
+  torch::Tensor anchor_pos;  // [B, N + H, 3] normalised positions
 };
+
+// The anchored position readout (ModelConfig::position_readout): the query h chooses among the
+// anchors by attention over their features and positions; the position is the attention-weighted
+// mean of the anchors' positions plus offset_scale tanh(offset(h)).
+struct AnchorReadoutImpl : torch::nn::Module {
+  AnchorReadoutImpl(int width, double offset_scale);
+  torch::Tensor forward(const torch::Tensor& h, const Encoded& e);  // h [B, M, W] -> [B, M, 3]
+  torch::nn::Linear wq{nullptr}, wk{nullptr}, pos1{nullptr}, pos2{nullptr}, offset{nullptr};
+  double scale;
+};
+TORCH_MODULE(AnchorReadout);
 
 // x [B, heads, L, D] rotated by positions pos [B, L, 3]: D is split into three equal even parts, one
 // per axis, each rotated pairwise at geometric frequencies (leftover dimensions pass unrotated);
@@ -108,6 +125,7 @@ struct TudpNetImpl : torch::nn::Module {
   Encoder encoder{nullptr};
   Fusion eps_fusion{nullptr}, score_fusion{nullptr};
   torch::nn::Linear eps_out{nullptr}, grip_out{nullptr}, score_out{nullptr};
+  AnchorReadout anchor{nullptr};  // when the position readout is anchored
 };
 TORCH_MODULE(TudpNet);
 
@@ -115,13 +133,15 @@ TORCH_MODULE(TudpNet);
 // and modulating every layer (FiLM).
 struct DdpmNetImpl : torch::nn::Module {
   DdpmNetImpl(const ModelConfig& c, int vocabulary_size);
-  // t [B, M] integer timesteps; eps [B, M, 9] and gripper logits [B, M, 2]
+  // t [B, M] integer timesteps; the prediction [B, M, 9] (eps, or x0 with ddpm.prediction sample)
+  // and gripper logits [B, M, 2]
   std::pair<torch::Tensor, torch::Tensor> forward(const Encoded& e, const torch::Tensor& y,
                                                   const torch::Tensor& t);
   Encoder encoder{nullptr};
   Fusion fusion{nullptr};
   torch::nn::Linear t1{nullptr}, t2{nullptr};
   torch::nn::Linear eps_out{nullptr}, grip_out{nullptr};
+  AnchorReadout anchor{nullptr};  // when the position readout is anchored
   int width;
 };
 TORCH_MODULE(DdpmNet);

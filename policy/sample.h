@@ -13,6 +13,9 @@ struct Sample {
   Observation observation;
   sim::Action target;  // the next keyframe's action (world frame, xyzw)
   int episode = 0;     // for reporting
+  // every paraphrase of the episode's instruction (training may draw among them each step); empty:
+  // the observation's instruction only
+  std::vector<std::string> paraphrases;
 };
 
 }  // namespace tudp::policy

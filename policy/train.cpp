@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "policy/data.h"
+#include "policy/predict.h"
 #include "policy/torch_runtime.h"
 #include "policy/trainer.h"
 #include "sim/error.h"
@@ -20,12 +21,60 @@ using Clock = std::chrono::steady_clock;
 nn::Batch whole_dataset(const std::vector<Sample>& samples, const Vocabulary& v, const ModelConfig& c) {
   std::vector<const Observation*> obs;
   std::vector<const sim::Action*> targets;
+  size_t paraphrases = 0;
   for (const Sample& s : samples) {
     check_observation(s.observation, c.cameras, c.image_size);
     obs.push_back(&s.observation);
     targets.push_back(&s.target);
+    paraphrases = std::max(paraphrases, s.paraphrases.size());
   }
-  return make_batch(obs, targets, v, c);
+  nn::Batch b = make_batch(obs, targets, v, c);
+  if (paraphrases > 0) {
+    // every paraphrase's words; a sample without any keeps its own instruction
+    const int64_t B = b.words.size(0), P = static_cast<int64_t>(paraphrases);
+    b.paraphrase_words = torch::zeros({B, P, c.max_words}, torch::kLong);
+    b.paraphrase_count = torch::ones({B}, torch::kLong);
+    for (int64_t i = 0; i < B; ++i) {
+      const auto& list = samples[static_cast<size_t>(i)].paraphrases;
+      if (list.empty()) {
+        b.paraphrase_words[i][0].copy_(b.words[i]);
+        continue;
+      }
+      b.paraphrase_count[i] = static_cast<int64_t>(list.size());
+      for (size_t k = 0; k < list.size(); ++k) {
+        const auto ids = v.encode(list[k], c.max_words);
+        b.paraphrase_words[i][static_cast<int64_t>(k)].copy_(torch::tensor(ids, torch::kLong));
+      }
+    }
+  }
+  return b;
+}
+
+// the rows of the training samples that a probe predicts: every k-th, at most `n`
+std::vector<size_t> probe_rows(size_t total, int n) {
+  std::vector<size_t> rows;
+  const size_t stride = std::max<size_t>(1, (total + static_cast<size_t>(n) - 1) / static_cast<size_t>(n));
+  for (size_t i = 0; i < total; i += stride) rows.push_back(i);
+  return rows;
+}
+
+// keeps the lines of a CSV whose first field is at most `step` (and the header)
+void truncate_csv(const fs::path& path, int step) {
+  std::ifstream in(path);
+  if (!in) return;
+  std::string line, kept;
+  for (bool header = true; std::getline(in, line); header = false) {
+    if (!header) {
+      try {
+        if (std::stoi(line.substr(0, line.find(','))) > step) continue;
+      } catch (const std::exception&) {
+        throw InputError("'" + path.string() + "' has a line that does not start with a step: '" + line + "'");
+      }
+    }
+    kept += line + "\n";
+  }
+  in.close();
+  std::ofstream(path) << kept;
 }
 
 // the rows of step k: drawn uniformly from one generator per step, so any step can be reproduced
@@ -67,6 +116,7 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   std::vector<Logged> logged;
   const fs::path last = options.out / "last.ckpt";
   const fs::path curve_path = options.out / "curve.csv";
+  const fs::path probe_path = options.out / "probe.csv";
   if (options.resume && fs::exists(last)) {
     start = trainer.load(last).value("step", 0);
     // the curve keeps what the checkpoint has seen; steps logged after it will be logged again
@@ -77,33 +127,64 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
         kept += line + "\n";
         continue;
       }
-      // step,phase,loss,score,noise,gripper,ms
+      // step,phase,loss,score,noise,gripper,ms[,train_pos_cm,val_pos_cm]; the last two may be empty
       std::vector<double> v;
       std::stringstream fields(line);
       try {
-        for (std::string f; std::getline(fields, f, ',');) v.push_back(std::stod(f));
+        int k = 0;
+        for (std::string f; std::getline(fields, f, ','); ++k) v.push_back(k >= 7 && f.empty() ? -1 : std::stod(f));
+        if (!line.empty() && line.back() == ',') v.push_back(-1);
       } catch (const std::exception&) {
         v.clear();
       }
-      if (v.size() != 7) {
+      if (v.size() != 7 && v.size() != 9) {
         throw InputError("'" + curve_path.string() + "' has a line that is not step,phase,loss,score,noise," +
-                         "gripper,ms: '" + line + "'");
+                         "gripper,ms[,train_pos_cm,val_pos_cm]: '" + line + "'");
       }
       if (v[0] > start) continue;
       kept += line + "\n";
       logged.push_back({static_cast<int>(v[1]), v[2], v[6]});
     }
     std::ofstream(curve_path) << kept;
+    truncate_csv(probe_path, start);
   } else {
-    std::ofstream(curve_path) << "step,phase,loss,score,noise,gripper,ms\n";
+    std::ofstream(curve_path) << "step,phase,loss,score,noise,gripper,ms,train_pos_cm,val_pos_cm\n";
+    std::ofstream(probe_path) << "step,split,task,samples,position_median_cm,position_p90_cm,rotation_median_deg,"
+                                 "open_accuracy,collide_accuracy,iterations_mean\n";
   }
   {
     std::ofstream cfg(options.out / "config.json");
     cfg << to_json(config).dump(2) << "\n";
   }
   std::ofstream curve(curve_path, std::ios::app);
+  std::ofstream probe_csv(probe_path, std::ios::app);
 
+  // the probes: a fixed subset of the training samples and every validation sample
+  const std::vector<size_t> train_rows = probe_rows(samples.size(), config.train.probe_samples);
+  std::vector<Sample> train_probe;
+  for (size_t i : train_rows) train_probe.push_back(samples[i]);
+  nn::Batch val_data;
+  if (!options.validation.empty() && config.train.probe_every > 0) {
+    val_data = whole_dataset(options.validation, vocabulary, config.model);
+  }
   TrainReport report;
+  auto run_probe = [&](int done) {
+    const LoadOptions load;
+    auto one = [&](const std::vector<Sample>& set, const nn::Batch& batch, const char* split) {
+      const auto predicted = predict_rows(trainer, config, batch, load, config.train.seed, 64);
+      const auto errors = keyframe_errors(set, predicted);
+      for (const KeyframeErrors& e : errors) {
+        probe_csv << done << "," << split << "," << e.task << "," << e.samples << "," << e.position_median_cm << ","
+                  << e.position_p90_cm << "," << e.rotation_median_deg << "," << e.open_accuracy << ","
+                  << e.collide_accuracy << "," << e.iterations_mean << "\n";
+      }
+      probe_csv.flush();
+      return errors;
+    };
+    report.train_errors = one(train_probe, data.index(torch::tensor(std::vector<int64_t>(train_rows.begin(), train_rows.end()), torch::kLong)), "train");
+    if (val_data.image.defined()) report.validation_errors = one(options.validation, val_data, "val");
+  };
+
   report.device = device.str();
   const auto t0 = Clock::now();
   for (int step = start; step < config.train.steps; ++step) {
@@ -112,9 +193,16 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
     const StepLosses l = trainer.step(data, rows, step);
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - s0).count();
     const int done = step + 1;
-    if (done % config.train.log_every == 0 || done == config.train.steps) {
+    const bool probe_now = config.train.probe_every > 0 &&
+                           (done % config.train.probe_every == 0 || done == config.train.steps);
+    if (probe_now) run_probe(done);
+    if (done % config.train.log_every == 0 || done == config.train.steps || probe_now) {
       curve << done << "," << l.phase << "," << l.total << "," << l.score << "," << l.noise << ","
-            << l.gripper << "," << ms << "\n";
+            << l.gripper << "," << ms << ",";
+      if (probe_now) curve << report.train_errors.back().position_median_cm;
+      curve << ",";
+      if (probe_now && !report.validation_errors.empty()) curve << report.validation_errors.back().position_median_cm;
+      curve << "\n";
       curve.flush();
       logged.push_back({l.phase, l.total, ms});
     }

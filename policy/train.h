@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "policy/config.h"
+#include "policy/probe.h"
 #include "policy/sample.h"
 #include "policy/vocabulary.h"
 
@@ -19,6 +20,8 @@ struct TrainOptions {
   bool progress = true;
   // stop after this many steps of this invocation (a time-boxed run, resumed later); -1 = never
   int stop_after = -1;
+  // samples of the validation split (demos --split val) that train.probe_every predicts; may be empty
+  std::vector<Sample> validation;
 };
 
 struct TrainReport {
@@ -31,6 +34,8 @@ struct TrainReport {
   double first_loss = 0, last_loss = 0;
   std::filesystem::path checkpoint;
   std::string device;
+  // the last probe's keyframe errors (empty when train.probe_every is 0), "all" last in each
+  std::vector<KeyframeErrors> train_errors, validation_errors;
 };
 
 TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& vocabulary,

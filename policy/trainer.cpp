@@ -1,5 +1,6 @@
 #include "policy/trainer.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -41,13 +42,85 @@ Trainer::Trainer(const PolicyConfig& config, int vocabulary_size, torch::Device 
       params, torch::optim::AdamWOptions(config.train.lr).weight_decay(config.train.weight_decay));
 }
 
+double Trainer::lr_at(int step) const {
+  const TrainConfig& t = c_.train;
+  int start = 0, length = t.steps;
+  if (t.per_phase && phase1_ > 0) {
+    if (step < phase1_) {
+      length = phase1_;
+    } else {
+      start = phase1_;
+      length = t.steps - phase1_;
+    }
+  }
+  const int k = step - start;
+  if (k < t.warmup_steps) return t.lr * (k + 1.0) / t.warmup_steps;
+  if (t.schedule == "constant") return t.lr;
+  const double progress = static_cast<double>(k - t.warmup_steps) / std::max(1, length - t.warmup_steps);
+  return t.lr * (t.lr_floor + (1.0 - t.lr_floor) * 0.5 * (1.0 + std::cos(M_PI * progress)));
+}
+
+void augment_batch(nn::Batch& b, const PolicyConfig& c, at::Generator& gen) {
+  const TrainConfig& t = c.train;
+  if (t.shift_m <= 0 && t.yaw_deg <= 0) return;
+  const int64_t B = b.image.size(0);
+  const auto opts = torch::TensorOptions().dtype(torch::kFloat32);
+  const torch::Tensor shift = (torch::rand({B, 2}, gen, opts) * 2 - 1) * t.shift_m;
+  const torch::Tensor yaw = (torch::rand({B}, gen, opts) * 2 - 1) * (t.yaw_deg * M_PI / 180.0);
+  const sim::Vec3 lo = c.model.workspace_lo, hi = c.model.workspace_hi;
+  const sim::Vec3 centre = (lo + hi) / 2, half = (hi - lo) / 2;
+  // the robot's base: turning about it keeps the scene one the arm could see from another joint 1
+  const double px = -0.3, py = 0.0;
+  const torch::Tensor cs = torch::cos(yaw), sn = torch::sin(yaw);
+  // positions [B, ..., 3] (normalised) and directions [B, ..., 3]; `dims` leading dims after B
+  auto turn_points = [&](torch::Tensor p) {  // p [B, K, 3] normalised, returns the same
+    const torch::Tensor x = p.select(-1, 0) * half.x() + centre.x() - px;
+    const torch::Tensor y = p.select(-1, 1) * half.y() + centre.y() - py;
+    const torch::Tensor c1 = cs.view({B, 1}), s1 = sn.view({B, 1});
+    const torch::Tensor xr = c1 * x - s1 * y + px + shift.select(1, 0).view({B, 1});
+    const torch::Tensor yr = s1 * x + c1 * y + py + shift.select(1, 1).view({B, 1});
+    return torch::stack({(xr - centre.x()) / half.x(), (yr - centre.y()) / half.y(), p.select(-1, 2)}, -1);
+  };
+  auto turn_dirs = [&](const torch::Tensor& d) {  // d [B, K, 3]
+    const torch::Tensor c1 = cs.view({B, 1}), s1 = sn.view({B, 1});
+    const torch::Tensor x = d.select(-1, 0), y = d.select(-1, 1);
+    return torch::stack({c1 * x - s1 * y, s1 * x + c1 * y, d.select(-1, 2)}, -1);
+  };
+  auto turn_pose = [&](const torch::Tensor& y9) {  // [B, K, >= 9]
+    torch::Tensor out = y9.clone();
+    out.narrow(-1, 0, 3).copy_(turn_points(y9.narrow(-1, 0, 3)));
+    out.narrow(-1, 3, 3).copy_(turn_dirs(y9.narrow(-1, 3, 3)));
+    out.narrow(-1, 6, 3).copy_(turn_dirs(y9.narrow(-1, 6, 3)));
+    return out;
+  };
+  // the images' points: [B, C, 6, S, S], channels 3..5
+  const int64_t C = b.image.size(1), S = b.image.size(3);
+  torch::Tensor xyz = b.image.narrow(2, 3, 3).permute({0, 1, 3, 4, 2}).reshape({B, C * S * S, 3});
+  xyz = turn_points(xyz).view({B, C, S, S, 3}).permute({0, 1, 4, 2, 3});
+  b.image = torch::cat({b.image.narrow(2, 0, 3), xyz}, 2);
+  b.history = turn_pose(b.history);
+  b.target = turn_pose(b.target.unsqueeze(1)).squeeze(1);
+}
+
 StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int step) {
-  // cosine decay of the learning rate over the run
-  const double lr = c_.train.lr * 0.5 * (1.0 + std::cos(M_PI * step / std::max(1, c_.train.steps)));
+  const double lr = lr_at(step);
   for (auto& group : opt_->param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
   at::Generator gen = at::detail::createCPUGenerator(
       seed_hash(Seed{c_.train.seed}, "noise", {static_cast<std::uint64_t>(step)}).value);
-  const nn::Batch b = data.index(rows).to(device_);
+  nn::Batch b = data.index(rows);
+  if (c_.train.paraphrases && b.paraphrase_words.defined()) {
+    // one of each sample's paraphrases
+    const torch::Tensor u = torch::rand({b.words.size(0)}, gen);
+    const torch::Tensor pick =
+        torch::clamp_max((u * b.paraphrase_count.to(torch::kFloat32)).to(torch::kLong), b.paraphrase_count - 1);
+    b.words = b.paraphrase_words.index({torch::arange(b.words.size(0)), pick});
+  }
+  {
+    at::Generator aug = at::detail::createCPUGenerator(
+        seed_hash(Seed{c_.train.seed}, "augment", {static_cast<std::uint64_t>(step)}).value);
+    augment_batch(b, c_, aug);
+  }
+  b = b.to(device_);
   const torch::Tensor open = b.open.unsqueeze(1), collide = b.collide.unsqueeze(1);
   StepLosses out;
   torch::Tensor loss;
@@ -72,7 +145,16 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
     } else {
       TudpConfig plain = t;  // phase 2's share of near samples
       plain.near_fraction = t.field_near_fraction;
-      const torch::Tensor y = alg::noisy_actions(b.target.cpu(), M, plain, gen).to(device_);
+      torch::Tensor y = alg::noisy_actions(b.target.cpu(), M, plain, gen);
+      const int starts = static_cast<int>(std::lround(t.start_fraction * M));
+      if (starts > 0) {
+        // the last of each row from the inference start distribution
+        const int64_t B = y.size(0);
+        const torch::Tensor y0 = t.init_normal ? torch::randn({B, starts, nn::kActionDim}, gen)
+                                               : torch::rand({B, starts, nn::kActionDim}, gen) * 2 - 1;
+        y.narrow(1, M - starts, starts).copy_(y0);
+      }
+      y = y.to(device_);
       const torch::Tensor y_hat = b.target.unsqueeze(1).expand_as(y);
       torch::Tensor lambda = torch::ones(y.sizes().slice(0, 2), y.options());
       if (t.action_wise) {
@@ -101,9 +183,11 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
     const torch::Tensor n = torch::randn({B, M, nn::kActionDim}, gen).to(device_);
     const torch::Tensor x0 = b.target.unsqueeze(1).expand({B, M, nn::kActionDim});
     const torch::Tensor xt = alg::q_sample(x0, ts, n, table);
-    const auto [eps, grip] = ddpm_net->forward(e, xt, ts);
-    const torch::Tensor pos = (eps.narrow(2, 0, 3) - n.narrow(2, 0, 3)).abs().mean();
-    const torch::Tensor rot = (eps.narrow(2, 3, 6) - n.narrow(2, 3, 6)).abs().mean();
+    const auto [pred, grip] = ddpm_net->forward(e, xt, ts);
+    // the L1 loss on what the network predicts: the noise, or the sample x0
+    const torch::Tensor truth = d.prediction == "sample" ? x0 : n;
+    const torch::Tensor pos = (pred.narrow(2, 0, 3) - truth.narrow(2, 0, 3)).abs().mean();
+    const torch::Tensor rot = (pred.narrow(2, 3, 6) - truth.narrow(2, 3, 6)).abs().mean();
     const torch::Tensor g =
         torch::binary_cross_entropy_with_logits(grip.select(2, 0), open.expand_as(grip.select(2, 0))) +
         torch::binary_cross_entropy_with_logits(grip.select(2, 1), collide.expand_as(grip.select(2, 1)));
@@ -172,9 +256,12 @@ json read_checkpoint_meta(const fs::path& path) {
 
 json checkpoint_config(const json& meta) {
   json c = meta.at("config");
-  if (c.contains("tudp") && c["tudp"].is_object() && !c["tudp"].contains("field_output")) {
-    c["tudp"]["field_output"] = "direct";
-  }
+  auto default_to = [&](const char* section, const char* key, const char* value) {
+    if (c.contains(section) && c[section].is_object() && !c[section].contains(key)) c[section][key] = value;
+  };
+  default_to("tudp", "field_output", "direct");
+  default_to("model", "position_readout", "absolute");
+  default_to("ddpm", "prediction", "epsilon");
   return c;
 }
 
@@ -185,10 +272,19 @@ json Trainer::load(const fs::path& path) {
                      "', expected '" + c_.train.method + "'");
   }
   // the same weights read through another output layer would be another policy
-  const std::string output = checkpoint_config(meta).value("/tudp/field_output"_json_pointer, "direct");
-  if (c_.train.method == "tudp" && output != c_.tudp.field_output) {
-    throw InputError("checkpoint '" + path.string() + "' was trained with tudp.field_output '" + output +
-                     "', expected '" + c_.tudp.field_output + "'");
+  const json recorded = checkpoint_config(meta);
+  const json mine = to_json(c_);
+  std::vector<std::string> keys = {"/model/position_readout"};
+  keys.push_back(c_.train.method == "tudp" ? "/tudp/field_output" : "/ddpm/prediction");
+  for (const std::string& key : keys) {
+    const json::json_pointer ptr(key);
+    const std::string theirs = recorded.value(ptr, std::string("?")), ours = mine.at(ptr).get<std::string>();
+    if (theirs != ours) {
+      std::string name = key.substr(1);
+      std::replace(name.begin(), name.end(), '/', '.');
+      throw InputError("checkpoint '" + path.string() + "' was trained with " + name + " '" + theirs +
+                       "', expected '" + ours + "'");
+    }
   }
   torch::serialize::InputArchive archive, model, optim;
   archive.load_from(path.string(), device_);

@@ -32,6 +32,8 @@ class Trainer {
   // one optimiser step on the rows `rows` of `data` (CPU); `step` seeds the noise and sets the lr
   StepLosses step(const nn::Batch& data, const torch::Tensor& rows, int step);
   int phase1_steps() const { return phase1_; }
+  // the learning rate of step `step` (TrainConfig's schedule)
+  double lr_at(int step) const;
 
   void save(const std::filesystem::path& path, int step, const Vocabulary& vocabulary) const;
   // restores model and optimizer; returns the meta JSON (throws InputError naming the file)
@@ -52,7 +54,13 @@ class Trainer {
 // missing, truncated or foreign.
 nlohmann::json read_checkpoint_meta(const std::filesystem::path& path);
 // The resolved config a checkpoint's meta records, with what checkpoints written before a setting
-// existed were trained with: tudp.field_output "direct".
+// existed were trained with:
+// tudp.field_output "direct", model.position_readout "absolute", ddpm.prediction "epsilon".
 nlohmann::json checkpoint_config(const nlohmann::json& meta);
+
+// The training augmentation of TrainConfig (shift_m, yaw_deg) applied in place to a batch: per row
+// one random turn about the vertical axis through the robot's base and one shift in x and y, applied
+// to the points of the images, the past poses and the target.
+void augment_batch(nn::Batch& b, const PolicyConfig& c, at::Generator& gen);
 
 }  // namespace tudp::policy

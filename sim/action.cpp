@@ -1,5 +1,6 @@
 #include "sim/action.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -32,11 +33,10 @@ Action Action::from_pose(const Pose& X_WT, bool gripper_open, bool ignore_collis
   return x;
 }
 
-Workspace Workspace::around_spawn_area(double x0, double x1, double y0, double y1, double table_z,
-                                       double margin_m, double height_m) {
+Workspace Workspace::scene_bounds(double table_z) {
   Workspace w;
-  w.lo = Vec3(x0 - margin_m, y0 - margin_m, table_z);
-  w.hi = Vec3(x1 + margin_m, y1 + margin_m, table_z + height_m);
+  w.lo = Vec3(-0.3, -0.5, std::max(0.6, table_z));
+  w.hi = Vec3(0.7, 0.5, 1.6);
   return w;
 }
 
@@ -53,11 +53,14 @@ std::optional<std::string> validate_action(const Action& a, const Workspace& wor
     s << "action quaternion (xyzw) has norm " << norm << ", expected 1 within " << quat_tolerance;
     return s.str();
   }
-  if (!workspace.contains(a.position)) {
+  static const char* kAxes[] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    const double p = a.position[i];
+    if (p >= workspace.lo[i] && p <= workspace.hi[i]) continue;
     std::ostringstream s;
-    s << "action position (" << a.position.x() << ", " << a.position.y() << ", " << a.position.z()
-      << ") is outside the workspace [" << workspace.lo.transpose() << "] .. [" << workspace.hi.transpose()
-      << "]";
+    s << "action position " << kAxes[i] << " = " << p << " m is " << (p < workspace.lo[i] ? "below" : "above")
+      << " the workspace's " << kAxes[i] << " bound " << (p < workspace.lo[i] ? workspace.lo[i] : workspace.hi[i])
+      << " (workspace [" << workspace.lo.transpose() << "] .. [" << workspace.hi.transpose() << "])";
     return s.str();
   }
   return std::nullopt;

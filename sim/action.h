@@ -28,21 +28,23 @@ struct Action {
   static Action from_pose(const Pose& X_WT, bool gripper_open, bool ignore_collisions);
 };
 
-// The workspace check of PROTOCOL.md: the task spawn area grown by 0.2 m in x and y, z from the table
-// top up to +1.0 m.
+// The workspace check of PROTOCOL.md: one scene bound for every task, PerAct's (x -0.3..0.7,
+// y -0.5..0.5, z 0.6..1.6 in RLBench's world frame, which ours copies), with z no lower than the table
+// top. A bound per task (the spawn area grown by 0.2 m, used before) sat within 1-2 cm of many demos'
+// keyposes and turned a learned action 1 cm off into a failure the real benchmark would not have.
 struct Workspace {
-  Vec3 lo = Vec3(-0.2, -0.6, 0.752);
-  Vec3 hi = Vec3(0.7, 0.6, 1.752);
+  Vec3 lo = Vec3(-0.3, -0.5, 0.752);
+  Vec3 hi = Vec3(0.7, 0.5, 1.6);
   bool contains(const Vec3& p) const {
     return (p.array() >= lo.array()).all() && (p.array() <= hi.array()).all();
   }
-  // the spawn area (x0, x1, y0, y1) grown by `margin_m`, with z from `table_z` to `table_z + height_m`
-  static Workspace around_spawn_area(double x0, double x1, double y0, double y1, double table_z,
-                                     double margin_m = 0.2, double height_m = 1.0);
+  // PerAct's scene bound with z from `table_z` up
+  static Workspace scene_bounds(double table_z);
 };
 
 // Why an action is invalid, or nothing when it is valid: a non-finite number, a quaternion whose norm
-// is off 1 by more than `quat_tolerance`, or a position outside the workspace.
+// is off 1 by more than `quat_tolerance`, or a position outside the workspace (the message names the
+// bound and the value).
 std::optional<std::string> validate_action(const Action& a, const Workspace& workspace,
                                            double quat_tolerance = 1e-2);
 

@@ -26,9 +26,7 @@ TaskEnv::TaskEnv(const Task& task, std::shared_ptr<const sim::RobotModel> robot,
   if (config_.robot.start_q.size() == 0) {
     config_.robot.start_q = start_configuration(*robot, config_.robot, config_.start_tcp_W);
   }
-  const SpawnSpec spawn = task.spawn();
-  config_.motion.workspace =
-      sim::Workspace::around_spawn_area(spawn.x_lo, spawn.x_hi, spawn.y_lo, spawn.y_hi, config_.table.top_z);
+  config_.motion.workspace = sim::Workspace::scene_bounds(config_.table.top_z);
   world_ = std::make_unique<sim::World>(config_.physics, config_.table, std::move(robot), config_.robot);
   scene_ = task.build(*world_);
   TUDP_DEMAND(scene_ != nullptr, "Task::build returned no scene");

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "eval/curves.h"
 #include "eval/machine.h"
 #include "eval/observations.h"
 #include "policy/config.h"
@@ -14,10 +15,11 @@
 
 namespace tudp::tools {
 namespace {
+namespace fs = std::filesystem;
 
 struct TrainArgs {
-  std::string data, out, method = "tudp", config, tasks;
-  int steps = 0;
+  std::string data, val, out, method = "tudp", config, tasks;
+  int steps = 0, probe_every = -1;
   bool resume = false;
 };
 
@@ -32,6 +34,7 @@ int run_train(const TrainArgs& a) {
   policy::PolicyConfig c = a.config.empty() ? policy::PolicyConfig{} : policy::load_config_file(a.config);
   c.train.method = a.method;
   if (a.steps > 0) c.train.steps = a.steps;
+  if (a.probe_every >= 0) c.train.probe_every = a.probe_every;
   policy::validate(c, "the training config");
   eval::SampleOptions so;
   so.tasks = names(a.tasks);
@@ -45,10 +48,21 @@ int run_train(const TrainArgs& a) {
   policy::TrainOptions o;
   o.out = a.out;
   o.resume = a.resume;
+  if (!a.val.empty()) {
+    o.validation = eval::load_training_samples(a.val, so, &episodes);
+    std::cout << "validating on " << o.validation.size() << " samples from " << episodes << " episodes of "
+              << a.val << (c.train.probe_every > 0 ? "" : " (train.probe_every is 0: never)") << "\n";
+  }
   const policy::TrainReport r = policy::train_policy(samples, eval::task_vocabulary(), c, o);
   std::cout << r.steps << " steps in " << r.wall_s << " s (" << r.ms_per_step << " ms/step on " << r.device
             << "); loss " << r.first_loss << " -> " << r.last_loss << "; checkpoint " << r.checkpoint.string()
             << "\n";
+  eval::write_training_plots(a.out);
+  if (!r.train_errors.empty()) {
+    std::cout << "median keyframe error: train " << r.train_errors.back().position_median_cm << " cm";
+    if (!r.validation_errors.empty()) std::cout << ", val " << r.validation_errors.back().position_median_cm << " cm";
+    std::cout << " (" << (fs::path(a.out) / "probe.csv").string() << ")\n";
+  }
   return 0;
 }
 
@@ -95,6 +109,9 @@ void add_train_command(CLI::App& app, Action& action) {
   cmd->add_option("--tasks", a->tasks, "a,b or all (default: every task in the dataset)");
   cmd->add_option("--out", a->out, "run folder: checkpoints, curve.csv, config.json")->required();
   cmd->add_flag("--resume", a->resume, "continue from OUT/last.ckpt");
+  cmd->add_option("--val", a->val, "a dataset of the val split whose keyframe errors are written to probe.csv");
+  cmd->add_option("--probe-every", a->probe_every, "probe the training and val samples every K steps (train.probe_every)")
+      ->check(CLI::Range(0, 100000000));
   cmd->callback([&action, a] { action = [a] { return run_train(*a); }; });
 }
 

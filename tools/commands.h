@@ -17,6 +17,7 @@ void add_demos_command(CLI::App& app, Action& action);  // also `tasks`
 void add_bench_demos(CLI::App* bench, Action& action);
 void add_train_command(CLI::App& app, Action& action);
 void add_eval_command(CLI::App& app, Action& action);
+void add_probe_command(CLI::App& app, Action& action);
 void add_bench_eval(CLI::App* bench, Action& action);
 void add_bench_policy(CLI::App* bench, Action& action);
 void add_render_command(CLI::App& app, Action& action);

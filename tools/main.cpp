@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
   tudp::tools::add_demos_command(app, action);
   tudp::tools::add_train_command(app, action);
   tudp::tools::add_eval_command(app, action);
+  tudp::tools::add_probe_command(app, action);
   tudp::tools::add_render_command(app, action);
   tudp::tools::add_report_command(app, action);
   try {

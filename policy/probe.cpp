@@ -1,0 +1,146 @@
+#include "policy/probe.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <map>
+
+#include "policy/data.h"
+#include "policy/predict.h"
+#include "policy/torch_runtime.h"
+#include "policy/trainer.h"
+#include "sim/error.h"
+
+namespace tudp::policy {
+
+namespace {
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const size_t i = static_cast<size_t>(pos);
+  const double f = pos - static_cast<double>(i);
+  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
+}
+
+}  // namespace
+
+std::vector<PolicyOutput> predict_rows(Trainer& trainer, const PolicyConfig& c, const nn::Batch& data,
+                                       const LoadOptions& load, std::uint64_t seed, int batch) {
+  torch::NoGradGuard no_grad;
+  const torch::Device device = choose_device(c.train.device);
+  const bool tudp = c.train.method == "tudp";
+  const int iterations = load.iterations > 0 ? load.iterations : (tudp ? c.tudp.iterations : c.ddpm.inference_steps);
+  const bool early = load.early_termination && c.tudp.early_termination;
+  const double delta = load.delta >= 0 ? load.delta : c.tudp.delta;
+  if (tudp) {
+    trainer.tudp_net->eval();
+  } else {
+    trainer.ddpm_net->eval();
+  }
+  const int64_t n = data.image.size(0);
+  std::vector<PolicyOutput> out;
+  out.reserve(static_cast<size_t>(n));
+  for (int64_t first = 0, chunk = 0; first < n; first += batch, ++chunk) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const int64_t count = std::min<int64_t>(batch, n - first);
+    const nn::Batch b = data.index(torch::arange(first, first + count, torch::kLong)).to(device);
+    at::Generator gen =
+        at::detail::createCPUGenerator(seed_hash(Seed{seed}, "probe", {static_cast<std::uint64_t>(chunk)}).value);
+    Predicted p;
+    if (tudp) {
+      p = predict_tudp(trainer.tudp_net, c.tudp, trainer.tudp_net->encoder(b), iterations, early, delta, gen,
+                       device);
+    } else {
+      p = predict_ddpm(trainer.ddpm_net, c.ddpm, trainer.table, trainer.ddpm_net->encoder(b), iterations, gen,
+                       device);
+    }
+    const torch::Tensor y = p.y.cpu().contiguous(), g = p.grip.cpu().contiguous(), it = p.iterations.cpu();
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    for (int64_t i = 0; i < count; ++i) {
+      PolicyOutput o;
+      o.action = to_action(y[i].data_ptr<float>(), g[i][0].item<float>(), g[i][1].item<float>(), c.model);
+      o.iterations = static_cast<int>(it[i].item<int64_t>());
+      o.inference_ms = ms / static_cast<double>(count);
+      out.push_back(std::move(o));
+    }
+  }
+  return out;
+}
+
+nlohmann::json read_checkpoint_config(const std::filesystem::path& checkpoint) {
+  return to_json(config_from_json(checkpoint_config(read_checkpoint_meta(checkpoint)),
+                                  "checkpoint '" + checkpoint.string() + "'"));
+}
+
+std::vector<PolicyOutput> predict_samples(const std::filesystem::path& checkpoint,
+                                          const std::vector<Sample>& samples, const ProbeOptions& o) {
+  const nlohmann::json meta = read_checkpoint_meta(checkpoint);
+  if (!o.load.method.empty() && meta.value("method", "") != o.load.method) {
+    throw InputError("checkpoint '" + checkpoint.string() + "' is of method '" + meta.value("method", "") +
+                     "', expected '" + o.load.method + "'");
+  }
+  const PolicyConfig c =
+      config_from_json(checkpoint_config(meta), "checkpoint '" + checkpoint.string() + "'");
+  const Vocabulary vocabulary = Vocabulary::from_words(meta.at("vocabulary").get<std::vector<std::string>>());
+  prepare_cpu_runtime(c.train.threads);
+  Trainer trainer(c, vocabulary.size(), choose_device(c.train.device));
+  trainer.load(checkpoint);
+  std::vector<const Observation*> obs;
+  for (const Sample& s : samples) {
+    check_observation(s.observation, c.model.cameras, c.model.image_size);
+    obs.push_back(&s.observation);
+  }
+  if (obs.empty()) return {};
+  return predict_rows(trainer, c, make_batch(obs, {}, vocabulary, c.model), o.load, o.seed, std::max(1, o.batch));
+}
+
+std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,
+                                            const std::vector<PolicyOutput>& predicted) {
+  if (samples.size() != predicted.size()) {
+    throw InputError("keyframe_errors: " + std::to_string(predicted.size()) + " predictions for " +
+                     std::to_string(samples.size()) + " samples");
+  }
+  struct Acc {
+    std::vector<double> pos, rot;
+    int open = 0, collide = 0, n = 0;
+    double iterations = 0;
+  };
+  std::map<std::string, Acc> by_task;
+  Acc all;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const sim::Action& a = predicted[i].action;
+    const sim::Action& t = samples[i].target;
+    const double pos = 100.0 * (a.position - t.position).norm();
+    const sim::Mat3 R = a.pose().linear().transpose() * t.pose().linear();
+    const double rot = std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI;
+    for (Acc* acc : {&by_task[samples[i].observation.task], &all}) {
+      acc->pos.push_back(pos);
+      acc->rot.push_back(rot);
+      acc->open += a.open() == t.open() ? 1 : 0;
+      acc->collide += a.ignores_collisions() == t.ignores_collisions() ? 1 : 0;
+      acc->iterations += predicted[i].iterations;
+      ++acc->n;
+    }
+  }
+  auto row = [](const std::string& task, const Acc& a) {
+    KeyframeErrors e;
+    e.task = task;
+    e.samples = a.n;
+    if (a.n == 0) return e;
+    e.position_median_cm = quantile(a.pos, 0.5);
+    e.position_p90_cm = quantile(a.pos, 0.9);
+    e.rotation_median_deg = quantile(a.rot, 0.5);
+    e.open_accuracy = static_cast<double>(a.open) / a.n;
+    e.collide_accuracy = static_cast<double>(a.collide) / a.n;
+    e.iterations_mean = a.iterations / a.n;
+    return e;
+  };
+  std::vector<KeyframeErrors> out;
+  for (const auto& [task, acc] : by_task) out.push_back(row(task, acc));
+  out.push_back(row("all", all));
+  return out;
+}
+
+}  // namespace tudp::policy

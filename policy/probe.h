@@ -1,0 +1,46 @@
+// How close a policy's actions come to the demonstrated keyframes, without a simulator: batched
+// predictions of a checkpoint on dataset samples, and per task the keyframe position error (median,
+// p90), the rotation error, the gripper-state accuracy and the iterations used. `tudp-bench probe`
+// prints them; training writes them for its validation and training samples into curve.csv.
+// Torch-free interface.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "policy/policy.h"
+#include "policy/sample.h"
+
+namespace tudp::policy {
+
+struct ProbeOptions {
+  LoadOptions load;        // iterations, early termination, delta
+  std::uint64_t seed = 0;  // draws the denoising noise: the same seed gives the same predictions
+  int batch = 32;          // observations predicted at once
+};
+
+// The resolved config a checkpoint was trained with (its cameras, image size, ...), as JSON; throws
+// InputError naming the file when it is missing, truncated or foreign.
+nlohmann::json read_checkpoint_config(const std::filesystem::path& checkpoint);
+
+// One prediction per sample, in order (inference_ms is the batch's time shared among its samples).
+std::vector<PolicyOutput> predict_samples(const std::filesystem::path& checkpoint,
+                                          const std::vector<Sample>& samples, const ProbeOptions& options);
+
+struct KeyframeErrors {
+  std::string task;  // "all" for every sample together
+  int samples = 0;
+  double position_median_cm = 0, position_p90_cm = 0;
+  double rotation_median_deg = 0;
+  double open_accuracy = 0;     // the gripper state predicted as demonstrated
+  double collide_accuracy = 0;  // the collision flag predicted as demonstrated
+  double iterations_mean = 0;
+};
+
+// Per task (sorted by name) and then "all"; `predicted` is parallel to `samples`.
+std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,
+                                            const std::vector<PolicyOutput>& predicted);
+
+}  // namespace tudp::policy

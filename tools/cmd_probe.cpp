@@ -1,0 +1,90 @@
+// `tudp-bench probe`: a checkpoint's keyframe errors on a dataset split, per task, with no simulator.
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+
+#include "eval/observations.h"
+#include "policy/probe.h"
+#include "policy/train.h"
+#include "sim/error.h"
+#include "tasks/registry.h"
+#include "tools/commands.h"
+
+namespace tudp::tools {
+namespace {
+
+struct ProbeArgs {
+  std::string checkpoint, data, tasks, method;
+  int iterations = 0, episodes = -1, batch = 32;
+  std::uint64_t seed = 0;
+  bool no_early = false, as_json = false;
+};
+
+int run_probe(const ProbeArgs& a) {
+  const nlohmann::json meta = policy::read_checkpoint_config(a.checkpoint);
+  eval::SampleOptions so;
+  if (!a.tasks.empty()) {
+    for (const tasks::Task* t : tasks::select_tasks(a.tasks)) so.tasks.push_back(t->name());
+  }
+  so.cameras = meta.at("model").at("cameras").get<std::vector<std::string>>();
+  so.image_size = meta.at("model").at("image_size").get<int>();
+  so.history = meta.at("model").at("history").get<int>();
+  so.max_episodes = a.episodes;
+  int episodes = 0;
+  const auto samples = eval::load_training_samples(a.data, so, &episodes);
+  policy::ProbeOptions o;
+  o.load.iterations = a.iterations;
+  o.load.method = a.method;
+  o.load.early_termination = !a.no_early;
+  o.seed = a.seed;
+  o.batch = a.batch;
+  const auto predicted = policy::predict_samples(a.checkpoint, samples, o);
+  const auto errors = policy::keyframe_errors(samples, predicted);
+  if (a.as_json) {
+    nlohmann::json j = {{"checkpoint", a.checkpoint}, {"data", a.data}, {"episodes", episodes}, {"tasks", nlohmann::json::array()}};
+    for (const auto& e : errors) {
+      j["tasks"].push_back({{"task", e.task},
+                            {"samples", e.samples},
+                            {"position_median_cm", e.position_median_cm},
+                            {"position_p90_cm", e.position_p90_cm},
+                            {"rotation_median_deg", e.rotation_median_deg},
+                            {"open_accuracy", e.open_accuracy},
+                            {"collide_accuracy", e.collide_accuracy},
+                            {"iterations_mean", e.iterations_mean}});
+    }
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::cout << samples.size() << " samples from " << episodes << " episodes of " << a.data << "\n";
+  std::printf("%-30s %7s %10s %10s %9s %7s %8s %6s\n", "task", "samples", "pos med cm", "pos p90 cm", "rot deg",
+              "open", "collide", "iters");
+  for (const auto& e : errors) {
+    std::printf("%-30s %7d %10.2f %10.2f %9.1f %7.2f %8.2f %6.1f\n", e.task.c_str(), e.samples,
+                e.position_median_cm, e.position_p90_cm, e.rotation_median_deg, e.open_accuracy, e.collide_accuracy,
+                e.iterations_mean);
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_probe_command(CLI::App& app, Action& action) {
+  auto* cmd = app.add_subcommand(
+      "probe", "a checkpoint's keyframe errors on a dataset split (position, rotation, gripper, iterations)");
+  auto a = std::make_shared<ProbeArgs>();
+  cmd->add_option("--checkpoint", a->checkpoint, "a checkpoint of tudp-bench train")->required();
+  cmd->add_option("--data", a->data, "a dataset (tudp-bench demos --out), e.g. of the val split")->required();
+  cmd->add_option("--tasks", a->tasks, "a,b or all (default: every task in the dataset)");
+  cmd->add_option("--method", a->method, "refuse a checkpoint of another method")
+      ->check(CLI::IsMember({"tudp", "ddpm"}));
+  cmd->add_option("--iterations", a->iterations, "denoising iterations (default: the checkpoint's)")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_flag("--no-early-termination", a->no_early, "TUDP: always run N iterations");
+  cmd->add_option("--episodes", a->episodes, "at most this many episodes per task")->check(CLI::Range(1, 1000000));
+  cmd->add_option("--seed", a->seed, "draws the denoising noise");
+  cmd->add_option("--batch", a->batch, "observations predicted at once")->check(CLI::Range(1, 4096));
+  cmd->add_flag("--json", a->as_json, "print one JSON object");
+  cmd->callback([&action, a] { action = [a] { return run_probe(*a); }; });
+}
+
+}  // namespace tudp::tools
