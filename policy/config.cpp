@@ -99,7 +99,10 @@ json to_json(const PolicyConfig& c) {
         {"workspace_lo", vec3(c.model.workspace_lo)},
         {"workspace_hi", vec3(c.model.workspace_hi)},
         {"position_readout", c.model.position_readout},
-        {"offset_scale", c.model.offset_scale}}},
+        {"equivariant", c.model.equivariant},
+        {"offset_scale", c.model.offset_scale},
+        {"anchor_loss", c.model.anchor_loss},
+        {"anchor_tau", c.model.anchor_tau}}},
       {"tudp",
        {{"sigma", c.tudp.sigma},
         {"velocity_limit", c.tudp.velocity_limit},
@@ -169,7 +172,10 @@ PolicyConfig config_from_json(const json& j, const std::string& source) {
   c.model.workspace_lo = get_vec3(m, "workspace_lo", source);
   c.model.workspace_hi = get_vec3(m, "workspace_hi", source);
   c.model.position_readout = get<std::string>(m, "position_readout");
+  c.model.equivariant = get<bool>(m, "equivariant");
   c.model.offset_scale = get<double>(m, "offset_scale");
+  c.model.anchor_loss = get<double>(m, "anchor_loss");
+  c.model.anchor_tau = get<double>(m, "anchor_tau");
   const json& t = full["tudp"];
   c.tudp.sigma = get<double>(t, "sigma");
   c.tudp.velocity_limit = get<double>(t, "velocity_limit");
@@ -280,6 +286,7 @@ void validate(const PolicyConfig& c, const std::string& source) {
   need(c.model.position_readout == "anchored" || c.model.position_readout == "absolute",
        "model.position_readout must be anchored or absolute");
   need(c.model.offset_scale > 0, "model.offset_scale must be > 0");
+  need(c.model.anchor_loss >= 0 && c.model.anchor_tau > 0, "model.anchor_loss must be >= 0 and anchor_tau > 0");
   need(c.ddpm.prediction == "epsilon" || c.ddpm.prediction == "sample", "ddpm.prediction must be epsilon or sample");
   if (c.model.position_readout == "anchored") {
     need(c.train.method != "tudp" || c.tudp.field_output == "target",

@@ -35,7 +35,23 @@ struct ModelConfig {
   // both denoising formulations keep a point output; TUDP needs field_output target, the baseline
   // ddpm.prediction sample)
   std::string position_readout = "anchored";
+  // Translation-equivariant in the table plane: absolute x and y enter the network only through the
+  // rotary relative attention and the anchors' positions; the CNN, the action and history embeddings
+  // and the anchors' keys see z, the rotation and the gripper but not x and y. Then the features are
+  // the same wherever the scene lies on the table and an anchored position moves with the scene (the
+  // baseline's noisy x_t is scaled, so it is nearly, not exactly, equivariant). With x and y in every
+  // input, 10 demos of open_drawer were fitted to 0.3 cm and missed validation samples by 6 cm, mostly
+  // in y: the network had learned where the demos' chests stood (our choice; off = every input absolute)
+  bool equivariant = true;
   double offset_scale = 0.5;
+  // Supervision of the anchored readout's choice (both methods): anchor_loss times the cross-entropy of
+  // its attention against soft labels over the anchors, softmax(-d^2 / anchor_tau^2) with d each
+  // anchor's distance to the label's position (normalised units; 0.1 = 5 cm). Act3D and PerAct
+  // classify the position among scene locations; a softmax-weighted mean learned from the regression
+  // alone stayed diffuse on 10 demos of open_drawer (validation keyframes 6 cm off, pulled towards the
+  // demos' mean). 0 = off
+  double anchor_loss = 0.0;
+  double anchor_tau = 0.1;
 };
 
 struct TudpConfig {

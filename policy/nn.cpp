@@ -32,6 +32,13 @@ Batch Batch::index(const torch::Tensor& rows) const {
   return b;
 }
 
+torch::Tensor without_xy(const torch::Tensor& x, bool on) {
+  if (!on) return x;
+  torch::Tensor mask = torch::ones({x.size(-1)}, x.options());
+  mask.narrow(0, 0, 2).zero_();
+  return x * mask;
+}
+
 Rotary rotary_tables(const torch::Tensor& pos, int64_t D) {
   // pos [B, L, 3] in normalised workspace units (about [-1, 1]); three even parts of D, one per
   // axis, each rotated pairwise (first half with second half) at geometric frequencies; dimensions
@@ -126,13 +133,13 @@ FusionImpl::FusionImpl(const ModelConfig& c) : head_width(c.width / c.heads) {
 torch::Tensor FusionImpl::forward(const torch::Tensor& y, const Encoded& e, const torch::Tensor& film) {
   // the action's query sits at its own (normalised) position
   const Rotary rot = rotary_tables(y.narrow(2, 0, 3), head_width);
-  torch::Tensor q = embed(y);
+  torch::Tensor q = embed(without_xy(y, e.equivariant));
   for (const auto& layer : *layers) q = layer->as<FusionLayer>()->forward(q, rot, e, film);
   return out_norm(q);
 }
 
 EncoderImpl::EncoderImpl(const ModelConfig& c, int vocabulary_size)
-    : cameras(static_cast<int>(c.cameras.size())), head_width(c.width / c.heads) {
+    : cameras(static_cast<int>(c.cameras.size())), head_width(c.width / c.heads), equivariant(c.equivariant) {
   const int w = c.width;
   c1 = register_module("c1", torch::nn::Conv2d(torch::nn::Conv2dOptions(6, 16, 3).stride(2).padding(1)));
   c2 = register_module("c2", torch::nn::Conv2d(torch::nn::Conv2dOptions(16, 32, 3).stride(2).padding(1)));
@@ -148,6 +155,12 @@ EncoderImpl::EncoderImpl(const ModelConfig& c, int vocabulary_size)
 Encoded EncoderImpl::forward(const Batch& b) {
   const int64_t B = b.image.size(0), C = b.image.size(1), S = b.image.size(3);
   torch::Tensor x = b.image.view({B * C, 6, S, S});
+  if (equivariant) {
+    // the CNN sees colour and height, not where on the table a patch lies
+    torch::Tensor mask = torch::ones({1, 6, 1, 1}, x.options());
+    mask.narrow(1, 3, 2).zero_();
+    x = x * mask;
+  }
   torch::Tensor f = torch::relu(g1(c1(x)));
   f = torch::relu(g2(c2(f)));
   f = c3(f);  // [B*C, W, S/8, S/8]
@@ -163,12 +176,13 @@ Encoded EncoderImpl::forward(const Batch& b) {
                     .reshape({B, C * T, 3});
   e.scene_rotary = rotary_tables(e.scene_pos, head_width);
   const torch::Tensor lang = words(b.words) + word_pos.unsqueeze(0);
-  const torch::Tensor hist = proprio(b.history);
+  const torch::Tensor hist = proprio(without_xy(b.history, equivariant));
   e.context = torch::cat({lang, hist}, 1);
   e.context_pad = torch::cat(
       {b.words.eq(0), torch::zeros({B, b.history.size(1)}, b.words.options().dtype(torch::kBool))}, 1);
   e.anchor = torch::cat({e.scene, hist}, 1);
   e.anchor_pos = torch::cat({e.scene_pos, b.history.narrow(2, 0, 3)}, 1);
+  e.equivariant = equivariant;
   return e;
 }
 
@@ -184,13 +198,20 @@ AnchorReadoutImpl::AnchorReadoutImpl(int width, double offset_scale) : scale(off
   offset->bias.zero_();
 }
 
-torch::Tensor AnchorReadoutImpl::forward(const torch::Tensor& h, const Encoded& e) {
+torch::Tensor anchor_loss(const torch::Tensor& logits, const Encoded& e, const torch::Tensor& target, double tau) {
+  const torch::Tensor d2 = (e.anchor_pos - target.unsqueeze(1)).pow(2).sum(-1);  // [B, A]
+  const torch::Tensor label = torch::softmax(-d2 / (tau * tau), -1).unsqueeze(1);   // [B, 1, A]
+  return -(label * torch::log_softmax(logits, -1)).sum(-1).mean();
+}
+
+torch::Tensor AnchorReadoutImpl::forward(const torch::Tensor& h, const Encoded& e, torch::Tensor* out_logits) {
   // each anchor's key from its feature and its position, so that a query can prefer "the lowest
   // handle" as well as "a handle"
-  const torch::Tensor k = wk(e.anchor) + pos2(torch::gelu(pos1(e.anchor_pos)));  // [B, A, W]
+  const torch::Tensor k = wk(e.anchor) + pos2(torch::gelu(pos1(without_xy(e.anchor_pos, e.equivariant))));
   const torch::Tensor logits =
       torch::matmul(wq(h), k.transpose(1, 2)) / std::sqrt(static_cast<double>(h.size(2)));  // [B, M, A]
   const torch::Tensor point = torch::matmul(torch::softmax(logits, -1), e.anchor_pos);     // [B, M, 3]
+  if (out_logits) *out_logits = logits;
   return point + scale * torch::tanh(offset(h));
 }
 
@@ -204,10 +225,11 @@ TudpNetImpl::TudpNetImpl(const ModelConfig& c, int vocabulary_size) {
   if (c.position_readout == "anchored") anchor = register_module("anchor", AnchorReadout(c.width, c.offset_scale));
 }
 
-std::pair<torch::Tensor, torch::Tensor> TudpNetImpl::field(const Encoded& e, const torch::Tensor& y) {
+std::pair<torch::Tensor, torch::Tensor> TudpNetImpl::field(const Encoded& e, const torch::Tensor& y,
+                                                           torch::Tensor* anchor_logits) {
   const torch::Tensor h = eps_fusion(y, e, torch::Tensor());
   torch::Tensor out = eps_out(h);
-  if (anchor) out = torch::cat({anchor(h, e), out.narrow(2, 3, kActionDim - 3)}, 2);
+  if (anchor) out = torch::cat({anchor->forward(h, e, anchor_logits), out.narrow(2, 3, kActionDim - 3)}, 2);
   return {out, grip_out(h)};
 }
 
@@ -226,7 +248,7 @@ DdpmNetImpl::DdpmNetImpl(const ModelConfig& c, int vocabulary_size) : width(c.wi
 }
 
 std::pair<torch::Tensor, torch::Tensor> DdpmNetImpl::forward(const Encoded& e, const torch::Tensor& y,
-                                                             const torch::Tensor& t) {
+                                                             const torch::Tensor& t, torch::Tensor* anchor_logits) {
   // sinusoidal timestep features, then an MLP to a per-layer scale and shift
   const int64_t half = width / 2;
   const torch::Tensor freq = torch::exp(-std::log(10000.0) * torch::arange(half, y.options()) / half);
@@ -235,7 +257,7 @@ std::pair<torch::Tensor, torch::Tensor> DdpmNetImpl::forward(const Encoded& e, c
   const torch::Tensor film = t2(torch::silu(t1(emb)));
   const torch::Tensor h = fusion(y, e, film);
   torch::Tensor out = eps_out(h);
-  if (anchor) out = torch::cat({anchor(h, e), out.narrow(2, 3, kActionDim - 3)}, 2);
+  if (anchor) out = torch::cat({anchor->forward(h, e, anchor_logits), out.narrow(2, 3, kActionDim - 3)}, 2);
   return {out, grip_out(h)};
 }
 

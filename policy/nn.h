@@ -50,14 +50,24 @@ struct Encoded {
   // what an anchored position readout chooses among: the scene tokens and the past keyframe poses
   torch::Tensor anchor;      // [B, N + H, W] features
   torch::Tensor anchor_pos;  // [B, N + H, 3] normalised positions
+  bool equivariant = false;  // ModelConfig::equivariant: embeddings see no x and y
 };
+
+// The anchor supervision (ModelConfig::anchor_loss): cross-entropy of the readout's logits [B, M, A]
+// against soft labels softmax(-|anchor - target|^2 / tau^2) over the anchors [B, A, 3] around each
+// row's target position [B, 3] (normalised units), the mean over rows and queries.
+torch::Tensor anchor_loss(const torch::Tensor& logits, const Encoded& e, const torch::Tensor& target, double tau);
+
+// x [..., D] with its first two components (x and y) zeroed when `on`; else x itself
+torch::Tensor without_xy(const torch::Tensor& x, bool on);
 
 // The anchored position readout (ModelConfig::position_readout): the query h chooses among the
 // anchors by attention over their features and positions; the position is the attention-weighted
 // mean of the anchors' positions plus offset_scale tanh(offset(h)).
 struct AnchorReadoutImpl : torch::nn::Module {
   AnchorReadoutImpl(int width, double offset_scale);
-  torch::Tensor forward(const torch::Tensor& h, const Encoded& e);  // h [B, M, W] -> [B, M, 3]
+  // h [B, M, W] -> [B, M, 3]; the attention logits over the anchors [B, M, A] into `logits` if given
+  torch::Tensor forward(const torch::Tensor& h, const Encoded& e, torch::Tensor* logits = nullptr);
   torch::nn::Linear wq{nullptr}, wk{nullptr}, pos1{nullptr}, pos2{nullptr}, offset{nullptr};
   double scale;
 };
@@ -111,6 +121,7 @@ struct EncoderImpl : torch::nn::Module {
   torch::nn::Linear proprio{nullptr};
   int cameras;
   int64_t head_width;
+  bool equivariant;
 };
 TORCH_MODULE(Encoder);
 
@@ -120,7 +131,9 @@ struct TudpNetImpl : torch::nn::Module {
   TudpNetImpl(const ModelConfig& c, int vocabulary_size);
   // the unified branch's output [B, M, 9] (eps, or the point it leads to: alg::field_from_output)
   // and gripper logits [B, M, 2] (open, ignore collisions)
-  std::pair<torch::Tensor, torch::Tensor> field(const Encoded& e, const torch::Tensor& y);
+  // (the anchored readout's logits [B, M, A] into `anchor_logits` if given)
+  std::pair<torch::Tensor, torch::Tensor> field(const Encoded& e, const torch::Tensor& y,
+                                                torch::Tensor* anchor_logits = nullptr);
   torch::Tensor score_logits(const Encoded& e, const torch::Tensor& y);  // [B, M]; s = sigmoid
   Encoder encoder{nullptr};
   Fusion eps_fusion{nullptr}, score_fusion{nullptr};
@@ -136,7 +149,7 @@ struct DdpmNetImpl : torch::nn::Module {
   // t [B, M] integer timesteps; the prediction [B, M, 9] (eps, or x0 with ddpm.prediction sample)
   // and gripper logits [B, M, 2]
   std::pair<torch::Tensor, torch::Tensor> forward(const Encoded& e, const torch::Tensor& y,
-                                                  const torch::Tensor& t);
+                                                  const torch::Tensor& t, torch::Tensor* anchor_logits = nullptr);
   Encoder encoder{nullptr};
   Fusion fusion{nullptr};
   torch::nn::Linear t1{nullptr}, t2{nullptr};

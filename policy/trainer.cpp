@@ -161,10 +161,14 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
         torch::NoGradGuard g;
         lambda = alg::action_weight(torch::sigmoid(tudp_net->score_logits(e, y)), y, y_hat, t);
       }
-      const auto [raw, grip] = tudp_net->field(e, y);
+      torch::Tensor logits;
+      const auto [raw, grip] = tudp_net->field(e, y, &logits);
       const torch::Tensor eps = alg::field_from_output(y, raw, t);
-      const torch::Tensor noise =
+      torch::Tensor noise =
           alg::noise_loss(eps, lambda.unsqueeze(-1) * alg::conditional_field(y, y_hat, t), t).mean();
+      if (logits.defined() && c_.model.anchor_loss > 0) {
+        noise = noise + c_.model.anchor_loss * nn::anchor_loss(logits, e, b.target.narrow(1, 0, 3), c_.model.anchor_tau);
+      }
       const torch::Tensor g =
           torch::binary_cross_entropy_with_logits(grip.select(2, 0), open.expand_as(grip.select(2, 0))) +
           torch::binary_cross_entropy_with_logits(grip.select(2, 1), collide.expand_as(grip.select(2, 1)));
@@ -183,7 +187,8 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
     const torch::Tensor n = torch::randn({B, M, nn::kActionDim}, gen).to(device_);
     const torch::Tensor x0 = b.target.unsqueeze(1).expand({B, M, nn::kActionDim});
     const torch::Tensor xt = alg::q_sample(x0, ts, n, table);
-    const auto [pred, grip] = ddpm_net->forward(e, xt, ts);
+    torch::Tensor logits;
+    const auto [pred, grip] = ddpm_net->forward(e, xt, ts, &logits);
     // the L1 loss on what the network predicts: the noise, or the sample x0
     const torch::Tensor truth = d.prediction == "sample" ? x0 : n;
     const torch::Tensor pos = (pred.narrow(2, 0, 3) - truth.narrow(2, 0, 3)).abs().mean();
@@ -191,7 +196,10 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
     const torch::Tensor g =
         torch::binary_cross_entropy_with_logits(grip.select(2, 0), open.expand_as(grip.select(2, 0))) +
         torch::binary_cross_entropy_with_logits(grip.select(2, 1), collide.expand_as(grip.select(2, 1)));
-    const torch::Tensor noise = d.position_weight * pos + d.rotation_weight * rot;
+    torch::Tensor noise = d.position_weight * pos + d.rotation_weight * rot;
+    if (logits.defined() && c_.model.anchor_loss > 0) {
+      noise = noise + c_.model.anchor_loss * nn::anchor_loss(logits, e, b.target.narrow(1, 0, 3), c_.model.anchor_tau);
+    }
     loss = noise + d.w_open * g;
     out.noise = noise.item<double>();
     out.gripper = g.item<double>();
@@ -261,6 +269,7 @@ json checkpoint_config(const json& meta) {
   };
   default_to("tudp", "field_output", "direct");
   default_to("model", "position_readout", "absolute");
+  if (c.contains("model") && c["model"].is_object() && !c["model"].contains("equivariant")) c["model"]["equivariant"] = false;
   default_to("ddpm", "prediction", "epsilon");
   return c;
 }

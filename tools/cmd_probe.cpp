@@ -1,4 +1,6 @@
 // `tudp-bench probe`: a checkpoint's keyframe errors on a dataset split, per task, with no simulator.
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -17,7 +19,7 @@ struct ProbeArgs {
   std::string checkpoint, data, tasks, method;
   int iterations = 0, episodes = -1, batch = 32;
   std::uint64_t seed = 0;
-  bool no_early = false, as_json = false;
+  bool no_early = false, as_json = false, per_sample = false;
 };
 
 int run_probe(const ProbeArgs& a) {
@@ -40,6 +42,20 @@ int run_probe(const ProbeArgs& a) {
   o.batch = a.batch;
   const auto predicted = policy::predict_samples(a.checkpoint, samples, o);
   const auto errors = policy::keyframe_errors(samples, predicted);
+  if (a.per_sample && !a.as_json) {
+    std::printf("%-24s %7s %9s %5s %22s %22s %8s %8s %5s\n", "task", "episode", "variation", "open", "target (m)",
+                "predicted (m)", "err cm", "rot deg", "iters");
+    for (size_t i = 0; i < samples.size(); ++i) {
+      const auto& t = samples[i].target;
+      const auto& p = predicted[i].action;
+      const sim::Mat3 R = p.pose().linear().transpose() * t.pose().linear();
+      const double rot = std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI;
+      std::printf("%-24s %7d %9d %2d/%-2d (%6.3f %6.3f %6.3f) (%6.3f %6.3f %6.3f) %8.2f %8.1f %5d\n",
+                  samples[i].observation.task.c_str(), samples[i].episode, samples[i].observation.variation,
+                  t.open() ? 1 : 0, p.open() ? 1 : 0, t.position.x(), t.position.y(), t.position.z(), p.position.x(),
+                  p.position.y(), p.position.z(), 100.0 * (p.position - t.position).norm(), rot, predicted[i].iterations);
+    }
+  }
   if (a.as_json) {
     nlohmann::json j = {{"checkpoint", a.checkpoint}, {"data", a.data}, {"episodes", episodes}, {"tasks", nlohmann::json::array()}};
     for (const auto& e : errors) {
@@ -84,6 +100,7 @@ void add_probe_command(CLI::App& app, Action& action) {
   cmd->add_option("--seed", a->seed, "draws the denoising noise");
   cmd->add_option("--batch", a->batch, "observations predicted at once")->check(CLI::Range(1, 4096));
   cmd->add_flag("--json", a->as_json, "print one JSON object");
+  cmd->add_flag("--samples", a->per_sample, "also print every sample: target, prediction, errors");
   cmd->callback([&action, a] { action = [a] { return run_probe(*a); }; });
 }
 
