@@ -142,16 +142,20 @@ class PlaceCups : public Task {
  public:
   std::string name() const override { return "place_cups"; }
   int variations() const override { return 3; }
+  // RLBench's two lists: for N > 1 (the count in {}) and, with other words, for one cup
   std::vector<std::string> templates() const override {
-    return {"place {} on the cup holder", "put {} on the mug tree", "move {} from the table to the cup holder",
-            "hang {} on the mug tree"};
+    return {"place {} cups on the cup holder", "pick up {} cups and place them on the holder",
+            "move {} cups from the table to the mug tree",
+            "pick up {} mugs and slide their handles onto the cup holder spokes"};
+  }
+  std::vector<std::string> variation_templates(int v) const override {
+    if (v > 0) return templates();
+    return {"place 1 cup on the cup holder", "pick up one cup and put it on the mug tree",
+            "move 1 mug from the table to the cup holder",
+            "pick up one cup and slide its handle onto a spoke on the mug holder"};
   }
   std::vector<std::string> instructions(int v) const override {
-    const int n = v + 1;
-    const std::string cups = std::to_string(n) + (n == 1 ? " cup" : " cups");
-    const std::string mugs = std::to_string(n) + (n == 1 ? " mug" : " mugs");
-    const auto t = templates();
-    return {fill(t[0], cups), fill(t[1], mugs), fill(t[2], cups), fill(t[3], mugs)};
+    return fill_all(variation_templates(v), std::to_string(v + 1));
   }
   bool single_view() const override { return false; }
   double reference_keyframes() const override { return 11.5; }

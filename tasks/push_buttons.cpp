@@ -10,8 +10,11 @@
 // N = 1 + v % 3 buttons are to be pressed; the first N buttons take the permutation's colours, the
 // others random colours from the rest (episode rng).
 //
-// Success: the N buttons pressed (cap down more than 0.001 m) in the named order, no other button
-// pressed before them ("button k pressed in order", for k = 1..N).
+// Success: the N buttons pressed (cap down more than 0.001 m) in the named order, with RLBench's
+// ConditionSet(order_matters=True): every control step, while the next button of the order is down,
+// progress moves on to the one after it (latched); a press of another button, or of a button already
+// counted, neither fails nor advances anything ("button k pressed in order", for k = 1..N). A pressed
+// cap turns green (any button, as RLBench's step() does).
 #include <algorithm>
 #include <array>
 #include <numbers>
@@ -65,7 +68,8 @@ std::array<int, 3> permutation(int p, int n) {
 
 struct PushButtonsScene : TaskScene {
   std::array<sim::ArticulationId, 3> buttons;
-  std::vector<int> press_order;  // buttons in the order they were first pressed
+  int progress = 0;  // how many buttons of the order have been pressed in turn (latched)
+  std::array<bool, 3> shown_pressed{};  // caps turned green
 };
 
 sim::ArticulationSpec button_spec(const PushButtonsParams& p, int i) {
@@ -119,7 +123,8 @@ class PushButtons : public Task {
 
   void init_episode(sim::World& world, TaskScene& scene, int v, const Pose& X_WF, Rng& rng) const override {
     auto& s = static_cast<PushButtonsScene&>(scene);
-    s.press_order.clear();
+    s.progress = 0;
+    s.shown_pressed = {};
     const auto palette = button_colors();
     const auto perm = permutation(v / 3, static_cast<int>(palette.size()));
     const int n = 1 + v % 3;
@@ -169,27 +174,28 @@ class PushButtons : public Task {
 
   void update(sim::World& world, TaskScene& scene) const override {
     auto& s = static_cast<PushButtonsScene&>(scene);
+    const int n = 1 + s.variation % 3;
     for (int i = 0; i < 3; ++i) {
       const auto id = s.buttons[static_cast<size_t>(i)];
-      if (std::find(s.press_order.begin(), s.press_order.end(), i) != s.press_order.end()) continue;
-      if (world.joint_position(id, 0) > params_.pressed_at) {
-        s.press_order.push_back(i);
+      if (!s.shown_pressed[static_cast<size_t>(i)] && world.joint_position(id, 0) > params_.pressed_at) {
+        s.shown_pressed[static_cast<size_t>(i)] = true;
         world.set_part_color(world.articulation_part(id, 0), sim::Rgba{0, 1, 0, 1});  // pressed shows green
       }
     }
+    // the ordered condition set: wait for the next button of the order; in one step it may move on
+    // over several buttons held down at once
+    while (s.progress < n &&
+           world.joint_position(s.buttons[static_cast<size_t>(s.progress)], 0) > params_.pressed_at)
+      ++s.progress;
   }
 
   Success evaluate(const sim::World& /*world*/, const TaskScene& scene) const override {
     const auto& s = static_cast<const PushButtonsScene&>(scene);
     const int n = 1 + s.variation % 3;
     Success r;
-    r.success = true;
-    for (int k = 0; k < n; ++k) {
-      const bool met =
-          static_cast<int>(s.press_order.size()) > k && s.press_order[static_cast<size_t>(k)] == k;
-      r.conditions.push_back({"button " + std::to_string(k + 1) + " pressed in order", met});
-      r.success &= met;
-    }
+    r.success = s.progress >= n;
+    for (int k = 0; k < n; ++k)
+      r.conditions.push_back({"button " + std::to_string(k + 1) + " pressed in order", s.progress > k});
     return r;
   }
 

@@ -12,8 +12,10 @@
 // square. Variation v colours the target colors[v] and the three distractor squares
 // colors[(v + 5) % 20], colors[(v + 6) % 20] and colors[(v + 7) % 20].
 //
-// Success: the cube's centre over the target square (within its 0.05 m half width, less than 0.06 m
-// above it) ("cube on the target"). Nothing-grasped is not required (RLBench's condition).
+// Success: any part of the cube inside the target's success volume, a thin box as wide as the square
+// from the table up to 1 cm over it (RLBench's proximity sensor on the target: the cube is detected
+// as soon as it reaches over the square, not only with its centre there) ("cube on the target").
+// Nothing-grasped is not required (RLBench's condition).
 #include <cmath>
 #include <numbers>
 
@@ -55,7 +57,7 @@ struct ReachAndDragParams {
   std::array<Vec3, 3> distractors_F = {Vec3(-0.13, -0.12, 0.0), Vec3(-0.13, 0.0, 0.0),
                                        Vec3(-0.13, 0.12, 0.0)};
   std::array<int, 3> distractor_offsets = {5, 6, 7};  // colors[(v + k) % 20]
-  double success_height = 0.06;                       // the cube's centre over the target, at most
+  double volume_height = 0.01;  // the success volume: the square's footprint, the table to this over it
   // waypoints (m): the grasp `grasp_reach` (horizontal) from the tip, the approach along the hand
   double grasp_reach = 0.28, approach = 0.07, lift = 0.09;
   double tip_over_cube = 0.003;  // the tip beyond the cube's far side, across the drag
@@ -247,9 +249,11 @@ class ReachAndDrag : public Task {
 
   Success evaluate(const sim::World& world, const TaskScene& scene) const override {
     const auto& s = static_cast<const ReachAndDragScene&>(scene);
-    const Vec3 d = world.body_pose(s.target).inverse() * world.body_pose(s.cube).translation();
-    const double h = params_.square_half;
-    const bool on = std::abs(d.x()) <= h && std::abs(d.y()) <= h && d.z() < params_.success_height;
+    const ReachAndDragParams& p = params_;
+    // the square's frame sits on the table (z_F = 0 at the table top)
+    const Pose X_WV = world.body_pose(s.target) * sim::make_pose(Vec3(0, 0, p.volume_height / 2));
+    const bool on =
+        body_in_volume(world, s.cube, X_WV, Vec3(p.square_half, p.square_half, p.volume_height / 2));
     return {on, {{"cube on the target", on}}};
   }
 

@@ -7,8 +7,10 @@
 // [0.05, 0.40] and y in [-0.22, 0.22], yaw uniform in [-pi, pi]. Variation v picks the target:
 // 0 green (+x_F), 1 blue (+y_F), 2 pink (-y_F), 3 yellow (-x_F), each 0.15 m from the block.
 //
-// Success: the block's centre over the chosen target square (within its 0.05 m half width)
-// ("block on the target"). The block is pushed, never grasped.
+// Success: any part of the block inside the chosen target's success volume, a thin box as wide as
+// the square from the table up to 1 cm over it (RLBench's proximity sensor on the target: the
+// block is detected as soon as it reaches over the square, not only with its centre there) ("block
+// on the target"). The block is pushed, never grasped.
 #include <numbers>
 
 #include "sim/collision.h"
@@ -22,6 +24,7 @@ constexpr double kPi = std::numbers::pi;
 struct SlideBlockParams {
   double block_half = 0.025, block_mass = 0.15, block_friction = 0.5;
   double target_half = 0.05, target_thickness = 0.002, target_distance = 0.15;
+  double volume_height = 0.01;  // the success volume: the square's footprint, the table to this over it
   double clearance = 0.04;   // between the fingers and the block before the push (m)
   double pad_half = 0.0152;  // half the closed pads' thickness along the push (PANDA.md)
   double above = 0.10;       // the approach and retreat height above the push (m)
@@ -116,10 +119,11 @@ class SlideBlockToColorTarget : public Task {
 
   Success evaluate(const sim::World& world, const TaskScene& scene) const override {
     const auto& s = static_cast<const SlideBlockScene&>(scene);
-    const Pose X_WT = world.body_pose(s.targets[static_cast<size_t>(s.variation)]);
-    const Vec3 d = X_WT.inverse() * world.body_pose(s.block).translation();
-    const bool on =
-        std::abs(d.x()) <= params_.target_half && std::abs(d.y()) <= params_.target_half && d.z() < 0.06;
+    const auto& p = params_;
+    // the target's frame is at its mid-thickness, its bottom on the table
+    const Pose X_WV = world.body_pose(s.targets[static_cast<size_t>(s.variation)]) *
+                      sim::make_pose(Vec3(0, 0, p.volume_height / 2 - p.target_thickness / 2));
+    const bool on = body_in_volume(world, s.block, X_WV, Vec3(p.target_half, p.target_half, p.volume_height / 2));
     return {on, {{"block on the target", on}}};
   }
 

@@ -58,7 +58,6 @@ struct StackBlocksParams {
   SpawnSpec spawn{0.19, 0.29, -0.16, 0.16, -kPi, kPi};
 };
 
-const char* kCountWords[] = {"zero", "one", "two", "three", "four"};
 
 struct StackBlocksScene : TaskScene {
   std::vector<sim::BodyId> targets, distractors;
@@ -96,14 +95,18 @@ class StackBlocks : public Task {
  public:
   std::string name() const override { return "stack_blocks"; }
   int variations() const override { return 60; }
-  // two slots each: the count (a word), then the colour
+  // RLBench's six, in its order; two slots each: the count (a digit, as RLBench writes it), then the
+  // colour
   std::vector<std::string> templates() const override {
-    return {"stack {} {} blocks", "build a tall tower out of {} {} cubes",
+    return {"stack {} {} blocks",
             "place {} of the {} cubes on top of each other",
-            "pick up and set down {} {} blocks on top of each other"};
+            "pick up and set down {} {} blocks on top of each other",
+            "build a tall tower out of {} {} cubes",
+            "arrange {} {} blocks in a vertical stack on the table top",
+            "set {} {} cubes on top of each other"};
   }
   std::vector<std::string> instructions(int v) const override {
-    const std::string count = kCountWords[count_of(v)];
+    const std::string count = std::to_string(count_of(v));
     const std::string color(colors()[static_cast<size_t>(v / 3)].name);
     std::vector<std::string> out;
     for (std::string t : templates()) {

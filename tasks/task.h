@@ -68,6 +68,9 @@ class Task {
   virtual int variations() const = 0;
   // the instruction templates; {} marks where the variation's word goes. [0] is used at evaluation.
   virtual std::vector<std::string> templates() const = 0;
+  // the templates variation v's instructions fill: templates() unless a task words some variations
+  // otherwise (place_cups: RLBench has another list for one cup), as many in any case
+  virtual std::vector<std::string> variation_templates(int /*variation*/) const { return templates(); }
   // every instruction of a variation, filled in, in template order
   virtual std::vector<std::string> instructions(int variation) const = 0;
   // part of the 10-task single-view setting

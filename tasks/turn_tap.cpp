@@ -7,7 +7,8 @@
 // position with x in [0.05, 0.35] and y in [-0.15, 0.15], yaw uniform in [-pi, pi]. Variation v picks
 // the handle: 0 left (+y_F), 1 right (-y_F), left and right as seen facing the tap from -x_F.
 //
-// Success: the chosen handle's joint turned more than 1.57 rad ("handle turned").
+// Success: the chosen handle's joint turned more than 1.57 rad from its start, either way
+// (RLBench's JointCondition on |q - q0|) ("handle turned"). Each handle turns over [-pi, pi].
 #include <numbers>
 
 #include "sim/ik.h"
@@ -27,7 +28,8 @@ struct TurnTapParams {
   double lever_half_len = 0.045, lever_half_w = 0.009, lever_half_h = 0.009;
   double handle_mass = 0.1, handle_friction = 0.25, handle_damping = 0.05;
   double turn = 1.8;  // rad, the scripted turn (success at 1.57)
-  double success_angle = 1.57;
+  double success_angle = 1.57;  // |q - q0|, either way
+  double joint_lower = -kPi, joint_upper = kPi;
   SpawnSpec spawn{0.05, 0.35, -0.15, 0.15, -kPi, kPi};
 };
 
@@ -56,8 +58,8 @@ sim::ArticulationSpec tap_spec(const TurnTapParams& p) {
     l.joint = sim::JointType::kRevolute;
     l.X_PJ = sim::make_pose(Vec3(0, y, p.base_h + p.riser_h));  // the hub's bottom, on the riser
     l.axis = Vec3::UnitZ();
-    l.lower = -0.1;
-    l.upper = kPi;
+    l.lower = p.joint_lower;
+    l.upper = p.joint_upper;
     l.friction = p.handle_friction;
     l.damping = p.handle_damping;
     l.mass_kg = p.handle_mass;
@@ -135,7 +137,7 @@ class TurnTap : public Task {
 
   Success evaluate(const sim::World& world, const TaskScene& scene) const override {
     const auto& s = static_cast<const TurnTapScene&>(scene);
-    const bool turned = world.joint_position(s.tap, s.variation) > params_.success_angle;
+    const bool turned = std::abs(world.joint_position(s.tap, s.variation)) > params_.success_angle;
     return {turned, {{"handle turned", turned}}};
   }
 

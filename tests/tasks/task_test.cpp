@@ -26,9 +26,10 @@ class TaskTest : public ::testing::TestWithParam<std::string> {
 
 TEST_P(TaskTest, EveryVariationInstantiatesUnsolvedWithItsInstructions) {
   TaskEnv env(task(), panda());
-  const auto templates = task().templates();
-  ASSERT_FALSE(templates.empty());
+  ASSERT_FALSE(task().templates().empty());
   for (int v = 0; v < task().variations(); ++v) {
+    const auto templates = task().variation_templates(v);
+    ASSERT_EQ(templates.size(), task().templates().size()) << "variation " << v;
     const EpisodeInfo info = env.reset(v, Seed{static_cast<std::uint64_t>(7000 + v)});
     EXPECT_TRUE(info.placed) << "variation " << v << ": " << info.placement_problem;
     EXPECT_FALSE(env.evaluate().success) << "variation " << v << " is solved at reset";
