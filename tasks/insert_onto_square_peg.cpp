@@ -7,10 +7,13 @@
 // over the spoke's top and releases it, so that it drops over the spoke and slides down to the base.
 //
 // Randomizations: the task frame F (the middle of the keyposes, on the table) at a uniform position
-// with x in [0.10, 0.28] and y in [-0.18, 0.18], yaw uniform in [-pi, pi]. The ring lies at (-0.10, 0)
-// in F, square with F; the base's centre line at x_F = 0.08 with the spokes at y_F = -0.11, 0, 0.11.
-// As in RLBench only the task frame varies. Variation v: a spoke chosen uniformly is coloured
-// colors[v]; the other two get two distinct colours uniform among the 19 others.
+// with x in [0.10, 0.28] and y in [-0.18, 0.18], yaw uniform in [-pi, pi]; the base's centre line at
+// x_F = 0.08 with the spokes at y_F = -0.11, 0, 0.11. Per episode, as RLBench's init_episode does,
+// the ring is re-sampled in a boundary beside the base, the box x in [-0.20, 0.00], y in [-0.16,
+// 0.16] of F: its footprint disc (radius 0.062 m) inside it, yaw uniform in [-pi, pi]. Variation v:
+// a spoke chosen uniformly is coloured colors[v]; the other two get two distinct colours uniform
+// among the 19 others. The grasp follows the ring's yaw: over the bar nearest the robot's base, the
+// hand's yaw the one of the two (mod pi) nearest the middle of its range.
 //
 // Success: the ring overlaps all 4 success volumes around the chosen spoke at once ("ring on the
 // target spoke"). The volumes are thin boxes beside the spoke's four faces, from 1 mm off a face to
@@ -24,6 +27,7 @@
 #include "sim/error.h"
 #include "tasks/colors.h"
 #include "tasks/scene_util.h"
+#include "tasks/spawn.h"
 
 namespace tudp::tasks {
 namespace {
@@ -38,7 +42,9 @@ struct SquarePegParams {
   double hole_half = 0.030, bar_width = 0.014, bar_height = 0.016;
   double ring_mass = 0.06, ring_friction = 0.4;
   sim::Rgba ring_color{0.85F, 0.55F, 0.15F, 1.0F};
-  Vec3 ring_at = Vec3(-0.10, 0.0, 0.0);  // in F
+  // the ring's spawn boundary in F (its centre and half sizes)
+  Vec3 ring_boundary_at = Vec3(-0.10, 0.0, 0.0);
+  double ring_boundary_half_x = 0.10, ring_boundary_half_y = 0.16;
   // the base (a bar along y_F, its centre line at x_F = base_x) and the spokes on it (square
   // columns of half size spoke_half, with a chamfered top that guides a ring a little off-axis)
   double base_x = 0.08, base_half_x = 0.03, base_half_y = 0.15, base_height = 0.01;
@@ -173,7 +179,13 @@ class InsertOntoSquarePeg : public Task {
       world.set_part_color(world.body_part(s.spokes[static_cast<size_t>(k)]),
                            colors()[static_cast<size_t>(color)].rgba);
     }
-    world.set_body_pose(s.ring, X_WF * sim::make_pose(p.ring_at + Vec3(0, 0, p.bar_height / 2 + 1e-4)));
+    BoundarySampler sampler(p.ring_boundary_half_x, p.ring_boundary_half_y);
+    const double radius = (p.hole_half + p.bar_width) * std::sqrt(2.0);
+    const auto q = sampler.sample(rng, radius, -kPi, kPi);
+    TUDP_DEMAND(q.has_value(), "insert_onto_square_peg: no room for the ring");
+    world.set_body_pose(s.ring, X_WF * sim::yaw_pose(p.ring_boundary_at + q->position +
+                                                         Vec3(0, 0, p.bar_height / 2 + 1e-4),
+                                                     q->yaw));
     world.set_body_pose(s.base, X_WF * sim::make_pose(Vec3(p.base_x, 0, 0)));
     for (int k = 0; k < 3; ++k) {
       const Vec3 foot(p.base_x, (k - 1) * p.spoke_spacing, p.base_height);

@@ -8,10 +8,15 @@
 // clockwise (seen from above) as if screwing it in, releases it there and backs off.
 //
 // Randomizations: the task frame F (the middle of the keyposes, on the table) at a uniform position
-// with x in [0.10, 0.28] and y in [-0.15, 0.15], yaw uniform in [-pi, pi]. In F, holder 0 stands at
-// (-0.06, 0.09), holder 1 at (-0.06, -0.09), the lamp at (0.08, 0); as in RLBench only the task
-// frame varies. Variation v: the target is holder v % 2, coloured colors[v]; the other holder gets a
-// colour uniform among the 19 others.
+// with x in [0.10, 0.28] and y in [-0.15, 0.15], yaw uniform in [-pi, pi]; the lamp at (0.08, 0) in
+// F. Per episode, as RLBench's init_episode does, both holders (their bulbs standing in them) are
+// re-sampled by rejection sampling in the spawn boundary, the box x in [-0.14, 0.04], y in [-0.16,
+// 0.16] of F: footprint discs of radius 0.034 m inside it, clear of each other (RLBench's minimum
+// distance 0.01 m) and of the lamp (a disc of radius 0.10 m about it, the hand's room over the
+// lamp's foot), yaw uniform in [-pi, pi] (the whole draw repeated, from the same generator, if a
+// holder finds no room). Variation v: the target is holder v % 2, coloured colors[v]; the other
+// holder gets a colour uniform among the 19 others. The grasp's yaw (the bulb is round) is the one
+// of 12 (mod pi) whose fingers close most nearly at right angles to the other holder and the lamp.
 //
 // Success: the target bulb overlaps the success volume in the lamp's socket (a box of half size
 // 4 x 4 x 6 mm centred 8 mm above the socket's floor: where the screw base of a bulb standing in the
@@ -19,8 +24,10 @@
 #include <cmath>
 #include <numbers>
 
+#include "sim/error.h"
 #include "tasks/colors.h"
 #include "tasks/scene_util.h"
+#include "tasks/spawn.h"
 
 namespace tudp::tasks {
 namespace {
@@ -45,8 +52,14 @@ struct LightBulbParams {
   int cup_staves = 12;
   // the holder's foot, a square block `holder_floor` high: the grasp at a plausible height (0.83 m)
   double holder_floor = 0.026, holder_foot_half = 0.024;
-  // the holders in F
-  Vec3 holder_at[2] = {Vec3(-0.06, 0.09, 0.0), Vec3(-0.06, -0.09, 0.0)};
+  // the holders' spawn boundary in F (RLBench's: min distance 0.01 m, yaw over +-pi), the room kept
+  // about the lamp, and the draws of both holders before giving up
+  Vec3 boundary_at = Vec3(-0.05, 0.0, 0.0);
+  double boundary_half_x = 0.09, boundary_half_y = 0.16, min_distance = 0.01;
+  double lamp_room = 0.10;
+  int layout_tries = 20;
+  // grasp yaws tried (over a half turn)
+  int grasp_yaws = 12;
   // the lamp in F: a foot disc, a post, the socket (a cup on a square plate: box on box, as under
   // the holders' bulbs) on top
   Vec3 lamp_at = Vec3(0.08, 0.0, 0.0);
@@ -72,6 +85,7 @@ struct LightBulbScene : TaskScene {
   sim::BodyId holders[2], bulbs[2];
   sim::BodyId lamp;
   int other_color = 0;
+  Placement placed[2];  // the holders in F
 };
 
 // an angle wrapped into (lo, lo + pi]: the gripper looks the same after a half turn
@@ -161,10 +175,24 @@ class LightBulbIn : public Task {
     world.set_part_color(world.body_part(s.holders[v % 2]), colors()[static_cast<size_t>(v)].rgba);
     world.set_part_color(world.body_part(s.holders[1 - v % 2]),
                          colors()[static_cast<size_t>(s.other_color)].rgba);
+    // both holders in the spawn boundary, clear of the lamp
+    const double radius = p.holder_foot_half * std::sqrt(2.0);
+    bool placed = false;
+    for (int t = 0; t < p.layout_tries && !placed; ++t) {
+      BoundarySampler sampler(p.boundary_half_x, p.boundary_half_y, p.min_distance);
+      sampler.occupy(p.lamp_at - p.boundary_at, p.lamp_room);
+      placed = true;
+      for (int i = 0; i < 2 && placed; ++i) {
+        const auto q = sampler.sample(rng, radius, -kPi, kPi);
+        if (q) s.placed[i] = Placement{q->position + p.boundary_at, q->yaw};
+        placed = q.has_value();
+      }
+    }
+    TUDP_DEMAND(placed, "light_bulb_in: no room for the bulb holders");
     for (int i = 0; i < 2; ++i) {
-      world.set_body_pose(s.holders[i], X_WF * sim::make_pose(p.holder_at[i]));
-      world.set_body_pose(s.bulbs[i],
-                          X_WF * sim::make_pose(p.holder_at[i] + Vec3(0, 0, p.holder_floor + 1e-4)));
+      const Pose X_FH = sim::yaw_pose(s.placed[i].position, s.placed[i].yaw);
+      world.set_body_pose(s.holders[i], X_WF * X_FH);
+      world.set_body_pose(s.bulbs[i], X_WF * X_FH * sim::make_pose(Vec3(0, 0, p.holder_floor + 1e-4)));
     }
     world.set_body_pose(s.lamp, X_WF * sim::make_pose(p.lamp_at));
   }
@@ -174,10 +202,25 @@ class LightBulbIn : public Task {
     const LightBulbParams& p = params_;
     const sim::BodyId bulb = s.bulbs[s.variation % 2], lamp = s.lamp;
     const double grip = p.glass_at + p.grasp_dz;  // the TCP over the bulb's frame
-    // the fingers close along y of F (the holders' row), so that the hand stays clear of the lamp;
-    // the yaw in (turn/2 - pi/2, turn/2 + pi/2], so that it ends in (-turn/2 - pi/2, -turn/2 + pi/2]
-    // after the clockwise turn
-    const double grasp_yaw = wrap_half_turn(yaw_of(s.X_WF), p.turn / 2 - kPi / 2);
+    // the fingers close most nearly at right angles to the other holder and to the lamp (the bulb is
+    // round), so that fingers and hand stay clear of both; the yaw in (turn/2 - pi/2, turn/2 + pi/2],
+    // so that it ends in (-turn/2 - pi/2, -turn/2 + pi/2] after the clockwise turn
+    const int k = s.variation % 2;
+    const Vec3 at = s.placed[k].position;
+    const Vec3 to_other = s.placed[1 - k].position - at, to_lamp = p.lamp_at - at;
+    double best = 1e9, best_yaw = 0.0;
+    for (int i = 0; i < p.grasp_yaws; ++i) {
+      const double yaw_F = kPi * i / p.grasp_yaws;
+      const Vec3 c(-std::sin(yaw_F), std::cos(yaw_F), 0.0);  // the fingers' closing direction in F
+      // the nearer an obstacle, the more it weighs
+      const double cost = std::abs(c.dot(to_other.normalized())) / to_other.norm() +
+                          std::abs(c.dot(to_lamp.normalized())) / to_lamp.norm();
+      if (cost < best - 1e-12) {
+        best = cost;
+        best_yaw = yaw_F;
+      }
+    }
+    const double grasp_yaw = wrap_half_turn(yaw_of(s.X_WF) + best_yaw, p.turn / 2 - kPi / 2);
     // the TCP `dz` over the glass's centre where it is now (a bulb leaning in its cup: over the
     // glass, not its foot); held, `dz` straight up from where the hand is
     auto over_bulb = [bulb, grasp_yaw, glass = p.glass_at](double dz) {

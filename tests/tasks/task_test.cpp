@@ -3,9 +3,12 @@
 // function of (variation, seed), and the scripted demo succeeds with PerAct's keyframe counts.
 #include <gtest/gtest.h>
 
+#include <iostream>
+#include <map>
 #include <regex>
 
 #include "sim/renderer.h"
+#include "tasks/dataset.h"
 #include "tasks/demo.h"
 #include "tasks/registry.h"
 #include "tests/sim/test_assets.h"
@@ -104,6 +107,71 @@ TEST_P(TaskTest, ScriptedDemoSucceedsWithPerActKeyframes) {
   const double mean = keyframes / solved;
   EXPECT_NEAR(mean, task().reference_keyframes(), 0.3 * task().reference_keyframes())
       << "keyframes per demo against PerAct's data";
+}
+
+// PerAct's keypose bounds over the real demos (world frame, m; TASKS.md section 4), the same frame as
+// ours (table top at z = 0.752, the robot's base at (-0.30, 0, 0.752))
+struct Bounds {
+  Vec3 lo, hi;
+};
+const std::map<std::string, Bounds>& peract_bounds() {
+  static const std::map<std::string, Bounds> b = {
+      {"close_jar", {{-0.07, -0.34, 0.76}, {0.53, 0.40, 0.93}}},
+      {"insert_onto_square_peg", {{-0.06, -0.41, 0.75}, {0.50, 0.38, 0.97}}},
+      {"light_bulb_in", {{0.00, -0.38, 0.83}, {0.51, 0.39, 1.17}}},
+      {"meat_off_grill", {{-0.05, -0.36, 1.05}, {0.43, 0.34, 1.20}}},
+      {"open_drawer", {{0.10, -0.06, 0.91}, {0.37, 0.44, 1.23}}},
+      {"place_shape_in_shape_sorter", {{-0.02, -0.37, 0.76}, {0.51, 0.40, 0.96}}},
+      {"place_wine_at_rack_location", {{0.02, -0.42, 0.92}, {0.48, 0.21, 1.00}}},
+      {"push_buttons", {{0.03, -0.35, 0.77}, {0.48, 0.35, 0.85}}},
+      {"put_groceries_in_cupboard", {{-0.03, -0.52, 0.77}, {0.61, 0.41, 1.39}}},
+      {"put_item_in_drawer", {{0.07, -0.23, 0.91}, {0.35, 0.48, 1.47}}},
+      {"put_money_in_safe", {{-0.06, -0.27, 0.79}, {0.25, 0.41, 1.26}}},
+      {"reach_and_drag", {{0.05, -0.36, 0.85}, {0.45, 0.36, 1.00}}},
+      {"slide_block_to_color_target", {{-0.02, -0.39, 0.76}, {0.51, 0.38, 0.78}}},
+      {"stack_blocks", {{-0.03, -0.40, 0.77}, {0.51, 0.41, 1.04}}},
+      {"stack_cups", {{-0.03, -0.36, 0.87}, {0.47, 0.41, 1.07}}},
+      {"sweep_to_dustpan_of_size", {{0.08, -0.30, 1.07}, {0.43, 0.30, 1.14}}},
+      {"turn_tap", {{-0.01, -0.20, 0.88}, {0.39, 0.21, 0.90}}},
+      {"place_cups", {{-0.13, -0.73, 0.79}, {0.53, 0.60, 1.65}}},
+  };
+  return b;
+}
+
+// How far our keyposes may lie outside PerAct's bounds: 2 cm anywhere (the bounds are the extremes
+// of 100 demos, ours 20 other draws), more only where the task's header names the departure and why
+struct BoundsDeparture {
+  Vec3 lo = Vec3::Constant(0.02), hi = Vec3::Constant(0.02);
+  std::string why;  // empty: no departure
+};
+BoundsDeparture bounds_departure(const std::string& task) {
+  static const std::map<std::string, BoundsDeparture> d = {};
+  const auto it = d.find(task);
+  return it == d.end() ? BoundsDeparture{} : it->second;
+}
+
+TEST_P(TaskTest, OracleKeyposesFallInsidePerActsBounds) {
+  TaskEnv env(task(), panda());
+  const Bounds b = peract_bounds().at(task().name());
+  const BoundsDeparture dep = bounds_departure(task().name());
+  Vec3 lo = Vec3::Constant(1e9), hi = Vec3::Constant(-1e9);
+  for (int k = 0; k < 20; ++k) {
+    const Seed seed = episode_seed(Seed{0}, task().name(), Split::kTrain, k);
+    const int v = episode_variation(seed, task().variations());
+    const auto demo = record_demo(env, v, seed);
+    if (!demo) continue;
+    for (const sim::Action& a : demo->keyframe_actions) {
+      lo = lo.cwiseMin(a.position);
+      hi = hi.cwiseMax(a.position);
+    }
+  }
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_GE(lo[i], b.lo[i] - dep.lo[i]) << "axis " << i << ": lowest keypose " << lo[i] << " against PerAct's "
+                                         << b.lo[i] << (dep.why.empty() ? "" : " (" + dep.why + ")");
+    EXPECT_LE(hi[i], b.hi[i] + dep.hi[i]) << "axis " << i << ": highest keypose " << hi[i] << " against PerAct's "
+                                         << b.hi[i] << (dep.why.empty() ? "" : " (" + dep.why + ")");
+  }
+  std::cout << task().name() << " keyposes: lo " << lo.transpose() << " hi " << hi.transpose() << "\n";
 }
 
 std::vector<std::string> task_names() {
