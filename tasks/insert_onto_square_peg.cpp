@@ -12,8 +12,9 @@
 // the ring is re-sampled in a boundary beside the base, the box x in [-0.20, 0.00], y in [-0.16,
 // 0.16] of F: its footprint disc (radius 0.062 m) inside it, yaw uniform in [-pi, pi]. Variation v:
 // a spoke chosen uniformly is coloured colors[v]; the other two get two distinct colours uniform
-// among the 19 others. The grasp follows the ring's yaw: over the bar nearest the robot's base, the
-// hand's yaw the one of the two (mod pi) nearest the middle of its range.
+// among the 19 others. The grasp follows the ring's yaw: over the bar nearest the robot's base unless
+// it faces the spokes (then the next nearest), the hand's yaw that of the two (mod pi) in (-pi/2,
+// pi/2].
 //
 // Success: the ring overlaps all 4 success volumes around the chosen spoke at once ("ring on the
 // target spoke"). The volumes are thin boxes beside the spoke's four faces, from 1 mm off a face to
@@ -45,6 +46,9 @@ struct SquarePegParams {
   // the ring's spawn boundary in F (its centre and half sizes)
   Vec3 ring_boundary_at = Vec3(-0.10, 0.0, 0.0);
   double ring_boundary_half_x = 0.10, ring_boundary_half_y = 0.16;
+  // the grasp's bar: its distance from the robot's base plus this (m) times how squarely it faces the
+  // spokes' base
+  double facing_base_penalty = 0.2;
   // the base (a bar along y_F, its centre line at x_F = base_x) and the spokes on it (square
   // columns of half size spoke_half, with a chamfered top that guides a ring a little off-axis)
   double base_x = 0.08, base_half_x = 0.03, base_half_y = 0.15, base_height = 0.01;
@@ -196,17 +200,17 @@ class InsertOntoSquarePeg : public Task {
   std::vector<Waypoint> waypoints(const sim::World& /*world*/, const TaskScene& scene) const override {
     const auto& s = static_cast<const SquarePegScene&>(scene);
     const SquarePegParams& p = params_;
-    const sim::BodyId ring = s.ring, spoke = s.spokes[static_cast<size_t>(s.target)];
+    const sim::BodyId ring = s.ring, base = s.base, spoke = s.spokes[static_cast<size_t>(s.target)];
     // the TCP gripping the ring: over the centre of the bar nearest the robot's base, the fingers
     // across the bar; `dz` above the grasp
-    auto grasp = [this, ring](double dz) {
-      return [this, ring, dz](const sim::World& w) { return grasp_pose(w, ring, dz); };
+    auto grasp = [this, ring, base](double dz) {
+      return [this, ring, base, dz](const sim::World& w) { return grasp_pose(w, ring, base, dz); };
     };
     // the TCP `dz` straight above where it is now, the hand as it is (not held, the placement check
     // at reset: above the grasp)
-    auto lift = [this, ring](double dz) {
-      return [this, ring, dz](const sim::World& w) {
-        if (!w.is_attached(w.body_part(ring))) return grasp_pose(w, ring, dz);
+    auto lift = [this, ring, base](double dz) {
+      return [this, ring, base, dz](const sim::World& w) {
+        if (!w.is_attached(w.body_part(ring))) return grasp_pose(w, ring, base, dz);
         Pose X_WT = w.tcp_pose();
         X_WT.translation().z() += dz;
         return X_WT;
@@ -216,12 +220,12 @@ class InsertOntoSquarePeg : public Task {
     // smallest turn), its bottom `gap` above the spoke's top (the squeeze tilts the ring a little in
     // the hand: the hand goes where that puts the ring level). Not held (the placement check at
     // reset): the ring as the grasp would hold it
-    auto over_spoke = [this, ring, spoke](double gap) {
-      return [this, ring, spoke, gap](const sim::World& w) {
+    auto over_spoke = [this, ring, base, spoke](double gap) {
+      return [this, ring, base, spoke, gap](const sim::World& w) {
         const SquarePegParams& q = params_;
         const Pose X_WR = w.body_pose(ring);
         const Pose X_RT = w.is_attached(w.body_part(ring)) ? Pose(X_WR.inverse() * w.tcp_pose())
-                                                           : Pose(X_WR.inverse() * grasp_pose(w, ring, 0.0));
+                                                           : Pose(X_WR.inverse() * grasp_pose(w, ring, base, 0.0));
         const Pose X_WS = w.body_pose(spoke);
         const double yaw = yaw_of(X_WR) + wrap_quarter(yaw_of(X_WS) - yaw_of(X_WR));
         const Vec3 centre = X_WS.translation() + Vec3(0, 0, q.spoke_height + gap + q.bar_height / 2);
@@ -254,19 +258,23 @@ class InsertOntoSquarePeg : public Task {
   }
 
  private:
-  // the TCP over the centre of the ring's bar nearest the robot's base, the fingers across it, `dz`
-  // above the grasp
-  Pose grasp_pose(const sim::World& w, sim::BodyId ring, double dz) const {
+  // the TCP over the centre of one of the ring's bars, the fingers across it, `dz` above the grasp:
+  // the bar nearest the robot's base, unless it faces the spokes' base (the hand, long along the
+  // fingers' closing direction, would reach over the spokes)
+  Pose grasp_pose(const sim::World& w, sim::BodyId ring, sim::BodyId base, double dz) const {
     const SquarePegParams& p = params_;
     const Pose X_WR = w.body_pose(ring);
     const Vec3 robot = w.robot_config().X_WB.translation();
+    const Vec3 to_base = w.body_pose(base).linear().col(0);  // +x_F: the ring lies on the base's -x_F side
     const double c = p.hole_half + p.bar_width / 2;
     Vec3 best = Vec3::Zero();
     double best_d = 1e9, best_a = 0;
     for (int k = 0; k < 4; ++k) {
       const double a = k * kPi / 2;
+      const Vec3 normal = X_WR.linear() * Vec3(std::cos(a), std::sin(a), 0);
       const Vec3 bar = X_WR * Vec3(c * std::cos(a), c * std::sin(a), 0);
-      const double d = (bar - robot).head<2>().norm();
+      const double d =
+          (bar - robot).head<2>().norm() + p.facing_base_penalty * std::max(0.0, normal.dot(to_base));
       if (d < best_d - 1e-9) {
         best_d = d;
         best = bar;

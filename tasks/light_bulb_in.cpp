@@ -8,7 +8,7 @@
 // clockwise (seen from above) as if screwing it in, releases it there and backs off.
 //
 // Randomizations: the task frame F (the middle of the keyposes, on the table) at a uniform position
-// with x in [0.10, 0.28] and y in [-0.15, 0.15], yaw uniform in [-pi, pi]; the lamp at (0.08, 0) in
+// with x in [0.13, 0.28] and y in [-0.15, 0.15], yaw uniform in [-pi, pi]; the lamp at (0.08, 0) in
 // F. Per episode, as RLBench's init_episode does, both holders (their bulbs standing in them) are
 // re-sampled by rejection sampling in the spawn boundary, the box x in [-0.14, 0.04], y in [-0.16,
 // 0.16] of F: footprint discs of radius 0.034 m inside it, clear of each other (RLBench's minimum
@@ -78,7 +78,7 @@ struct LightBulbParams {
   double insert_gap = 0.003;  // the bulb's bottom over the socket's floor while it turns
   double turn = kPi / 2;      // clockwise
   double retreat = 0.06;
-  SpawnSpec spawn{0.10, 0.28, -0.15, 0.15, -kPi, kPi};
+  SpawnSpec spawn{0.13, 0.28, -0.15, 0.15, -kPi, kPi};
 };
 
 struct LightBulbScene : TaskScene {

@@ -280,10 +280,10 @@ TEST(RlbenchFidelity, SlideBlockIsDetectedWhenAnyPartOfItIsOverTheTarget) {
     const char* names[] = {"green_target", "blue_target", "pink_target", "yellow_target"};
     const Pose X_WT = w.part_pose(part(w, names[v]));
     const Pose X_WB0 = w.part_pose(part(w, "block"));
-    // the block on the table beside the target, its centre outside the square (0.05 m half width):
-    // half of the 5 cm block over it, then the whole block 1 cm clear of it
+    // the block on the table beside the target, its centre just outside the square (0.05 m half
+    // width): half of the 5 cm block over it, then the whole block 1 cm clear of it
     const double z = X_WB0.translation().z() - X_WT.translation().z();
-    const Pose half_over = X_WT * sim::make_pose(Vec3(0.05, 0, z));
+    const Pose half_over = X_WT * sim::make_pose(Vec3(0.051, 0, z));
     const Pose clear = X_WT * sim::make_pose(Vec3(0.05 + 0.025 + 0.01, 0, z));
     EXPECT_TRUE(solved_with(env, "block", half_over)) << "variation " << v << ": half over the target";
     EXPECT_FALSE(solved_with(env, "block", clear)) << "variation " << v << ": clear of the target";
@@ -298,7 +298,8 @@ TEST(RlbenchFidelity, ReachAndDragCubeIsDetectedWhenAnyPartOfItIsOverTheTarget) 
   const sim::World& w = env.world();
   const Pose X_WT = w.part_pose(part(w, "target_square"));
   const double z = (X_WT.inverse() * w.part_pose(part(w, "cube")).translation()).z();  // resting height
-  EXPECT_TRUE(solved_with(env, "cube", X_WT * sim::make_pose(Vec3(0, 0.05, z)))) << "half over the target";
+  // the 6 cm cube's centre just outside the square (0.05 m half width)
+  EXPECT_TRUE(solved_with(env, "cube", X_WT * sim::make_pose(Vec3(0, 0.051, z)))) << "half over the target";
   EXPECT_TRUE(solved_with(env, "cube", X_WT * sim::make_pose(Vec3(-0.07, 0, z)))) << "a third over it";
   EXPECT_FALSE(solved_with(env, "cube", X_WT * sim::make_pose(Vec3(0.09, 0, z)))) << "clear of the target";
 }
