@@ -4,8 +4,8 @@
 // grips the handle of the drawer the variation names and pulls it open.
 //
 // Randomizations: the chest's frame F (its front face, handles towards -x_F) at a uniform position
-// with x in [0.28, 0.40] and y in [-0.20, 0.30], yaw uniform in [-pi/8, pi/8]. Variation v picks the
-// drawer: 0 bottom, 1 middle, 2 top.
+// with x in [0.28, 0.40] and y in [-0.04, 0.30] (PerAct's keyposes span y in [-0.06, 0.44]), yaw
+// uniform in [-pi/8, pi/8]. Variation v picks the drawer: 0 bottom, 1 middle, 2 top.
 //
 // Success: the chosen drawer's joint opened more than 0.15 m ("drawer opened").
 #include <numbers>
@@ -19,7 +19,7 @@ struct OpenDrawerParams {
   ChestParams chest;                    // the chest of drawers, its frame F
   double approach = 0.10, pull = 0.20;  // waypoint distances (m)
   double success_open = 0.15;
-  SpawnSpec spawn{0.28, 0.40, -0.20, 0.30, -std::numbers::pi / 8, std::numbers::pi / 8};
+  SpawnSpec spawn{0.28, 0.40, -0.04, 0.30, -std::numbers::pi / 8, std::numbers::pi / 8};
 };
 
 struct OpenDrawerScene : TaskScene {

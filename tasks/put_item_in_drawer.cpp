@@ -12,6 +12,9 @@
 // chest's top at a fixed place in F, square with it. Variation v picks the drawer: 0 bottom,
 // 1 middle, 2 top.
 //
+// Keyposes: x down to about 0.035 m against PerAct's 0.07: the pulled drawer and the hand backing off
+// from it lie nearer the robot than in PerAct's data (the chest's spawn box is ours).
+//
 // Success: the block overlaps the success volume of the chosen drawer, a box inside its tray that
 // moves with the drawer (the tray's inside shrunk by 5 mm a side, from its floor to 2 cm over its
 // walls) ("item in the {bottom|middle|top} drawer").

@@ -15,6 +15,10 @@
 // uniform in [0, pi/2] (so that the stack never swings towards the safe). Variation v picks the
 // shelf: 0 bottom, 1 middle, 2 top.
 //
+// Keyposes: x up to about 0.35 m against PerAct's 0.25 and z down to 0.763 against 0.79: the safe
+// stands farther from the robot than in PerAct's data, and it is low (its bottom shelf 2 cm over the
+// table) so that the wrist passes over its roof.
+//
 // Success: the notes overlap the chosen shelf's success volume (a box over the shelf inside the
 // safe, from 1 mm to 4 cm above it, 5 mm in from the walls) ("money on the {bottom|middle|top}
 // shelf"), and nothing is attached to the gripper ("nothing grasped").

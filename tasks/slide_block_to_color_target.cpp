@@ -4,7 +4,7 @@
 // The robot pushes it with the closed gripper onto the target the variation names.
 //
 // Randomizations: the task frame F (the block's starting centre) at a uniform position with x in
-// [0.05, 0.40] and y in [-0.22, 0.22], yaw uniform in [-pi, pi]. Variation v picks the target:
+// [0.09, 0.40] and y in [-0.22, 0.22], yaw uniform in [-pi, pi]. Variation v picks the target:
 // 0 green (+x_F), 1 blue (+y_F), 2 pink (-y_F), 3 yellow (-x_F), each 0.15 m from the block.
 //
 // Success: any part of the block inside the chosen target's success volume, a thin box as wide as
@@ -27,8 +27,10 @@ struct SlideBlockParams {
   double volume_height = 0.01;  // the success volume: the square's footprint, the table to this over it
   double clearance = 0.04;   // between the fingers and the block before the push (m)
   double pad_half = 0.0152;  // half the closed pads' thickness along the push (PANDA.md)
-  double above = 0.10;       // the approach and retreat height above the push (m)
-  SpawnSpec spawn{0.05, 0.40, -0.22, 0.22, -kPi, kPi};
+  // the approach and retreat height above the push (m): low, as RLBench's keyposes (within 3 cm of
+  // the table's top)
+  double above = 0.02;
+  SpawnSpec spawn{0.09, 0.40, -0.22, 0.22, -kPi, kPi};
 };
 
 struct Target {

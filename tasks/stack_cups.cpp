@@ -15,6 +15,9 @@
 // |y| <= 0.20 of F, footprint discs of radius 0.075 m inside it and apart (room for the open fingers
 // beside a rim), centres at least 0.05 m apart (RLBench's), no rotation (square with F).
 //
+// Keyposes: z down to about 0.842 m against PerAct's 0.87: the grasp is just below the rim of our
+// 10 cm cups.
+//
 // Success: the bottom centres of both other cups lie in the success volume inside the base cup (a
 // box of half size 1.2 x 1.2 cm on its axis, from its bottom to 3 cm over its rim) ("cups in the base cup"),
 // and nothing is attached to the gripper ("nothing grasped").

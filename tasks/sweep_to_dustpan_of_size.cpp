@@ -11,6 +11,9 @@
 // in RLBench's model; the PerAct data moves nothing else). Variation v: 0 the tall dustpan (on +x_F),
 // 1 the short one (on -x_F).
 //
+// Keyposes: the hand's x reaches about 2 cm past PerAct's keypose bounds (0.45 m against 0.43): the
+// scene spans 0.2 m and its yaw is free.
+//
 // Success: each of the 5 dirt pieces has its centre in the chosen dustpan's success volume (over its
 // floor behind the lip, between its walls, up to their top) ("dirt i in the {tall|short} dustpan").
 #include <cmath>

@@ -145,7 +145,16 @@ struct BoundsDeparture {
   std::string why;  // empty: no departure
 };
 BoundsDeparture bounds_departure(const std::string& task) {
-  static const std::map<std::string, BoundsDeparture> d = {};
+  // each named in its task's header (keyposes against PerAct's bounds)
+  static const std::map<std::string, BoundsDeparture> d = {
+      {"sweep_to_dustpan_of_size",
+       {Vec3::Constant(0.02), Vec3(0.04, 0.02, 0.02), "the scene spans 0.2 m and the yaw is free"}},
+      {"put_item_in_drawer",
+       {Vec3(0.05, 0.02, 0.02), Vec3::Constant(0.02), "the chest stands nearer the robot, the drawer pulled out"}},
+      {"put_money_in_safe",
+       {Vec3(0.02, 0.02, 0.04), Vec3(0.12, 0.02, 0.02), "the safe is low and stands farther from the robot"}},
+      {"stack_cups", {Vec3(0.02, 0.02, 0.04), Vec3::Constant(0.02), "our 10 cm cups are grasped lower"}},
+  };
   const auto it = d.find(task);
   return it == d.end() ? BoundsDeparture{} : it->second;
 }
