@@ -14,8 +14,9 @@
 // Keyposes: the hand's x reaches about 2 cm past PerAct's keypose bounds (0.45 m against 0.43): the
 // scene spans 0.2 m and its yaw is free.
 //
-// Success: each of the 5 dirt pieces has its centre in the chosen dustpan's success volume (over its
-// floor behind the lip, between its walls, up to their top) ("dirt i in the {tall|short} dustpan").
+// Success: each of the 5 dirt pieces has some part inside the chosen dustpan's success volume (over
+// its floor behind the lip, between its walls, up to their top; RLBench's proximity sensor detects
+// any part of a piece) ("dirt i in the {tall|short} dustpan").
 #include <cmath>
 #include <numbers>
 
@@ -245,12 +246,13 @@ class SweepToDustpanOfSize : public Task {
     const auto& s = static_cast<const SweepScene&>(scene);
     const auto v = static_cast<size_t>(s.variation);
     const DustpanParams& d = params_.pans[v];
-    const Pose X_PW = world.body_pose(s.pans[v]).inverse();
     Success out{true, {}};
+    // the volume in the pan's frame (x from its mouth, z from the table)
+    const Pose X_WV = world.body_pose(s.pans[v]) *
+                      sim::make_pose(Vec3((d.lip_length + d.depth) / 2, 0, d.wall_height / 2));
+    const Vec3 half((d.depth - d.lip_length) / 2, d.inner_width / 2, d.wall_height / 2);
     for (size_t i = 0; i < 5; ++i) {
-      const Vec3 c = X_PW * world.body_pose(s.dirt[i]).translation();
-      const bool in = c.x() >= d.lip_length && c.x() <= d.depth && std::abs(c.y()) <= d.inner_width / 2 &&
-                      c.z() >= 0 && c.z() <= d.wall_height;
+      const bool in = body_in_volume(world, s.dirt[i], X_WV, half);
       out.conditions.push_back({"dirt " + std::to_string(i) + " in the " + kSizes[v] + " dustpan", in});
       out.success = out.success && in;
     }

@@ -304,6 +304,26 @@ TEST(RlbenchFidelity, ReachAndDragCubeIsDetectedWhenAnyPartOfItIsOverTheTarget) 
   EXPECT_FALSE(solved_with(env, "cube", X_WT * sim::make_pose(Vec3(0.09, 0, z)))) << "clear of the target";
 }
 
+TEST(RlbenchFidelity, SweepDirtIsDetectedWhenAnyPartOfItIsInThePan) {
+  const Task& task = find_task("sweep_to_dustpan_of_size");
+  TaskEnv env(task, panda());
+  for (int v = 0; v < 2; ++v) {
+    env.reset(v, Seed{50});
+    sim::World& w = env.world();
+    const Pose X_WP = w.part_pose(part(w, v == 0 ? "tall_dustpan" : "short_dustpan"));
+    const sim::BodyId dirt = w.part(part(w, "dirt0")).body;
+    // the pan's floor starts 2 cm in from its mouth (behind the lip); a 13 mm piece on the lip with
+    // its centre 4 mm short of the floor reaches over it, one 1 cm short does not
+    auto dirt0_in = [&](double x) {
+      w.set_body_pose(dirt, X_WP * sim::make_pose(Vec3(x, 0, 0.006)));
+      return task.evaluate(w, env.scene()).conditions.at(0).met;
+    };
+    EXPECT_TRUE(dirt0_in(0.02 - 0.004)) << "variation " << v;
+    EXPECT_FALSE(dirt0_in(0.02 - 0.010)) << "variation " << v;
+    EXPECT_TRUE(dirt0_in(0.06)) << "variation " << v;
+  }
+}
+
 TEST(RlbenchFidelity, TurnTapSucceedsTurnedEitherWay) {
   const Task& task = find_task("turn_tap");
   TaskEnv env(task, panda());
