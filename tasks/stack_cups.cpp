@@ -18,9 +18,10 @@
 // Keyposes: z down to about 0.842 m against PerAct's 0.87: the grasp is just below the rim of our
 // 10 cm cups.
 //
-// Success: the bottom centres of both other cups lie in the success volume inside the base cup (a
-// box of half size 1.2 x 1.2 cm on its axis, from its bottom to 3 cm over its rim) ("cups in the base cup"),
-// and nothing is attached to the gripper ("nothing grasped").
+// Success: some part of each of both other cups lies in the success volume inside the base cup (a
+// box of half size 1.2 x 1.2 cm on its axis, from its bottom to 3 cm over its rim; RLBench's proximity
+// sensor detects any part of a cup) ("cups in the base cup"), and nothing is attached to the gripper
+// ("nothing grasped").
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -55,7 +56,7 @@ struct StackCupsParams {
   double min_distance = 0.05;  // between cup centres (RLBench's; the footprints keep them further)
   int sample_failures = 100;
   int layout_tries = 50;
-  // the success volume in the base cup's frame (a point test on the other cups' bottom centres)
+  // the success volume in the base cup's frame (any part of the other cups in it)
   double volume_half_xy = 0.012;
   // up to 3 cm over the base cup's rim: the third cup's bottom rests two nest steps (and a few
   // millimetres of jitter) up, level with the rim
@@ -267,13 +268,11 @@ class StackCups : public Task {
 
   Success evaluate(const sim::World& world, const TaskScene& scene) const override {
     const auto& s = static_cast<const StackCupsScene&>(scene);
-    const Pose X_BW = world.body_pose(s.cups[1]).inverse();
+    const StackCupsParams& p = params_;
+    const Pose X_WV = world.body_pose(s.cups[1]) * sim::make_pose(Vec3(0, 0, p.volume_top / 2));
+    const Vec3 half(p.volume_half_xy, p.volume_half_xy, p.volume_top / 2);
     bool in = true;
-    for (int i : {0, 2}) {
-      const Vec3 c = X_BW * world.body_pose(s.cups[i]).translation();
-      in = in && std::abs(c.x()) <= params_.volume_half_xy && std::abs(c.y()) <= params_.volume_half_xy &&
-           c.z() > 0.0 && c.z() < params_.volume_top;
-    }
+    for (int i : {0, 2}) in = in && body_in_volume(world, s.cups[static_cast<size_t>(i)], X_WV, half);
     const bool free = world.attachments().empty();
     return {in && free, {{"cups in the base cup", in}, {"nothing grasped", free}}};
   }

@@ -324,6 +324,24 @@ TEST(RlbenchFidelity, SweepDirtIsDetectedWhenAnyPartOfItIsInThePan) {
   }
 }
 
+TEST(RlbenchFidelity, StackCupsCupsAreDetectedWhenAnyPartOfThemIsInTheBaseCup) {
+  const Task& task = find_task("stack_cups");
+  TaskEnv env(task, panda());
+  env.reset(0, Seed{60});
+  sim::World& w = env.world();
+  const Pose X_WB = w.part_pose(part(w, "cup2"));  // the base cup
+  auto put = [&](const std::string& cup, const Vec3& at_B) {
+    w.set_body_pose(w.part(part(w, cup)).body, X_WB * sim::make_pose(at_B));
+  };
+  // both cups nested in the base cup (5 and 10 cm up), their axes 2 cm off its axis: their bottoms
+  // (2.8 cm in radius) still reach over the base cup's axis
+  put("cup1", Vec3(0.02, 0, 0.05));
+  put("cup3", Vec3(0, -0.02, 0.10));
+  EXPECT_TRUE(task.evaluate(w, env.scene()).success) << "off the axis, still in the base cup";
+  put("cup3", Vec3(0.12, 0, 0.0));  // beside it on the table
+  EXPECT_FALSE(task.evaluate(w, env.scene()).success) << "a cup beside the base cup";
+}
+
 TEST(RlbenchFidelity, TurnTapSucceedsTurnedEitherWay) {
   const Task& task = find_task("turn_tap");
   TaskEnv env(task, panda());
