@@ -28,8 +28,8 @@ void write_training_plots(const fs::path& run) {
   std::ifstream in(path);
   if (!in) throw InputError("training curve '" + path.string() + "' does not exist or cannot be read");
   // step,phase,loss,score,noise,gripper,ms[,train_pos_cm,val_pos_cm]
-  Series loss1{"loss (phase 1: discrimination)", {}, {}, {}}, loss2{"loss", {}, {}, {}};
-  Series train{"training samples", {}, {}, {}}, val{"validation samples", {}, {}, {}};
+  Series loss1{"phase 1", {}, {}, {}}, loss2{"phase 2 / all", {}, {}, {}};
+  Series train{"train", {}, {}, {}}, val{"val", {}, {}, {}};
   std::string line;
   std::getline(in, line);
   for (int n = 2; std::getline(in, line); ++n) {

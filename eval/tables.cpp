@@ -1,5 +1,7 @@
 #include "eval/tables.h"
 
+#include "tasks/registry.h"
+
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
@@ -186,11 +188,23 @@ std::string method_name(const std::string& method) {
   return method;
 }
 
+// a registered task's reason not to compare it with RLBench's figures ("" if none or not registered)
+std::string not_comparable(const std::string& task) {
+  for (const tasks::Task* r : tasks::all_tasks()) {
+    if (r->name() == task) return r->not_comparable();
+  }
+  return {};
+}
+
 Grid success_grid(const Table& t) {
   Grid g;
   g.title = header_title(t, "Success rate (%) per task, mean ± std over repeats");
   g.header.push_back({"method"});
-  for (const auto& task : t.tasks) g.header.push_back({task});
+  for (const auto& task : t.tasks) {
+    const std::string why = not_comparable(task);
+    g.header.push_back({why.empty() ? task : task + " †"});
+    if (!why.empty()) g.notes.push_back("† " + task + " is not comparable with RLBench's: " + why + ".");
+  }
   g.header.push_back({"Avg"});
   g.header.push_back({"Avg rank"});
   for (std::size_t i = 0; i < t.rows.size(); ++i) {
@@ -261,6 +275,10 @@ Grid failures_grid(const Table& t) {
   Grid g;
   g.title = header_title(t, "Failure reasons of unsuccessful episodes per task");
   g.header = {{"task"}, {"method"}, {"failed"}};
+  for (const auto& task : t.tasks) {
+    const std::string why = not_comparable(task);
+    if (!why.empty()) g.notes.push_back("† " + task + " is not comparable with RLBench's: " + why + ".");
+  }
   for (Failure f : kFailures)
     if (f != Failure::kNone) g.header.push_back({to_string(f)});
   g.header.push_back({"unmet conditions"});
@@ -271,7 +289,8 @@ Grid failures_grid(const Table& t) {
       if (it == row.failures.end()) continue;
       const FailureCounts& f = it->second;
       std::vector<GridCell> cells = {
-          {task}, {row.label}, {std::to_string(f.unsuccessful) + " / " + std::to_string(f.episodes)}};
+          {not_comparable(task).empty() ? task : task + " †"}, {row.label},
+          {std::to_string(f.unsuccessful) + " / " + std::to_string(f.episodes)}};
       for (Failure reason : kFailures) {
         if (reason == Failure::kNone) continue;
         const auto n = f.reasons.find(to_string(reason));
@@ -337,6 +356,7 @@ std::string to_markdown(const Grid& g) {
     out += g.left(i) ? ":" + std::string(widths[i] + 1, '-') + "|" : std::string(widths[i] + 1, '-') + ":|";
   out += "\n";
   for (std::size_t r = 1; r < lines.size(); ++r) out += print(lines[r]);
+  for (const auto& n : g.notes) out += "\n" + n + "\n";
   return out;
 }
 
@@ -358,7 +378,9 @@ std::string to_latex(const Grid& g) {
     if (r == g.references_from && r > 0) out += "\\midrule\n";
     out += line(g.rows[r]);
   }
-  return out + "\\bottomrule\n\\end{tabular}\n";
+  out += "\\bottomrule\n\\end{tabular}\n";
+  for (const auto& n : g.notes) out += "% " + n + "\n";
+  return out;
 }
 
 std::string to_html(const Grid& g) {
@@ -372,7 +394,9 @@ std::string to_html(const Grid& g) {
       out += std::string(g.left(i) ? "<td class=\"l\">" : "<td>") + html_cell(g.rows[r][i]) + "</td>";
     out += "</tr>\n";
   }
-  return out + "</tbody>\n</table>\n";
+  out += "</tbody>\n</table>\n";
+  for (const auto& n : g.notes) out += "<p class=\"note\">" + escape_html(n) + "</p>\n";
+  return out;
 }
 
 std::string success_csv(const Table& t) {

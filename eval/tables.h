@@ -28,6 +28,7 @@ struct Grid {
   std::vector<std::vector<GridCell>> rows;
   std::size_t references_from = SIZE_MAX;  // the first reference row (a rule above it); SIZE_MAX = none
   std::string align = "l";                 // per column 'l' or 'r'; columns beyond it are right-aligned
+  std::vector<std::string> notes;          // printed under the table (e.g. tasks not comparable with RLBench)
 
   bool left(std::size_t column) const { return column < align.size() && align[column] == 'l'; }
 };

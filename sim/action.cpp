@@ -40,6 +40,14 @@ Workspace Workspace::scene_bounds(double table_z) {
   return w;
 }
 
+Workspace Workspace::around_spawn_area(double x0, double x1, double y0, double y1, double table_z,
+                                       double margin_m, double height_m) {
+  Workspace w;
+  w.lo = Vec3(x0 - margin_m, y0 - margin_m, table_z);
+  w.hi = Vec3(x1 + margin_m, y1 + margin_m, table_z + height_m);
+  return w;
+}
+
 std::optional<std::string> validate_action(const Action& a, const Workspace& workspace,
                                            double quat_tolerance) {
   const auto v = a.to_array();

@@ -40,6 +40,11 @@ struct Workspace {
   }
   // PerAct's scene bound with z from `table_z` up
   static Workspace scene_bounds(double table_z);
+  // a task's spawn area (x0, x1, y0, y1) grown by `margin_m`, with z from `table_z` to `table_z +
+  // height_m`: where the task's scripted waypoints must lie (a placement that needs one outside is
+  // drawn again), not the bound actions are checked against
+  static Workspace around_spawn_area(double x0, double x1, double y0, double y1, double table_z,
+                                     double margin_m = 0.2, double height_m = 1.0);
 };
 
 // Why an action is invalid, or nothing when it is valid: a non-finite number, a quaternion whose norm

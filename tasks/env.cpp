@@ -26,7 +26,12 @@ TaskEnv::TaskEnv(const Task& task, std::shared_ptr<const sim::RobotModel> robot,
   if (config_.robot.start_q.size() == 0) {
     config_.robot.start_q = start_configuration(*robot, config_.robot, config_.start_tcp_W);
   }
+  // actions are checked against PerAct's one scene bound; the task's scripted waypoints must lie in its
+  // own region (its spawn area grown by 0.2 m), which keeps the placements the tasks were made with
   config_.motion.workspace = sim::Workspace::scene_bounds(config_.table.top_z);
+  const SpawnSpec spawn = task.spawn();
+  placement_region_ =
+      sim::Workspace::around_spawn_area(spawn.x_lo, spawn.x_hi, spawn.y_lo, spawn.y_hi, config_.table.top_z);
   world_ = std::make_unique<sim::World>(config_.physics, config_.table, std::move(robot), config_.robot);
   scene_ = task.build(*world_);
   TUDP_DEMAND(scene_ != nullptr, "Task::build returned no scene");
@@ -41,8 +46,8 @@ std::string TaskEnv::check_placement(const std::vector<Waypoint>& waypoints) con
   ik.rest = start_q();
   for (const Waypoint& w : waypoints) {
     const Pose X = w.refine ? w.refine(*world_) : w.X_WT;
-    if (!config_.motion.workspace.contains(X.translation()))
-      return "waypoint '" + w.name + "' is outside the workspace";
+    if (!placement_region_.contains(X.translation()) || !config_.motion.workspace.contains(X.translation()))
+      return "waypoint '" + w.name + "' is outside the task's region or the workspace";
     if (!sim::solve_ik(world_->tcp_chain(), X_WB.inverse() * X, start_q(), ik).success) {
       return "waypoint '" + w.name + "' is unreachable";
     }

@@ -61,6 +61,7 @@ class TaskEnv {
   std::string check_placement(const std::vector<Waypoint>& waypoints) const;
   const Task& task_;
   EnvConfig config_;
+  sim::Workspace placement_region_;  // where the scripted waypoints must lie (check_placement)
   std::unique_ptr<sim::World> world_;
   std::unique_ptr<TaskScene> scene_;
 };

@@ -173,6 +173,10 @@ class PlaceWineAtRackLocation : public Task {
   }
   bool single_view() const override { return false; }
   double reference_keyframes() const override { return 5.0; }
+  std::string not_comparable() const override {
+    return "the bottle starts lying on a stand and is grasped from above; RLBench's stands upright (a "
+           "horizontal hand 0.17 m over the table needs joint 5 at its limit)";
+  }
   SpawnSpec spawn() const override { return params_.spawn; }
 
   std::unique_ptr<TaskScene> build(sim::World& world) const override {

@@ -77,6 +77,9 @@ class Task {
   virtual bool single_view() const = 0;
   // keyframes per demo in PerAct's data (TASKS.md), for the keyframe check
   virtual double reference_keyframes() const = 0;
+  // why this task's success rates cannot be compared with published RLBench figures ("" when they can);
+  // every report table marks such a task with the reason
+  virtual std::string not_comparable() const { return {}; }
   virtual SpawnSpec spawn() const = 0;
 
   virtual std::unique_ptr<TaskScene> build(sim::World& world) const = 0;

@@ -9,6 +9,7 @@ tasks: all
 settings: [multi]
 data:
   episodes: 10          # train demos per task
+  val_episodes: 2       # val-split demos per task: training writes their keyframe errors (probe.csv, done.json)
   size: 128
   cameras: [front, left_shoulder, right_shoulder, wrist]
 policy:                 # over policy/config.h's defaults
@@ -17,6 +18,7 @@ policy:                 # over policy/config.h's defaults
     batch: 32
     lr: 0.001
     checkpoint_every: 500
+    probe_every: 500
   tudp:
     phase1_fraction: 0.2
     iterations: 10

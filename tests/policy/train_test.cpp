@@ -10,6 +10,7 @@
 
 #include "eval/observations.h"
 #include "policy/policy.h"
+#include "policy/probe.h"
 #include "sim/error.h"
 #include "tasks/generate.h"
 #include "tests/sim/test_assets.h"
@@ -18,6 +19,10 @@ namespace tudp::policy {
 namespace {
 
 namespace fs = std::filesystem;
+
+// the held-out floor (cm) of GeneralisesToValidationDemosItNeverSaw: the anchored readout measured 4.7 cm
+// on the 5 val demos when the test was written, the absolute regression 10.2 cm
+constexpr double kHeldOutFloorCm = 6.5;  // measured 4.7 cm (absolute: 10.2 cm) on the 2-core machine
 
 // 10 scripted demos of open_drawer, front and wrist cameras at 64 px, made once for the suite
 const fs::path& dataset() {
@@ -28,6 +33,26 @@ const fs::path& dataset() {
     o.urdf = testing::panda_urdf();
     o.tasks = {"open_drawer"};
     o.episodes = 10;
+    o.workers = 2;
+    o.write.image_size = 64;
+    o.write.cameras = {"front", "wrist"};
+    o.progress = false;
+    tasks::generate_demos(o);
+    return d;
+  }();
+  return dir;
+}
+
+// 5 scripted demos of open_drawer's val split (never trained on), same cameras and size
+const fs::path& val_dataset() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("tudp_train_test_val_" + std::to_string(getpid()));
+    tasks::GenerateOptions o;
+    o.out = d;
+    o.urdf = testing::panda_urdf();
+    o.tasks = {"open_drawer"};
+    o.split = tasks::Split::kVal;
+    o.episodes = 5;
     o.workers = 2;
     o.write.image_size = 64;
     o.write.cameras = {"front", "wrist"};
@@ -99,6 +124,47 @@ TEST(TrainTest, LearnsTheKeyframePositionsOfTenDemos) {
   EXPECT_LT(t.last_loss, 0.8 * t.first_loss)
       << "phase 2's loss falls: " << t.first_loss << " -> " << t.last_loss;
   EXPECT_LT(median_error(*load_policy(t.checkpoint), data), 0.02) << "TUDP's median keyframe position error";
+}
+
+// The held-out check: trained on 10 demos, probed on 5 val-split demos it never saw. The anchored,
+// equivariant readout (the default) must place the keyframes of unseen chests closer than the old
+// absolute regression, which memorises its demos, and within a floor measured when this test was
+// written (see the figures in the assertion messages).
+TEST(TrainTest, GeneralisesToValidationDemosItNeverSaw) {
+  const auto data = samples();
+  eval::SampleOptions so;
+  so.cameras = {"front", "wrist"};
+  so.image_size = 64;
+  const auto val = eval::load_training_samples(val_dataset(), so);
+  ASSERT_GE(val.size(), 15U) << "5 demos of 3 keyframes";
+  auto trained = [&](const std::string& readout) {
+    PolicyConfig c = small_config("tudp", 400);
+    c.train.lr = 3e-3;
+    c.tudp.phase1_fraction = 0.1;
+    c.train.probe_every = 400;
+    c.model.position_readout = readout;
+    c.model.equivariant = readout == "anchored";
+    TrainOptions o;
+    o.out = scratch("heldout_" + readout);
+    o.progress = false;
+    o.validation = val;
+    const TrainReport r = train_policy(data, eval::task_vocabulary(), c, o);
+    EXPECT_TRUE(fs::exists(o.out / "probe.csv"));
+    return r;
+  };
+  const TrainReport anchored = trained("anchored"), absolute = trained("absolute");
+  ASSERT_FALSE(anchored.validation_errors.empty());
+  ASSERT_FALSE(absolute.validation_errors.empty());
+  const double a = anchored.validation_errors.back().position_median_cm;
+  const double b = absolute.validation_errors.back().position_median_cm;
+  EXPECT_LT(a, b) << "anchored " << a << " cm, absolute " << b << " cm on validation samples";
+  EXPECT_LT(a, kHeldOutFloorCm) << "anchored " << a << " cm (absolute " << b << " cm)";
+  // the probe predicts what the policy acts: the same figures from the saved checkpoint
+  ProbeOptions po;
+  po.batch = 64;
+  po.seed = 0;
+  const auto again = keyframe_errors(val, predict_samples(anchored.checkpoint, val, po));
+  EXPECT_NEAR(again.back().position_median_cm, a, 1e-3) << "probe of the checkpoint = training's probe";
 }
 
 TEST(TrainTest, SaveLoadGivesIdenticalOutputsAndResumeEqualsOneRun) {
@@ -179,13 +245,35 @@ TEST(TrainTest, BadInputIsRefusedWithTheShapes) {
   std::ofstream(foreign) << "not a checkpoint";
   EXPECT_THROW(load_policy(foreign), InputError);
   EXPECT_THROW(load_policy(o.out / "missing.ckpt"), InputError);
-  // resuming it with the unified branch's output read another way
+  // resuming it with the position or the unified branch's output read another way
   PolicyConfig direct = small_config("tudp", 4);
   direct.tudp.field_output = "direct";
   TrainOptions resume = o;
   resume.resume = true;
+  EXPECT_THROW(train_policy(data, eval::task_vocabulary(), direct, resume), InputError)
+      << "the direct output cannot feed an anchored position";
+  direct.model.position_readout = "absolute";
   try {
     train_policy(data, eval::task_vocabulary(), direct, resume);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("position_readout 'anchored', expected 'absolute'"), std::string::npos)
+        << e.what();
+  }
+  PolicyConfig absolute = small_config("tudp", 4);
+  absolute.model.position_readout = "absolute";
+  const TrainReport r2 = train_policy(data, eval::task_vocabulary(), absolute, [&] {
+    TrainOptions t = o;
+    t.out = scratch("bad_absolute");
+    return t;
+  }());
+  absolute.tudp.field_output = "direct";
+  TrainOptions resume2;
+  resume2.out = r2.checkpoint.parent_path();
+  resume2.progress = false;
+  resume2.resume = true;
+  try {
+    train_policy(data, eval::task_vocabulary(), absolute, resume2);
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("field_output 'target', expected 'direct'"), std::string::npos)

@@ -246,8 +246,8 @@ TEST(MotionTest, BadActionsFailWithTheRightReasonAndLeaveTheWorldUsable) {
   nan.quat_xyzw[2] = std::nan("");
   EXPECT_EQ(execute_action(*world, nan).failure, MotionFailure::kInvalidAction);
   EXPECT_EQ(execute_action(*world, move_to(Vec3(0.3, 0, 2.2), true)).failure, MotionFailure::kInvalidAction);
-  // in the workspace but 1.17 m from the base: beyond the arm's reach
-  const ActionResult far = execute_action(*world, move_to(Vec3(0.7, 0.6, 0.8), true));
+  // in the workspace but 1.12 m from the base: beyond the arm's reach
+  const ActionResult far = execute_action(*world, move_to(Vec3(0.7, 0.5, 0.8), true));
   EXPECT_EQ(far.failure, MotionFailure::kUnreachable) << far.detail;
   EXPECT_EQ(world->save_state(), s0) << "failed actions did not move anything";
   const ActionResult ok = execute_action(*world, move_to(Vec3(0.3, 0.1, 1.0), true));
