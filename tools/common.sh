@@ -1,5 +1,6 @@
 # Shared by tools/run.sh and tools/test.sh (sourced, not run): set-up, configure and build.
 # BUILD_DIR (default build) and JOBS (default: the core count) may be set by the caller.
+# tudp_build [TARGET...]: builds the given targets (default: all, the test suite included).
 set -euo pipefail
 
 repo_root() { cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd; }
@@ -11,7 +12,9 @@ tudp_build() {
   jobs=${JOBS:-$(nproc)}
   bash "$root/tools/setup.sh"
   cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$build" -j "$jobs"
+  local targets=()
+  [ $# -eq 0 ] || targets=(--target "$@")
+  cmake --build "$build" -j "$jobs" "${targets[@]}"
 }
 
 # torch and OpenBLAS must not fight over the cores (ENVIRONMENT.md)

@@ -3,14 +3,20 @@
 # skipped, and nothing is fetched when all are there. Needs root (or sudo) only when something is missing.
 set -euo pipefail
 
+# Each package is what CMakeLists.txt finds, what the binary loads at run time, or what the test suite
+# runs; apt pulls the rest (about 520 packages on a fresh minbase root, README). Check a change with
+# tools/fresh-check.sh test (a fresh Debian 12 root).
 packages=(
-  build-essential cmake pkg-config
-  libbullet-dev libbullet-extras-dev libeigen3-dev liburdfdom-dev libassimp-dev libfcl-dev
-  libopencv-dev libegl-dev libgl-dev libegl-mesa0 libgl1-mesa-dri
-  libtorch-dev libopenblas0-pthread
+  build-essential cmake pkg-config         # compiler and make; pkg-config gives urdfdom's version (info)
+  libbullet-dev libeigen3-dev liburdfdom-dev libassimp-dev libfcl-dev
+  libopencv-dev                            # OpenCVConfig.cmake checks every module's library, not only ours
+  libegl-dev libgl-dev libopengl-dev       # EGL and GL headers, libEGL.so, GLVND's libOpenGL.so
+  libegl-mesa0 libgl1-mesa-dri             # run time: Mesa's EGL vendor and llvmpipe (libEGL is dlopen'ed)
+  libtorch-dev libopenblas0-pthread        # OpenBLAS: reference BLAS trains 10-25x slower
   nlohmann-json3-dev libcli11-dev libyaml-cpp-dev
-  libompl-dev libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
+  libompl-dev                              # its config links these by file name or by name:
+  libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
+  libgtest-dev                             # the test suite (GTest::gtest; GMock is optional in its config)
 )
 
 missing=()
