@@ -247,7 +247,7 @@ chroot_env=(env -i HOME=/root LANG=C.UTF-8 TERM=dumb PATH=/usr/local/sbin:/usr/l
 [ -z "${JOBS:-}" ] || chroot_env+=(JOBS="$JOBS")
 touch "$root/.command-start"
 t_command=$EPOCHSECONDS
-say "tools/$command.sh $* in the root, started $(date +%H:%M:%S) (log: $log)"
+say "tools/$command.sh${*:+ $*} in the root, started $(date +%H:%M:%S) (log: $log)"
 # in the background, so that a signal to this script runs the clean-up at once (which ends the command)
 (
   set +e
