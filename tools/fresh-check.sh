@@ -275,7 +275,7 @@ main() {
   system_kib=$(cd "$root" && du -sx --block-size=1K --exclude="./${clone#/}" --exclude=./var/cache/apt/archives . | cut -f1)
   clone_kib=$(du -sx --block-size=1K "$root$clone" | cut -f1)
   cache_kib=$(du -sx --block-size=1K "$dir/cache/apt" | cut -f1)
-  gib() { awk -v k="$1" 'BEGIN { printf "%.2f GiB", k / 1048576 }'; }
+  size() { awk -v k="$1" 'BEGIN { if (k < 1048576) printf "%d MiB", k / 1024; else printf "%.2f GiB", k / 1048576 }'; }
   changed=$(cd "$root$clone" && find results -type f -newer "$root/.command-start" 2>/dev/null | sort || true)
   label=tests
   [ "$command" = test ] || label="main job"
@@ -292,14 +292,16 @@ main() {
     else
       echo "set-up:            failed before the build, after $(mmss "$elapsed")"
     fi
-    echo "tools/$command.sh:      $(mmss "$elapsed"); the whole check $(mmss $((t_end - t_start)))"
+    echo "$(printf '%-19s' "tools/$command.sh:")$(mmss "$elapsed"); the whole check $(mmss $((t_end - t_start)))"
     echo "packages:          $packages_before after debootstrap, $packages_after after the command (+$((packages_after - packages_before)))"
     grep -m2 -E 'Need to get|After this operation' "$log" | sed -E 's/^ *[0-9]+ /apt:               /' || true
-    echo "disk:              system $(gib "$system_kib") (the root without the clone and apt's download cache), clone with its build $(gib "$clone_kib"); download cache $(gib "$cache_kib")"
+    echo "disk:              system $(size "$system_kib") (the root without the clone and apt's download cache), clone with its build $(size "$clone_kib"); download cache $(size "$cache_kib")"
     if [ -n "$changed" ]; then
       echo "written under results/: $(wc -l <<<"$changed") files: $(tr '\n' ' ' <<<"$changed" | cut -c1-300)"
     fi
-    grep -E '^ *[0-9]+ ([0-9]+% tests passed|The following tests FAILED|CMake Error)' "$log" | sed -E 's/^ *[0-9]+ /                   /' || true
+    # the verdict of ctest, or the first errors
+    grep -E '^ *[0-9]+ ([0-9]+% tests passed|The following tests FAILED|.*(CMake Error|Could NOT find|No rule to make target|error:))' "$log" |
+      head -n 6 | sed -E 's/^ *[0-9]+ +/                   /' || true
     echo "log:               $log"
     echo "---- the log's last $tail_lines lines (seconds since tools/$command.sh started, then the line)"
     tail -n "$tail_lines" "$log"
