@@ -299,9 +299,12 @@ main() {
     if [ -n "$changed" ]; then
       echo "written under results/: $(wc -l <<<"$changed") files: $(tr '\n' ' ' <<<"$changed" | cut -c1-300)"
     fi
-    # the verdict of ctest, or the first errors
-    grep -E '^ *[0-9]+ ([0-9]+% tests passed|The following tests FAILED|.*(CMake Error|Could NOT find|No rule to make target|error:))' "$log" |
-      head -n 6 | sed -E 's/^ *[0-9]+ +/                   /' || true
+    # the verdict of ctest; on a failure, the first errors of CMake, make or the compiler
+    grep -E '^ *[0-9]+ ([0-9]+% tests passed|The following tests FAILED)' "$log" | sed -E 's/^ *[0-9]+ /                   /' || true
+    if [ "$rc" -ne 0 ]; then
+      grep -E 'CMake Error|Could NOT find|No rule to make target|:[0-9]+:[0-9]+: (fatal )?error:|E: ' "$log" |
+        head -n 6 | sed -E 's/^ *[0-9]+ +/                   /' || true
+    fi
     echo "log:               $log"
     echo "---- the log's last $tail_lines lines (seconds since tools/$command.sh started, then the line)"
     tail -n "$tail_lines" "$log"
