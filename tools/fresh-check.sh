@@ -226,6 +226,8 @@ main() {
   ln -s /proc/self/fd/2 "$root/dev/stderr"
   mkdir -m 1777 "$root/dev/shm"
   mkdir "$root/dev/pts"
+  mount -t devpts -o newinstance,ptmxmode=0666,mode=0620 devpts "$root/dev/pts"  # apt's terminal log
+  ln -s pts/ptmx "$root/dev/ptmx"
   mount --bind "$dir/cache/apt" "$root/var/cache/apt/archives"
 
   # the project: a clone of the commit, nothing else of this machine's checkout
