@@ -258,7 +258,10 @@ main() {
     set +e
     chroot "$root" "${chroot_env[@]}" bash -c 'cd "$0" && exec bash "tools/$1.sh" "${@:2}"' \
       "$clone" "$command" "$@" </dev/null 2>&1 |
-      while IFS= read -r line || [ -n "$line" ]; do printf '%5d %s\n' $((EPOCHSECONDS - t_command)) "$line"; done >"$log"
+      while IFS= read -r line || [ -n "$line" ]; do
+        line=${line%$'\r'}  # a progress bar redrawn with carriage returns: its last state, as a terminal shows it
+        printf '%5d %s\n' $((EPOCHSECONDS - t_command)) "${line##*$'\r'}"
+      done >"$log"
     exit "${PIPESTATUS[0]}"
   ) &
   rc=0
