@@ -4,8 +4,8 @@
 set -euo pipefail
 
 # Each package is what CMakeLists.txt finds, what the binary loads at run time, or what the test suite
-# runs; apt pulls the rest (about 520 packages on a fresh minbase root, README). Check a change with
-# tools/fresh-check.sh test (a fresh Debian 12 root).
+# needs; apt pulls the rest (514 packages in all on a fresh Debian 12 minbase root, README). Check a
+# change with tools/fresh-check.sh test, which runs tools/test.sh on such a root.
 packages=(
   build-essential cmake pkg-config         # compiler and make; pkg-config gives urdfdom's version (info)
   libbullet-dev libeigen3-dev liburdfdom-dev libassimp-dev libfcl-dev
