@@ -126,7 +126,7 @@ main() {
   marker=.tudp-fresh-check  # in every root this script made; nothing else is ever deleted
   mkdir -p "$dir/cache/debootstrap" "$dir/cache/apt/partial" "$dir/logs"
   exec 9>"$dir/lock"
-  flock -n 9 || die "another fresh check is running in $dir"
+  flock -n 9 || die "another fresh check is running or removing its root in $dir; try again later"
 
   # mount points at or under the root, deepest first
   mounts_under() {
