@@ -175,6 +175,7 @@ main() {
       elif [ "$keep" -eq 1 ]; then
         say "kept $root (unmounted); inspect with: chroot $root bash (mount proc first if needed)"
       else
+        say "removing $root"
         rm -rf --one-file-system "$root"
       fi
     fi
