@@ -126,7 +126,7 @@ main() {
   marker=.tudp-fresh-check  # in every root this script made; nothing else is ever deleted
   mkdir -p "$dir/cache/debootstrap" "$dir/cache/apt/partial" "$dir/logs"
   exec 9>"$dir/lock"
-  flock -n 9 || die "another fresh check is running in $dir"
+  flock -n 9 || die "another fresh check is running or removing its root in $dir; try again later"
 
   # mount points at or under the root, deepest first
   mounts_under() {
@@ -175,6 +175,7 @@ main() {
       elif [ "$keep" -eq 1 ]; then
         say "kept $root (unmounted); inspect with: chroot $root bash (mount proc first if needed)"
       else
+        say "removing $root"
         rm -rf --one-file-system "$root"
       fi
     fi
@@ -258,7 +259,10 @@ main() {
     set +e
     chroot "$root" "${chroot_env[@]}" bash -c 'cd "$0" && exec bash "tools/$1.sh" "${@:2}"' \
       "$clone" "$command" "$@" </dev/null 2>&1 |
-      while IFS= read -r line || [ -n "$line" ]; do printf '%5d %s\n' $((EPOCHSECONDS - t_command)) "$line"; done >"$log"
+      while IFS= read -r line || [ -n "$line" ]; do
+        line=${line%$'\r'}  # a progress bar redrawn with carriage returns: its last state, as a terminal shows it
+        printf '%5d %s\n' $((EPOCHSECONDS - t_command)) "${line##*$'\r'}"
+      done >"$log"
     exit "${PIPESTATUS[0]}"
   ) &
   rc=0
