@@ -54,6 +54,7 @@ std::string index_html(const Report& report) {
     h += to_html(success_grid(t));
     if (t.group == "main") h += to_html(failures_grid(t));
   }
+  if (!report.training.empty()) h += "<h2>Training</h2>\n" + to_html(training_grid(report));
   h += "<h2>Runs</h2>\n";
   for (const RunSummary& r : report.runs) {
     h += "<details><summary>" + escape_html(r.dir.string()) + ": " + std::to_string(r.records) +

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <set>
 
 #include "sim/error.h"
@@ -179,6 +180,53 @@ const Table* Report::find(const std::string& setting, const std::string& group) 
   return nullptr;
 }
 
+namespace {
+
+std::map<std::string, KeyframeFigures> figures_of(const nlohmann::json& j) {
+  std::map<std::string, KeyframeFigures> out;
+  if (!j.is_object()) return out;
+  for (const auto& [task, e] : j.items()) {
+    if (!e.is_object()) continue;
+    KeyframeFigures f;
+    f.samples = e.value("samples", 0);
+    f.median_cm = e.value("position_median_cm", 0.0);
+    f.p90_cm = e.value("position_p90_cm", 0.0);
+    f.rotation_deg = e.value("rotation_median_deg", 0.0);
+    out[task] = f;
+  }
+  return out;
+}
+
+// the done.json beside a learned run's checkpoint, once per file; a run without one adds nothing
+void read_training(const nlohmann::json& config, Report& report) {
+  if (!config.is_object() || !config.contains("policy") || !config["policy"].is_string()) return;
+  const fs::path checkpoint = config["policy"].get<std::string>();
+  if (checkpoint.extension() != ".ckpt") return;
+  const fs::path file = (checkpoint.parent_path() / "done.json").lexically_normal();
+  for (const TrainingSummary& t : report.training)
+    if (t.file == file) return;
+  std::ifstream in(file);
+  if (!in) return;
+  const nlohmann::json done = nlohmann::json::parse(in, nullptr, false);
+  if (!done.is_object()) {
+    report.warnings.push_back(file.string() + ": not valid JSON; its training figures are left out");
+    return;
+  }
+  TrainingSummary t;
+  t.file = file;
+  t.job = done.value("job", checkpoint.parent_path().filename().string());
+  t.method = config.value("method", "");
+  t.setting = done.value("setting", config.value("setting", ""));
+  t.steps = done.value("steps", 0);
+  t.samples = done.value("samples", 0);
+  t.ms_per_step = done.value("ms_per_step", 0.0);
+  t.train = figures_of(done.value("train_errors", nlohmann::json()));
+  t.validation = figures_of(done.value("validation_errors", nlohmann::json()));
+  report.training.push_back(std::move(t));
+}
+
+}  // namespace
+
 Report build_report(const std::vector<fs::path>& dirs) {
   if (dirs.empty()) throw InputError("report: expected at least one run directory");
   Report report;
@@ -189,6 +237,7 @@ Report build_report(const std::vector<fs::path>& dirs) {
   for (const fs::path& dir : dirs) {
     const Run run = read_run(dir);
     RunSummary summary{dir, 0, run.config};
+    read_training(run.config, report);
     for (const RecordProblem& p : run.records.problems) {
       report.warnings.push_back(p.str());
       if (p.line > 0) ++report.skipped_lines;

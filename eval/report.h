@@ -86,8 +86,26 @@ struct RunSummary {
   nlohmann::json config;  // its config.json (null when absent)
 };
 
+// a task's keyframe errors at a training's last probe (policy/probe.h), as its done.json keeps them
+struct KeyframeFigures {
+  int samples = 0;
+  double median_cm = 0, p90_cm = 0, rotation_deg = 0;
+};
+
+// A training whose checkpoint a run evaluated, read from the done.json beside the checkpoint (sweeps and
+// `run` write one per training job); per task, and "all", the errors on its training and validation
+// samples (validation only when the plan had val demos).
+struct TrainingSummary {
+  std::filesystem::path file;  // the done.json
+  std::string job, method, setting;
+  int steps = 0, samples = 0;
+  double ms_per_step = 0;
+  std::map<std::string, KeyframeFigures> train, validation;
+};
+
 struct Report {
   std::vector<RunSummary> runs;
+  std::vector<TrainingSummary> training;  // in order of first appearance over the runs
   int records = 0;                    // records used, over all runs
   int skipped_lines = 0;              // corrupt record lines, skipped
   int duplicates = 0;                 // records whose key an earlier record had, skipped
@@ -110,7 +128,8 @@ std::vector<const Row*> rows_by_param(const Table& table, const std::string& key
 nlohmann::json summary_json(const Report& report);
 
 // Writes the report's files into `out` (see the README's "Reports"): per setting success_<s>.{md,csv,tex},
-// per setting and ablation components_/radius_/variance_<s>.{md,tex}, iterations_<s>.md with
+// per setting and ablation components_/radius_/variance_<s>.{md,tex}, training.md (the keyframe
+// errors of the trainings the runs evaluated, when their done.json is found), iterations_<s>.md with
 // iterations_{success,time}_<s>.{svg,png}, failures_<s>.md, ablations.csv, failures.csv,
 // summary.json and index.html. InputError when `out` cannot be written.
 void write_report(const Report& report, const std::filesystem::path& out);

@@ -103,6 +103,7 @@ void write_files(const Report& report, const fs::path& dir) {
       }
     }
   }
+  if (!report.training.empty()) write_grid(dir, "training", training_grid(report), false, all);
   if (ablations) write_file(dir / "ablations.csv", ablations_csv(report));
   write_file(dir / "failures.csv", failures_csv(report));
   write_file(dir / "report.md", all);

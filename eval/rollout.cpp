@@ -71,7 +71,7 @@ EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& 
   const auto t0 = Clock::now();
   const tasks::Task& task = env.task();
   EpisodeRecord r = blank_record(o, method_of(o, policy), job);
-  const Seed seed = tasks::episode_seed(o.base_seed, job.task, tasks::Split::kTest, job.episode);
+  const Seed seed = tasks::episode_seed(o.base_seed, job.task, o.split, job.episode);
   r.seed = seed;
   r.variation = tasks::episode_variation(seed, task.variations());
   const tasks::EpisodeInfo info = env.reset(r.variation, seed);
@@ -245,6 +245,7 @@ EvalSummary run_evaluation(const EvalOptions& o) {
                 {"iterations", o.iterations},
                 {"early_termination", o.early_termination},
                 {"base_seed", o.base_seed.value},
+                {"split", tasks::to_string(o.split)},
                 {"label", o.label},
                 {"group", o.group},
                 {"params", o.params},
@@ -298,7 +299,7 @@ EvalSummary run_evaluation(const EvalOptions& o) {
       if (now.count(record_key(probe))) continue;
       if (fs::exists(marker_path(o.out, j))) {
         probe.failure = Failure::kPhysicsFault;
-        probe.seed = tasks::episode_seed(o.base_seed, j.task, tasks::Split::kTest, j.episode);
+        probe.seed = tasks::episode_seed(o.base_seed, j.task, o.split, j.episode);
         append_record(records, probe);
         fs::remove(marker_path(o.out, j));
       } else {

@@ -15,6 +15,7 @@
 
 #include "eval/records.h"
 #include "sim/rng.h"
+#include "tasks/dataset.h"
 
 namespace tudp::eval {
 
@@ -30,6 +31,9 @@ struct EvalOptions {
   bool early_termination = true;
   int workers = 1;
   Seed base_seed{0};  // the dataset's base seed: test episodes are its test split
+  // the split the episodes are drawn from: test for every table; val to choose settings on episodes
+  // no table reports (train would replay demos' scenes)
+  tasks::Split split = tasks::Split::kTest;
   std::filesystem::path out;
   std::filesystem::path urdf;
   std::string label;  // the row's name in reports (default: from the policy)

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
+#include <set>
 
 namespace tudp::eval {
 namespace {
@@ -302,6 +303,44 @@ Grid failures_grid(const Table& t) {
       cells.push_back({unmet.empty() ? kDash : unmet});
       g.rows.push_back(std::move(cells));
     }
+  return g;
+}
+
+Grid training_grid(const Report& report) {
+  Grid g;
+  g.title = "Keyframe position error at the end of training (median cm; p90 in brackets)";
+  g.header = {{"task"}};
+  std::set<std::string> tasks;
+  for (const TrainingSummary& t : report.training) {
+    const std::string name = method_name(t.method) + (t.setting.empty() ? "" : " " + t.setting);
+    g.header.push_back({name + " train"});
+    g.header.push_back({name + " val"});
+    for (const auto& [task, f] : t.train) tasks.insert(task);
+    for (const auto& [task, f] : t.validation) tasks.insert(task);
+  }
+  g.align = "l";
+  auto cell = [](const std::map<std::string, KeyframeFigures>& m, const std::string& task) -> GridCell {
+    const auto it = m.find(task);
+    if (it == m.end()) return {kDash};
+    return {fixed(it->second.median_cm, 2) + " (" + fixed(it->second.p90_cm, 1) + ")"};
+  };
+  std::vector<std::string> order;
+  for (const auto& task : tasks)
+    if (task != "all") order.push_back(task);
+  if (tasks.count("all")) order.push_back("all");
+  for (const auto& task : order) {
+    std::vector<GridCell> cells = {{task}};
+    for (const TrainingSummary& t : report.training) {
+      cells.push_back(cell(t.train, task));
+      cells.push_back(cell(t.validation, task));
+    }
+    g.rows.push_back(std::move(cells));
+  }
+  for (const TrainingSummary& t : report.training) {
+    g.notes.push_back(method_name(t.method) + ": " + std::to_string(t.steps) + " steps on " +
+                      std::to_string(t.samples) + " samples, " + fixed(t.ms_per_step, 1) + " ms per step (" +
+                      t.file.string() + ")");
+  }
   return g;
 }
 

@@ -44,6 +44,10 @@ Grid iterations_grid(const Table& table);
 // failures: task, label, unsuccessful of episodes, a count per failure reason, the unmet conditions
 Grid failures_grid(const Table& table);
 
+// the keyframe errors of the trainings the report's runs evaluated: task (then "all"), and per training
+// its median position error (cm) on training and on validation samples; empty rows when none
+Grid training_grid(const Report& report);
+
 // the iterations plot of a table: per method its average success (%, error bars the std over repeats)
 // or, with `time_per_action`, its mean inference time per action (s), against params.iterations
 LinePlot iterations_plot(const Table& table, bool time_per_action);

@@ -102,7 +102,12 @@ json to_json(const PolicyConfig& c) {
         {"equivariant", c.model.equivariant},
         {"offset_scale", c.model.offset_scale},
         {"anchor_loss", c.model.anchor_loss},
-        {"anchor_tau", c.model.anchor_tau}}},
+        {"anchor_tau", c.model.anchor_tau},
+        {"rotary_wavelengths", c.model.rotary_wavelengths},
+        {"anchor_stride", c.model.anchor_stride},
+        {"geometry", c.model.geometry},
+        {"history_anchors", c.model.history_anchors},
+        {"anchor_features", c.model.anchor_features}}},
       {"tudp",
        {{"sigma", c.tudp.sigma},
         {"velocity_limit", c.tudp.velocity_limit},
@@ -176,6 +181,11 @@ PolicyConfig config_from_json(const json& j, const std::string& source) {
   c.model.offset_scale = get<double>(m, "offset_scale");
   c.model.anchor_loss = get<double>(m, "anchor_loss");
   c.model.anchor_tau = get<double>(m, "anchor_tau");
+  c.model.rotary_wavelengths = get<std::vector<double>>(m, "rotary_wavelengths");
+  c.model.anchor_stride = get<int>(m, "anchor_stride");
+  c.model.geometry = get<std::string>(m, "geometry");
+  c.model.history_anchors = get<bool>(m, "history_anchors");
+  c.model.anchor_features = get<bool>(m, "anchor_features");
   const json& t = full["tudp"];
   c.tudp.sigma = get<double>(t, "sigma");
   c.tudp.velocity_limit = get<double>(t, "velocity_limit");
@@ -287,6 +297,11 @@ void validate(const PolicyConfig& c, const std::string& source) {
        "model.position_readout must be anchored or absolute");
   need(c.model.offset_scale > 0, "model.offset_scale must be > 0");
   need(c.model.anchor_loss >= 0 && c.model.anchor_tau > 0, "model.anchor_loss must be >= 0 and anchor_tau > 0");
+  need(c.model.rotary_wavelengths.size() == 2 && c.model.rotary_wavelengths[0] > 0 &&
+           c.model.rotary_wavelengths[1] > 0,
+       "model.rotary_wavelengths must be two positive numbers (the first and the last wavelength)");
+  need(c.model.anchor_stride == 4 || c.model.anchor_stride == 8, "model.anchor_stride must be 4 or 8");
+  need(c.model.geometry == "xyz" || c.model.geometry == "normals", "model.geometry must be xyz or normals");
   need(c.ddpm.prediction == "epsilon" || c.ddpm.prediction == "sample", "ddpm.prediction must be epsilon or sample");
   if (c.model.position_readout == "anchored") {
     need(c.train.method != "tudp" || c.tudp.field_output == "target",

@@ -52,6 +52,29 @@ struct ModelConfig {
   // demos' mean). 0 = off
   double anchor_loss = 0.0;
   double anchor_tau = 0.1;
+  // The rotary encoding's wavelengths (normalised units, 2 = the 1 m workspace): each axis' part of a
+  // head rotates at frequencies spaced geometrically from the first wavelength to the last. Before
+  // this setting the range ran from 2 to 200 (nothing shorter than the workspace, so relative attention
+  // could not tell points 5 cm apart; older checkpoints load with it); now 2 down to 0.1 (5 cm)
+  std::vector<double> rotary_wavelengths = {2.0, 0.1};
+  // The pixels per anchor of the anchored readout at encoder_size: 8, one per scene token (8 x 8
+  // anchors per camera at 64 px, about 10 cm each at the front camera), or 4, a finer grid (16 x 16
+  // per camera) whose features add the second convolution's to the token's they lie in, coarse to fine
+  // as in Act3D; the fusion still attends to the 8-px tokens
+  int anchor_stride = 4;
+  // What the CNN sees of the geometry besides colour: "xyz", the normalised world points (x and y
+  // zeroed when equivariant), or "normals", the points' surface normals in place of x and y (z kept).
+  // A normal is translation-invariant and says which way a face looks, which the chest's yaw and the
+  // approach direction need; without them the equivariant CNN saw colour and height only
+  std::string geometry = "normals";
+  // Whether the past keyframe poses are anchors besides the scene points. The start pose is the same
+  // in every episode, so it is a fixed point the readout can add a memorised offset to
+  bool history_anchors = true;
+  // Whether the readout reads what it chose: the attention-weighted mean of the anchors' features is
+  // added (through a linear layer) to the query before the offset, rotation and gripper heads, so
+  // that the rotation can follow the chosen surface (which way the chest faces) rather than be
+  // inferred from the query's own attention
+  bool anchor_features = true;
 };
 
 struct TudpConfig {

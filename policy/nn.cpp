@@ -39,16 +39,17 @@ torch::Tensor without_xy(const torch::Tensor& x, bool on) {
   return x * mask;
 }
 
-Rotary rotary_tables(const torch::Tensor& pos, int64_t D) {
+Rotary rotary_tables(const torch::Tensor& pos, int64_t D, const std::vector<double>& wavelengths) {
   // pos [B, L, 3] in normalised workspace units (about [-1, 1]); three even parts of D, one per
   // axis, each rotated pairwise (first half with second half) at geometric frequencies; dimensions
   // left over (D not a multiple of 6) pass unrotated
   const int64_t part = (D / 3) & ~int64_t{1}, half = part / 2, rest = D - 3 * part;
   const int64_t B = pos.size(0), L = pos.size(1);
   const auto opts = pos.options();
-  // wavelengths from 2 workspace units down to about 1 cm of the 1 m workspace
+  // frequency 2 pi / wavelength, the wavelengths geometric from the first to the last
+  const double first = wavelengths.at(0), last = wavelengths.at(1);
   const torch::Tensor freq =
-      torch::pow(100.0, -torch::arange(half, opts) / std::max<int64_t>(1, half - 1)) * M_PI;
+      (2 * M_PI / first) * torch::pow(first / last, torch::arange(half, opts) / std::max<int64_t>(1, half - 1));
   const torch::Tensor a = pos.unsqueeze(-1) * freq;  // [B, L, 3, half]
   const torch::Tensor c = torch::cos(a), s = torch::sin(a);
   Rotary r;
@@ -123,7 +124,7 @@ torch::Tensor FusionLayerImpl::forward(torch::Tensor q, const Rotary& q_rot, con
   return q;
 }
 
-FusionImpl::FusionImpl(const ModelConfig& c) : head_width(c.width / c.heads) {
+FusionImpl::FusionImpl(const ModelConfig& c) : head_width(c.width / c.heads), wavelengths(c.rotary_wavelengths) {
   embed = register_module("embed", torch::nn::Linear(kActionDim, c.width));
   layers = register_module("layers", torch::nn::ModuleList());
   for (int i = 0; i < c.cross_layers; ++i) layers->push_back(FusionLayer(c.width, c.heads, c.ffn_mult));
@@ -132,14 +133,30 @@ FusionImpl::FusionImpl(const ModelConfig& c) : head_width(c.width / c.heads) {
 
 torch::Tensor FusionImpl::forward(const torch::Tensor& y, const Encoded& e, const torch::Tensor& film) {
   // the action's query sits at its own (normalised) position
-  const Rotary rot = rotary_tables(y.narrow(2, 0, 3), head_width);
+  const Rotary rot = rotary_tables(y.narrow(2, 0, 3), head_width, wavelengths);
   torch::Tensor q = embed(without_xy(y, e.equivariant));
   for (const auto& layer : *layers) q = layer->as<FusionLayer>()->forward(q, rot, e, film);
   return out_norm(q);
 }
 
+torch::Tensor point_normals(const torch::Tensor& xyz) {
+  const int64_t S = xyz.size(3), R = xyz.size(2);
+  torch::Tensor du = xyz.narrow(3, 1, S - 1) - xyz.narrow(3, 0, S - 1);
+  torch::Tensor dv = xyz.narrow(2, 1, R - 1) - xyz.narrow(2, 0, R - 1);
+  du = torch::cat({du, du.narrow(3, S - 2, 1)}, 3);
+  dv = torch::cat({dv, dv.narrow(2, R - 2, 1)}, 2);
+  const torch::Tensor n = torch::cross(du, dv, 1);
+  return n / (n.norm(2, 1, true) + 1e-8);
+}
+
 EncoderImpl::EncoderImpl(const ModelConfig& c, int vocabulary_size)
-    : cameras(static_cast<int>(c.cameras.size())), head_width(c.width / c.heads), equivariant(c.equivariant) {
+    : cameras(static_cast<int>(c.cameras.size())),
+      head_width(c.width / c.heads),
+      equivariant(c.equivariant),
+      normals(c.geometry == "normals"),
+      anchor_stride(c.anchor_stride),
+      history_anchors(c.history_anchors),
+      wavelengths(c.rotary_wavelengths) {
   const int w = c.width;
   c1 = register_module("c1", torch::nn::Conv2d(torch::nn::Conv2dOptions(6, 16, 3).stride(2).padding(1)));
   c2 = register_module("c2", torch::nn::Conv2d(torch::nn::Conv2dOptions(16, 32, 3).stride(2).padding(1)));
@@ -150,43 +167,64 @@ EncoderImpl::EncoderImpl(const ModelConfig& c, int vocabulary_size)
   word_pos = register_parameter("word_pos", torch::randn({c.max_words, w}) * 0.02);
   words = register_module("words", torch::nn::Embedding(vocabulary_size, w));
   proprio = register_module("proprio", torch::nn::Linear(10, w));
+  if (anchor_stride == 4) fine = register_module("fine", torch::nn::Conv2d(torch::nn::Conv2dOptions(32, w, 1)));
 }
 
 Encoded EncoderImpl::forward(const Batch& b) {
   const int64_t B = b.image.size(0), C = b.image.size(1), S = b.image.size(3);
   torch::Tensor x = b.image.view({B * C, 6, S, S});
-  if (equivariant) {
+  const torch::Tensor xyz = x.narrow(1, 3, 3);
+  if (normals) {
+    // colour, which way each surface faces (its normal's x and y) and height
+    x = torch::cat({x.narrow(1, 0, 3), point_normals(xyz).narrow(1, 0, 2), xyz.narrow(1, 2, 1)}, 1);
+  } else if (equivariant) {
     // the CNN sees colour and height, not where on the table a patch lies
     torch::Tensor mask = torch::ones({1, 6, 1, 1}, x.options());
     mask.narrow(1, 3, 2).zero_();
     x = x * mask;
   }
   torch::Tensor f = torch::relu(g1(c1(x)));
-  f = torch::relu(g2(c2(f)));
-  f = c3(f);  // [B*C, W, S/8, S/8]
+  const torch::Tensor f2 = torch::relu(g2(c2(f)));  // [B*C, 32, S/4, S/4]
+  f = c3(f2);                                       // [B*C, W, S/8, S/8]
   const int64_t W = f.size(1), T = f.size(2) * f.size(3);
   Encoded e;
   e.scene =
       (f.view({B, C, W, T}).permute({0, 1, 3, 2}) + camera_embed.view({1, C, 1, W})).reshape({B, C * T, W});
   // each token's position: the mean point of its patch
-  const torch::Tensor xyz = b.image.narrow(2, 3, 3).reshape({B * C, 3, S, S});
-  e.scene_pos = F::avg_pool2d(xyz, F::AvgPool2dFuncOptions(8))
-                    .view({B, C, 3, T})
-                    .permute({0, 1, 3, 2})
-                    .reshape({B, C * T, 3});
-  e.scene_rotary = rotary_tables(e.scene_pos, head_width);
+  auto points = [&](int64_t stride, int64_t n) {
+    return F::avg_pool2d(xyz, F::AvgPool2dFuncOptions(stride)).view({B, C, 3, n}).permute({0, 1, 3, 2}).reshape({B, C * n, 3});
+  };
+  e.scene_pos = points(8, T);
+  e.scene_rotary = rotary_tables(e.scene_pos, head_width, wavelengths);
   const torch::Tensor lang = words(b.words) + word_pos.unsqueeze(0);
   const torch::Tensor hist = proprio(without_xy(b.history, equivariant));
   e.context = torch::cat({lang, hist}, 1);
   e.context_pad = torch::cat(
       {b.words.eq(0), torch::zeros({B, b.history.size(1)}, b.words.options().dtype(torch::kBool))}, 1);
-  e.anchor = torch::cat({e.scene, hist}, 1);
-  e.anchor_pos = torch::cat({e.scene_pos, b.history.narrow(2, 0, 3)}, 1);
+  if (fine) {
+    // a 4-px grid: the second convolution's features plus those of the token each point lies in
+    const torch::Tensor up = F::interpolate(
+        f, F::InterpolateFuncOptions().scale_factor(std::vector<double>{2.0, 2.0}).mode(torch::kNearest));
+    const torch::Tensor g = fine(f2) + up;  // [B*C, W, S/4, S/4]
+    const int64_t T4 = g.size(2) * g.size(3);
+    const torch::Tensor tokens =
+        (g.view({B, C, W, T4}).permute({0, 1, 3, 2}) + camera_embed.view({1, C, 1, W})).reshape({B, C * T4, W});
+    e.anchor = tokens;
+    e.anchor_pos = points(4, T4);
+  } else {
+    e.anchor = e.scene;
+    e.anchor_pos = e.scene_pos;
+  }
+  if (history_anchors) {
+    e.anchor = torch::cat({e.anchor, hist}, 1);
+    e.anchor_pos = torch::cat({e.anchor_pos, b.history.narrow(2, 0, 3)}, 1);
+  }
   e.equivariant = equivariant;
   return e;
 }
 
-AnchorReadoutImpl::AnchorReadoutImpl(int width, double offset_scale) : scale(offset_scale) {
+AnchorReadoutImpl::AnchorReadoutImpl(int width, double offset_scale, bool read_features) : scale(offset_scale) {
+  if (read_features) read = register_module("read", torch::nn::Linear(width, width));
   wq = register_module("wq", torch::nn::Linear(width, width));
   wk = register_module("wk", torch::nn::Linear(width, width));
   pos1 = register_module("pos1", torch::nn::Linear(3, width));
@@ -204,15 +242,19 @@ torch::Tensor anchor_loss(const torch::Tensor& logits, const Encoded& e, const t
   return -(label * torch::log_softmax(logits, -1)).sum(-1).mean();
 }
 
-torch::Tensor AnchorReadoutImpl::forward(const torch::Tensor& h, const Encoded& e, torch::Tensor* out_logits) {
+AnchorReadoutImpl::Out AnchorReadoutImpl::forward(const torch::Tensor& h, const Encoded& e, torch::Tensor* out_logits) {
   // each anchor's key from its feature and its position, so that a query can prefer "the lowest
   // handle" as well as "a handle"
   const torch::Tensor k = wk(e.anchor) + pos2(torch::gelu(pos1(without_xy(e.anchor_pos, e.equivariant))));
   const torch::Tensor logits =
       torch::matmul(wq(h), k.transpose(1, 2)) / std::sqrt(static_cast<double>(h.size(2)));  // [B, M, A]
-  const torch::Tensor point = torch::matmul(torch::softmax(logits, -1), e.anchor_pos);     // [B, M, 3]
+  const torch::Tensor weights = torch::softmax(logits, -1);
+  const torch::Tensor point = torch::matmul(weights, e.anchor_pos);  // [B, M, 3]
   if (out_logits) *out_logits = logits;
-  return point + scale * torch::tanh(offset(h));
+  Out o;
+  o.h = read ? h + read(torch::matmul(weights, e.anchor)) : h;
+  o.position = point + scale * torch::tanh(offset(o.h));
+  return o;
 }
 
 TudpNetImpl::TudpNetImpl(const ModelConfig& c, int vocabulary_size) {
@@ -222,15 +264,15 @@ TudpNetImpl::TudpNetImpl(const ModelConfig& c, int vocabulary_size) {
   eps_out = register_module("eps_out", torch::nn::Linear(c.width, kActionDim));
   grip_out = register_module("grip_out", torch::nn::Linear(c.width, 2));
   score_out = register_module("score_out", torch::nn::Linear(c.width, 1));
-  if (c.position_readout == "anchored") anchor = register_module("anchor", AnchorReadout(c.width, c.offset_scale));
+  if (c.position_readout == "anchored") anchor = register_module("anchor", AnchorReadout(c.width, c.offset_scale, c.anchor_features));
 }
 
 std::pair<torch::Tensor, torch::Tensor> TudpNetImpl::field(const Encoded& e, const torch::Tensor& y,
                                                            torch::Tensor* anchor_logits) {
-  const torch::Tensor h = eps_fusion(y, e, torch::Tensor());
-  torch::Tensor out = eps_out(h);
-  if (anchor) out = torch::cat({anchor->forward(h, e, anchor_logits), out.narrow(2, 3, kActionDim - 3)}, 2);
-  return {out, grip_out(h)};
+  torch::Tensor h = eps_fusion(y, e, torch::Tensor());
+  if (!anchor) return {eps_out(h), grip_out(h)};
+  const AnchorReadout::Impl::Out r = anchor->forward(h, e, anchor_logits);
+  return {torch::cat({r.position, eps_out(r.h).narrow(2, 3, kActionDim - 3)}, 2), grip_out(r.h)};
 }
 
 torch::Tensor TudpNetImpl::score_logits(const Encoded& e, const torch::Tensor& y) {
@@ -244,7 +286,7 @@ DdpmNetImpl::DdpmNetImpl(const ModelConfig& c, int vocabulary_size) : width(c.wi
   t2 = register_module("t2", torch::nn::Linear(c.width, 2 * c.width));
   eps_out = register_module("eps_out", torch::nn::Linear(c.width, kActionDim));
   grip_out = register_module("grip_out", torch::nn::Linear(c.width, 2));
-  if (c.position_readout == "anchored") anchor = register_module("anchor", AnchorReadout(c.width, c.offset_scale));
+  if (c.position_readout == "anchored") anchor = register_module("anchor", AnchorReadout(c.width, c.offset_scale, c.anchor_features));
 }
 
 std::pair<torch::Tensor, torch::Tensor> DdpmNetImpl::forward(const Encoded& e, const torch::Tensor& y,
@@ -256,9 +298,9 @@ std::pair<torch::Tensor, torch::Tensor> DdpmNetImpl::forward(const Encoded& e, c
   const torch::Tensor emb = torch::cat({torch::sin(a), torch::cos(a)}, -1);
   const torch::Tensor film = t2(torch::silu(t1(emb)));
   const torch::Tensor h = fusion(y, e, film);
-  torch::Tensor out = eps_out(h);
-  if (anchor) out = torch::cat({anchor->forward(h, e, anchor_logits), out.narrow(2, 3, kActionDim - 3)}, 2);
-  return {out, grip_out(h)};
+  if (!anchor) return {eps_out(h), grip_out(h)};
+  const AnchorReadout::Impl::Out r = anchor->forward(h, e, anchor_logits);
+  return {torch::cat({r.position, eps_out(r.h).narrow(2, 3, kActionDim - 3)}, 2), grip_out(r.h)};
 }
 
 }  // namespace tudp::policy::nn

@@ -35,8 +35,9 @@ struct Rotary {
   torch::Tensor cos, sin;  // [B, 1, L, D]
   torch::Tensor swap;      // [D] int64, the permutation
 };
-// the tables for positions pos [B, L, 3] and head width D
-Rotary rotary_tables(const torch::Tensor& pos, int64_t D);
+// the tables for positions pos [B, L, 3] and head width D, at wavelengths spaced geometrically from
+// wavelengths[0] to wavelengths[1] (normalised units; ModelConfig::rotary_wavelengths)
+Rotary rotary_tables(const torch::Tensor& pos, int64_t D, const std::vector<double>& wavelengths = {2.0, 0.1});
 // x [B, heads, L, D] rotated by the tables of its L positions
 torch::Tensor rotate(const torch::Tensor& x, const Rotary& r);
 
@@ -64,18 +65,24 @@ torch::Tensor without_xy(const torch::Tensor& x, bool on);
 // The anchored position readout (ModelConfig::position_readout): the query h chooses among the
 // anchors by attention over their features and positions; the position is the attention-weighted
 // mean of the anchors' positions plus offset_scale tanh(offset(h)).
+// With read_features (ModelConfig::anchor_features), the chosen anchors' mean feature is added to h
+// (through `read`) before the offset, and the sum is what the other heads take.
 struct AnchorReadoutImpl : torch::nn::Module {
-  AnchorReadoutImpl(int width, double offset_scale);
-  // h [B, M, W] -> [B, M, 3]; the attention logits over the anchors [B, M, A] into `logits` if given
-  torch::Tensor forward(const torch::Tensor& h, const Encoded& e, torch::Tensor* logits = nullptr);
-  torch::nn::Linear wq{nullptr}, wk{nullptr}, pos1{nullptr}, pos2{nullptr}, offset{nullptr};
+  AnchorReadoutImpl(int width, double offset_scale, bool read_features = false);
+  struct Out {
+    torch::Tensor position;  // [B, M, 3]
+    torch::Tensor h;         // [B, M, W]: the query the other heads read
+  };
+  // h [B, M, W]; the attention logits over the anchors [B, M, A] into `logits` if given
+  Out forward(const torch::Tensor& h, const Encoded& e, torch::Tensor* logits = nullptr);
+  torch::nn::Linear wq{nullptr}, wk{nullptr}, pos1{nullptr}, pos2{nullptr}, offset{nullptr}, read{nullptr};
   double scale;
 };
 TORCH_MODULE(AnchorReadout);
 
 // x [B, heads, L, D] rotated by positions pos [B, L, 3]: D is split into three equal even parts, one
 // per axis, each rotated pairwise at geometric frequencies (leftover dimensions pass unrotated);
-// q.k then depends on relative positions only. rotate(x, rotary_tables(pos, D)).
+// q.k then depends on relative positions only. rotate(x, rotary_tables(pos, D)), default wavelengths.
 torch::Tensor rope3d(const torch::Tensor& x, const torch::Tensor& pos);
 
 struct CrossAttentionImpl : torch::nn::Module {
@@ -108,13 +115,19 @@ struct FusionImpl : torch::nn::Module {
   torch::nn::ModuleList layers;
   torch::nn::LayerNorm out_norm{nullptr};
   int64_t head_width;
+  std::vector<double> wavelengths;
 };
 TORCH_MODULE(Fusion);
+
+// the unit surface normals [N, 3, S, S] of a map of points xyz [N, 3, S, S], from the cross product
+// of its differences along rows and columns (the last row and column repeat their neighbours')
+torch::Tensor point_normals(const torch::Tensor& xyz);
 
 struct EncoderImpl : torch::nn::Module {
   EncoderImpl(const ModelConfig& c, int vocabulary_size);
   Encoded forward(const Batch& b);
   torch::nn::Conv2d c1{nullptr}, c2{nullptr}, c3{nullptr};
+  torch::nn::Conv2d fine{nullptr};  // anchor_stride 4: the second convolution's features to the width
   torch::nn::GroupNorm g1{nullptr}, g2{nullptr};
   torch::Tensor camera_embed, word_pos;
   torch::nn::Embedding words{nullptr};
@@ -122,6 +135,10 @@ struct EncoderImpl : torch::nn::Module {
   int cameras;
   int64_t head_width;
   bool equivariant;
+  bool normals;
+  int anchor_stride;
+  bool history_anchors;
+  std::vector<double> wavelengths;
 };
 TORCH_MODULE(Encoder);
 

@@ -271,6 +271,13 @@ json checkpoint_config(const json& meta) {
   default_to("model", "position_readout", "absolute");
   if (c.contains("model") && c["model"].is_object() && !c["model"].contains("equivariant")) c["model"]["equivariant"] = false;
   default_to("ddpm", "prediction", "epsilon");
+  default_to("model", "geometry", "xyz");
+  if (c.contains("model") && c["model"].is_object()) {
+    if (!c["model"].contains("rotary_wavelengths")) c["model"]["rotary_wavelengths"] = json::array({2.0, 200.0});
+    if (!c["model"].contains("anchor_stride")) c["model"]["anchor_stride"] = 8;
+    if (!c["model"].contains("history_anchors")) c["model"]["history_anchors"] = true;
+    if (!c["model"].contains("anchor_features")) c["model"]["anchor_features"] = false;
+  }
   return c;
 }
 

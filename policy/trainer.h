@@ -54,8 +54,9 @@ class Trainer {
 // missing, truncated or foreign.
 nlohmann::json read_checkpoint_meta(const std::filesystem::path& path);
 // The resolved config a checkpoint's meta records, with what checkpoints written before a setting
-// existed were trained with:
-// tudp.field_output "direct", model.position_readout "absolute", ddpm.prediction "epsilon".
+// existed were trained with: tudp.field_output "direct", model.position_readout "absolute",
+// model.equivariant false, ddpm.prediction "epsilon", model.rotary_wavelengths [2, 200],
+// model.anchor_stride 8, model.geometry "xyz", model.history_anchors true, model.anchor_features false.
 nlohmann::json checkpoint_config(const nlohmann::json& meta);
 
 // The training augmentation of TrainConfig (shift_m, yaw_deg) applied in place to a batch: per row

@@ -128,8 +128,13 @@ ActionResult execute_action(World& world, const Action& action, const MotionConf
     const VecX& start = world.robot_config().start_q;
     ik.rest = start.size() == chain.dof() ? start : panda_ready_pose();
   }
-  const IkResult solution = solve_ik(chain, X_WB.inverse() * X_WT, q0, ik);
+  IkResult solution = solve_ik(chain, X_WB.inverse() * X_WT, q0, ik);
   r.ik_ms = ms_since(t0);
+  if (!solution.success && config.accept_within_reach && solution.q.size() == chain.dof() &&
+      solution.position_error <= config.reach_position_m && solution.rotation_error <= config.reach_rotation_rad) {
+    solution.success = true;
+    solution.solutions = {solution.q};
+  }
   if (!solution.success) {
     r.failure = MotionFailure::kUnreachable;
     r.detail = "no IK solution (best: " + std::to_string(solution.position_error * 1000) + " mm, " +

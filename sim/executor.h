@@ -42,6 +42,13 @@ struct MotionConfig {
   // "reached": the TCP within these of the target after settling
   double reach_position_m = 5e-3;
   double reach_rotation_rad = 0.05236;  // 3 degrees
+  // A target IK cannot meet to its own tolerances (0.1 mm, 0.06 degrees) is still reachable when the
+  // best configuration it found puts the TCP within the reach tolerances above, the error the
+  // executor counts as having reached a target (3D Diffuser Actor re-sends a step only when the hand
+  // ends more than 5 mm off). Open_drawer's approach poses need the elbow or wrist near a joint
+  // limit, and a learned pose 1 degree off failed at 0.1-5 mm (16 of 50 test episodes of one
+  // checkpoint). false: only IK's own tolerances
+  bool accept_within_reach = true;
 };
 
 struct ActionResult {

@@ -15,7 +15,7 @@ namespace tudp::tools {
 namespace {
 
 struct EvalArgs {
-  std::string checkpoint, policy, method, tasks = "all", setting = "multi", out, label, group;
+  std::string checkpoint, policy, method, tasks = "all", setting = "multi", out, label, group, split = "test";
   int episodes = 25, repeats = 1, iterations = 0, workers = 1, max_steps = 25;
   std::uint64_t seed = 0;
   bool no_early_termination = false;
@@ -43,6 +43,7 @@ int run_eval(const EvalArgs& a) {
   o.workers = a.workers;
   o.max_steps = a.max_steps;
   o.base_seed = Seed{a.seed};
+  o.split = tasks::parse_split(a.split);
   o.out = a.out;
   o.urdf = assets_dir() / "panda" / "panda.urdf";
   o.label = a.label;
@@ -151,6 +152,8 @@ void add_eval_command(CLI::App& app, Action& action) {
   cmd->add_option("--max-steps", a->max_steps, "keyframe steps per episode")->check(CLI::Range(1, 1000));
   cmd->add_option("--workers", a->workers, "worker processes")->check(CLI::Range(1, 256));
   cmd->add_option("--seed", a->seed, "the dataset's base seed (test episodes are its test split)");
+  cmd->add_option("--split", a->split, "test (default; every table) or val (to choose settings on)")
+      ->check(CLI::IsMember({"test", "val"}));
   cmd->add_option("--label", a->label, "the row's name in reports");
   cmd->add_option("--group", a->group,
                   "ablation family in reports (main, components, radius, variance, iterations)");

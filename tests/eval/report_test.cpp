@@ -182,6 +182,53 @@ TEST(ReportTest, AverageRankSharesTiedRanks) {
   EXPECT_EQ(format_stat(row_of(t, "A").tasks.at("turn_tap")), "75.0");
 }
 
+// a learned run's checkpoint with a done.json beside it (as sweeps write): the report carries that
+// training's keyframe errors per task, train and validation, in training.md, report.md and index.html
+TEST(ReportTest, TrainingErrorsOfTheEvaluatedCheckpoints) {
+  const fs::path root = scratch("training");
+  const fs::path run = root / "run", train = root / "train" / "tudp_multi_1";
+  fs::create_directories(run);
+  fs::create_directories(train);
+  const std::string checkpoint = (train / "last.ckpt").string();
+  std::ofstream(run / "config.json") << json{{"policy", checkpoint}, {"method", "tudp"}, {"setting", "multi"}}.dump();
+  for (int e = 0; e < 2; ++e)
+    append_record(run / "episodes.jsonl",
+                  fixtures::make_record("training", "tudp", "TUDP", "multi", "", "open_drawer", e, 0, e == 0));
+  const json errors = {{"open_drawer", {{"samples", 30}, {"position_median_cm", 1.234}, {"position_p90_cm", 9.87},
+                                        {"rotation_median_deg", 0.5}}},
+                       {"all", {{"samples", 30}, {"position_median_cm", 1.234}, {"position_p90_cm", 9.87},
+                                {"rotation_median_deg", 0.5}}}};
+  json train_errors = errors;
+  train_errors["open_drawer"]["position_median_cm"] = 0.25;
+  std::ofstream(train / "done.json") << json{{"job", "tudp_multi_1"}, {"setting", "multi"}, {"steps", 1000},
+                                             {"samples", 32}, {"ms_per_step", 86.5},
+                                             {"train_errors", train_errors}, {"validation_errors", errors}}
+                                            .dump();
+  const Report report = build_report({run});
+  ASSERT_EQ(report.training.size(), 1U);
+  EXPECT_EQ(report.training[0].method, "tudp");
+  EXPECT_DOUBLE_EQ(report.training[0].validation.at("open_drawer").median_cm, 1.234);
+  EXPECT_DOUBLE_EQ(report.training[0].train.at("open_drawer").median_cm, 0.25);
+  const Grid g = training_grid(report);
+  ASSERT_EQ(g.rows.size(), 2U) << "the task, then all";
+  EXPECT_EQ(g.rows[0][0].text, "open_drawer");
+  EXPECT_EQ(g.rows[1][0].text, "all");
+  EXPECT_EQ(g.rows[0][1].text, "0.25 (9.9)");
+  EXPECT_EQ(g.rows[0][2].text, "1.23 (9.9)");
+  const fs::path out = root / "report";
+  write_report(report, out);
+  EXPECT_NE(read_text(out / "training.md").find("1.23 (9.9)"), std::string::npos);
+  EXPECT_NE(read_text(out / "report.md").find("TUDP multi val"), std::string::npos);
+  EXPECT_NE(read_text(out / "index.html").find("<h2>Training</h2>"), std::string::npos);
+  // a run without a done.json beside its checkpoint has no training table
+  fs::remove(train / "done.json");
+  const Report without = build_report({run});
+  EXPECT_TRUE(without.training.empty());
+  write_report(without, root / "report2");
+  EXPECT_FALSE(fs::exists(root / "report2" / "training.md"));
+  EXPECT_TRUE(fs::exists(root / "report2" / "report.md"));
+}
+
 // a row that lacks a task of its table gets no average, a row whose records disagree on params is
 // one row, a row of the iterations family without params.iterations stays out of its table: each
 // with a warning

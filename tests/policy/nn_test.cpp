@@ -1,4 +1,5 @@
-// The networks' pieces that have mathematics of their own: the rotary 3-D position encoding.
+// The networks' pieces that have mathematics of their own: the rotary 3-D position encoding and the
+// surface normals of a point map.
 #include "policy/nn.h"
 
 #include <gtest/gtest.h>
@@ -9,23 +10,41 @@ namespace tudp::policy::nn {
 namespace {
 
 TEST(NnTest, RotaryEncodingRotatesEachAxisPairByItsPositionAndFrequency) {
-  // head width 16: three parts of 4 (pairs (0, 2), (1, 3) of each part), 4 dimensions unrotated
+  // head width 16: three parts of 4 (pairs (0, 2), (1, 3) of each part), 4 dimensions unrotated; the
+  // two frequencies of a part at the wavelengths given (the default 2 and 0.1, and the range used
+  // before ModelConfig::rotary_wavelengths, 2 and 200)
   at::Generator gen = at::detail::createCPUGenerator(1);
   const torch::Tensor x = torch::randn({1, 1, 2, 16}, gen), pos = torch::randn({1, 2, 3}, gen);
-  const torch::Tensor r = rope3d(x, pos);
-  for (int l = 0; l < 2; ++l) {
-    for (int axis = 0; axis < 3; ++axis) {
-      for (int i = 0; i < 2; ++i) {
-        const double f = std::pow(100.0, -static_cast<double>(i)) * M_PI;  // half = 2: 100^(-i / 1)
-        const double a = pos[0][l][axis].item<double>() * f;
-        const int j = axis * 4 + i, k = j + 2;
-        const double x1 = x[0][0][l][j].item<double>(), x2 = x[0][0][l][k].item<double>();
-        EXPECT_NEAR(r[0][0][l][j].item<double>(), x1 * std::cos(a) - x2 * std::sin(a), 1e-5);
-        EXPECT_NEAR(r[0][0][l][k].item<double>(), x1 * std::sin(a) + x2 * std::cos(a), 1e-5);
+  for (const std::vector<double>& wavelengths : {std::vector<double>{2.0, 0.1}, std::vector<double>{2.0, 200.0}}) {
+    const torch::Tensor r = wavelengths[1] == 0.1 ? rope3d(x, pos) : rotate(x, rotary_tables(pos, 16, wavelengths));
+    for (int l = 0; l < 2; ++l) {
+      for (int axis = 0; axis < 3; ++axis) {
+        for (int i = 0; i < 2; ++i) {
+          const double f = 2 * M_PI / wavelengths[static_cast<size_t>(i)];
+          const double a = pos[0][l][axis].item<double>() * f;
+          const int j = axis * 4 + i, k = j + 2;
+          const double x1 = x[0][0][l][j].item<double>(), x2 = x[0][0][l][k].item<double>();
+          EXPECT_NEAR(r[0][0][l][j].item<double>(), x1 * std::cos(a) - x2 * std::sin(a), 1e-4) << wavelengths[1];
+          EXPECT_NEAR(r[0][0][l][k].item<double>(), x1 * std::sin(a) + x2 * std::cos(a), 1e-4) << wavelengths[1];
+        }
       }
+      for (int j = 12; j < 16; ++j) EXPECT_EQ(r[0][0][l][j].item<float>(), x[0][0][l][j].item<float>());
     }
-    for (int j = 12; j < 16; ++j) EXPECT_EQ(r[0][0][l][j].item<float>(), x[0][0][l][j].item<float>());
   }
+}
+
+TEST(NnTest, PointNormalsOfAPlaneAreItsNormal) {
+  // a tilted plane z = 0.5 x + 0.2 y sampled on a grid: every normal is +-(-0.5, -0.2, 1) / norm
+  const torch::Tensor u = torch::linspace(-1, 1, 8).view({1, 8}).expand({8, 8});
+  const torch::Tensor v = torch::linspace(-1, 1, 8).view({8, 1}).expand({8, 8});
+  const torch::Tensor xyz = torch::stack({u, v, 0.5 * u + 0.2 * v}).unsqueeze(0);  // [1, 3, 8, 8]
+  const torch::Tensor n = point_normals(xyz);
+  ASSERT_EQ(n.sizes(), xyz.sizes());
+  const torch::Tensor expected = torch::tensor({-0.5F, -0.2F, 1.0F}) / std::sqrt(1.29F);
+  const torch::Tensor cosine = (n * expected.view({1, 3, 1, 1})).sum(1).abs();
+  EXPECT_TRUE(torch::allclose(cosine, torch::ones_like(cosine), 1e-4, 1e-4)) << n;
+  // a translation leaves them (they carry which way a face looks, not where it is)
+  EXPECT_TRUE(torch::allclose(point_normals(xyz + 0.3), n, 1e-4, 1e-4));
 }
 
 TEST(NnTest, RotaryAttentionLogitsDependOnRelativePositionsOnly) {

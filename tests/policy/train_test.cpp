@@ -11,6 +11,7 @@
 #include "eval/observations.h"
 #include "policy/policy.h"
 #include "policy/probe.h"
+#include "policy/trainer.h"
 #include "sim/error.h"
 #include "tasks/generate.h"
 #include "tests/sim/test_assets.h"
@@ -165,6 +166,28 @@ TEST(TrainTest, GeneralisesToValidationDemosItNeverSaw) {
   po.seed = 0;
   const auto again = keyframe_errors(val, predict_samples(anchored.checkpoint, val, po));
   EXPECT_NEAR(again.back().position_median_cm, a, 1e-3) << "probe of the checkpoint = training's probe";
+}
+
+// a checkpoint written before a setting existed loads as what it was trained with, not as today's default
+TEST(TrainTest, OlderCheckpointsKeepTheSettingsTheyWereTrainedWith) {
+  const nlohmann::json meta = {{"config", {{"model", {{"width", 64}}}, {"tudp", nlohmann::json::object()},
+                                           {"ddpm", nlohmann::json::object()}}}};
+  const PolicyConfig c = config_from_json(checkpoint_config(meta), "old checkpoint");
+  EXPECT_EQ(c.model.position_readout, "absolute");
+  EXPECT_FALSE(c.model.equivariant);
+  EXPECT_EQ(c.model.rotary_wavelengths, (std::vector<double>{2.0, 200.0}));
+  EXPECT_EQ(c.model.anchor_stride, 8);
+  EXPECT_EQ(c.model.geometry, "xyz");
+  EXPECT_TRUE(c.model.history_anchors);
+  EXPECT_FALSE(c.model.anchor_features);
+  EXPECT_EQ(c.tudp.field_output, "direct");
+  EXPECT_EQ(c.ddpm.prediction, "epsilon");
+  // what a checkpoint records is kept
+  nlohmann::json now = meta;
+  now["config"]["model"]["anchor_stride"] = 4;
+  now["config"]["model"]["geometry"] = "normals";
+  EXPECT_EQ(config_from_json(checkpoint_config(now), "new").model.anchor_stride, 4);
+  EXPECT_EQ(config_from_json(checkpoint_config(now), "new").model.geometry, "normals");
 }
 
 TEST(TrainTest, SaveLoadGivesIdenticalOutputsAndResumeEqualsOneRun) {

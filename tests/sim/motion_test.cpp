@@ -239,6 +239,28 @@ TEST(MotionTest, PickAndPlaceLandsWithin1cm) {
   EXPECT_TRUE(world->attachments().empty());
 }
 
+// IK that stops short of its own tolerances still reaches a target when its best configuration is
+// within the reach tolerances (MotionConfig::accept_within_reach); with the option off it is
+// unreachable. An IK allowed one iteration from the arm's pose stops mm short of a target 3 cm away.
+TEST(MotionTest, AcceptsAnIkSolutionWithinTheReachTolerances) {
+  auto world = make_world();
+  world->reset();
+  const Vec3 p = world->tcp_pose().translation() + Vec3(0.03, 0, 0);
+  const Mat3 R = world->tcp_pose().rotation();
+  MotionConfig c;
+  c.ik.max_iterations = 1;
+  c.ik.restarts = 0;
+  c.reach_position_m = 0.05;
+  c.reach_rotation_rad = 0.2;
+  const ActionResult near = execute_action(*world, move_to(p, true, false, R), c);
+  EXPECT_TRUE(near.ok()) << to_string(near.failure) << " " << near.detail;
+  EXPECT_LT(near.position_error_m, 0.05);
+  world->reset();
+  c.accept_within_reach = false;
+  const ActionResult strict = execute_action(*world, move_to(p, true, false, R), c);
+  EXPECT_EQ(strict.failure, MotionFailure::kUnreachable) << strict.detail;
+}
+
 TEST(MotionTest, BadActionsFailWithTheRightReasonAndLeaveTheWorldUsable) {
   auto world = make_world();
   const WorldState s0 = world->save_state();
