@@ -66,15 +66,17 @@ int run_train(const TrainArgs& a) {
   return 0;
 }
 
-int run_bench_policy(bool as_json) {
-  policy::PolicyConfig c;
+int run_bench_policy(bool as_json, const std::string& config) {
+  policy::PolicyConfig c = config.empty() ? policy::PolicyConfig{} : policy::load_config_file(config);
   const std::vector<int> ns = {1, 2, 5, 10, 25, 100};
   nlohmann::json j = {{"benchmark", "policy"},
                       {"batch", c.train.batch},
                       {"cameras", c.model.cameras.size()},
                       {"image_size", c.model.image_size},
                       {"encoder_size", c.model.encoder_size},
-                      {"width", c.model.width}};
+                      {"width", c.model.width},
+                      {"config", config.empty() ? nlohmann::json("defaults") : nlohmann::json(config)},
+                      {"model", policy::to_json(c)["model"]}};
   for (const std::string method : {"tudp", "ddpm"}) {
     c.train.method = method;
     const policy::PolicyTimings t = policy::time_policy(c, ns, 5);
@@ -118,8 +120,10 @@ void add_train_command(CLI::App& app, Action& action) {
 void add_bench_policy(CLI::App* bench, Action& action) {
   auto* cmd = bench->add_subcommand("policy", "training step and inference times of TUDP and the baseline");
   auto as_json = std::make_shared<bool>(false);
+  auto config = std::make_shared<std::string>();
   cmd->add_flag("--json", *as_json, "print one JSON object");
-  cmd->callback([&action, as_json] { action = [as_json] { return run_bench_policy(*as_json); }; });
+  cmd->add_option("--config", *config, "a YAML file over the default settings (model sizes and readout, batch, M)");
+  cmd->callback([&action, as_json, config] { action = [as_json, config] { return run_bench_policy(*as_json, *config); }; });
 }
 
 }  // namespace tudp::tools
