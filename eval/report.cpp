@@ -182,18 +182,11 @@ const Table* Report::find(const std::string& setting, const std::string& group) 
 
 namespace {
 
-std::map<std::string, KeyframeFigures> figures_of(const nlohmann::json& j) {
-  std::map<std::string, KeyframeFigures> out;
+std::map<std::string, policy::KeyframeErrors> figures_of(const nlohmann::json& j) {
+  std::map<std::string, policy::KeyframeErrors> out;
   if (!j.is_object()) return out;
-  for (const auto& [task, e] : j.items()) {
-    if (!e.is_object()) continue;
-    KeyframeFigures f;
-    f.samples = e.value("samples", 0);
-    f.median_cm = e.value("position_median_cm", 0.0);
-    f.p90_cm = e.value("position_p90_cm", 0.0);
-    f.rotation_deg = e.value("rotation_median_deg", 0.0);
-    out[task] = f;
-  }
+  for (const auto& [task, e] : j.items())
+    if (e.is_object()) out[task] = policy::keyframe_errors_from_json(task, e);
   return out;
 }
 

@@ -34,6 +34,7 @@
 
 #include "eval/records.h"
 #include "eval/stats.h"
+#include "policy/probe.h"
 
 namespace tudp::eval {
 
@@ -86,12 +87,6 @@ struct RunSummary {
   nlohmann::json config;  // its config.json (null when absent)
 };
 
-// a task's keyframe errors at a training's last probe (policy/probe.h), as its done.json keeps them
-struct KeyframeFigures {
-  int samples = 0;
-  double median_cm = 0, p90_cm = 0, rotation_deg = 0;
-};
-
 // A training whose checkpoint a run evaluated, read from the done.json beside the checkpoint (sweeps and
 // `run` write one per training job); per task, and "all", the errors on its training and validation
 // samples (validation only when the plan had val demos).
@@ -100,7 +95,7 @@ struct TrainingSummary {
   std::string job, method, setting;
   int steps = 0, samples = 0;
   double ms_per_step = 0;
-  std::map<std::string, KeyframeFigures> train, validation;
+  std::map<std::string, policy::KeyframeErrors> train, validation;  // per task, as policy/probe.h gives them
 };
 
 struct Report {

@@ -387,14 +387,7 @@ void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::
     // the last probe's keyframe errors per task, training and validation samples
     auto errors = [](const std::vector<policy::KeyframeErrors>& list) {
       json j = json::object();
-      for (const auto& e : list) {
-        j[e.task] = {{"samples", e.samples},
-                     {"position_median_cm", e.position_median_cm},
-                     {"position_p90_cm", e.position_p90_cm},
-                     {"rotation_median_deg", e.rotation_median_deg},
-                     {"open_accuracy", e.open_accuracy},
-                     {"iterations_mean", e.iterations_mean}};
-      }
+      for (const auto& e : list) j[e.task] = policy::to_json(e);
       return j;
     };
     if (!r.train_errors.empty()) done["train_errors"] = errors(r.train_errors);

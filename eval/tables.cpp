@@ -319,10 +319,10 @@ Grid training_grid(const Report& report) {
     for (const auto& [task, f] : t.validation) tasks.insert(task);
   }
   g.align = "l";
-  auto cell = [](const std::map<std::string, KeyframeFigures>& m, const std::string& task) -> GridCell {
+  auto cell = [](const std::map<std::string, policy::KeyframeErrors>& m, const std::string& task) -> GridCell {
     const auto it = m.find(task);
     if (it == m.end()) return {kDash};
-    return {fixed(it->second.median_cm, 2) + " (" + fixed(it->second.p90_cm, 1) + ")"};
+    return {fixed(it->second.position_median_cm, 2) + " (" + fixed(it->second.position_p90_cm, 1) + ")"};
   };
   std::vector<std::string> order;
   for (const auto& task : tasks)

@@ -190,15 +190,20 @@ Encoded EncoderImpl::forward(const Batch& b) {
   torch::Tensor f = torch::relu(g1(c1(x)));
   const torch::Tensor f2 = torch::relu(g2(c2(f)));  // [B*C, 32, S/4, S/4]
   f = c3(f2);                                       // [B*C, W, S/8, S/8]
-  const int64_t W = f.size(1), T = f.size(2) * f.size(3);
-  Encoded e;
-  e.scene =
-      (f.view({B, C, W, T}).permute({0, 1, 3, 2}) + camera_embed.view({1, C, 1, W})).reshape({B, C * T, W});
-  // each token's position: the mean point of its patch
-  auto points = [&](int64_t stride, int64_t n) {
+  const int64_t W = f.size(1);
+  // a feature map [B*C, W, h, w] as tokens [B, C*h*w, W], each with its camera's embedding
+  auto tokens = [&](const torch::Tensor& m) {
+    const int64_t n = m.size(2) * m.size(3);
+    return (m.view({B, C, W, n}).permute({0, 1, 3, 2}) + camera_embed.view({1, C, 1, W})).reshape({B, C * n, W});
+  };
+  // each token's position: the mean point of its stride x stride patch
+  auto points = [&](int64_t stride) {
+    const int64_t n = (S / stride) * (S / stride);
     return F::avg_pool2d(xyz, F::AvgPool2dFuncOptions(stride)).view({B, C, 3, n}).permute({0, 1, 3, 2}).reshape({B, C * n, 3});
   };
-  e.scene_pos = points(8, T);
+  Encoded e;
+  e.scene = tokens(f);
+  e.scene_pos = points(8);
   e.scene_rotary = rotary_tables(e.scene_pos, head_width, wavelengths);
   const torch::Tensor lang = words(b.words) + word_pos.unsqueeze(0);
   const torch::Tensor hist = proprio(without_xy(b.history, equivariant));
@@ -209,12 +214,8 @@ Encoded EncoderImpl::forward(const Batch& b) {
     // a 4-px grid: the second convolution's features plus those of the token each point lies in
     const torch::Tensor up = F::interpolate(
         f, F::InterpolateFuncOptions().scale_factor(std::vector<double>{2.0, 2.0}).mode(torch::kNearest));
-    const torch::Tensor g = fine(f2) + up;  // [B*C, W, S/4, S/4]
-    const int64_t T4 = g.size(2) * g.size(3);
-    const torch::Tensor tokens =
-        (g.view({B, C, W, T4}).permute({0, 1, 3, 2}) + camera_embed.view({1, C, 1, W})).reshape({B, C * T4, W});
-    e.anchor = tokens;
-    e.anchor_pos = points(4, T4);
+    e.anchor = tokens(fine(f2) + up);  // [B*C, W, S/4, S/4] as tokens
+    e.anchor_pos = points(4);
   } else {
     e.anchor = e.scene;
     e.anchor_pos = e.scene_pos;
@@ -261,6 +262,20 @@ AnchorReadoutImpl::Out AnchorReadoutImpl::forward(const torch::Tensor& h, const 
   return o;
 }
 
+namespace {
+
+// the heads over the last fusion layer's query h: the action (its position from the anchored readout
+// when there is one, which also gives the query the other heads read) and the gripper logits
+std::pair<torch::Tensor, torch::Tensor> action_heads(const torch::Tensor& h, const Encoded& e, AnchorReadout anchor,
+                                                     torch::nn::Linear eps_out, torch::nn::Linear grip_out,
+                                                     torch::Tensor* anchor_logits) {
+  if (!anchor) return {eps_out(h), grip_out(h)};
+  const AnchorReadout::Impl::Out r = anchor->forward(h, e, anchor_logits);
+  return {torch::cat({r.position, eps_out(r.h).narrow(2, 3, kActionDim - 3)}, 2), grip_out(r.h)};
+}
+
+}  // namespace
+
 TudpNetImpl::TudpNetImpl(const ModelConfig& c, int vocabulary_size) {
   encoder = register_module("encoder", Encoder(c, vocabulary_size));
   eps_fusion = register_module("eps_fusion", Fusion(c));
@@ -273,10 +288,7 @@ TudpNetImpl::TudpNetImpl(const ModelConfig& c, int vocabulary_size) {
 
 std::pair<torch::Tensor, torch::Tensor> TudpNetImpl::field(const Encoded& e, const torch::Tensor& y,
                                                            torch::Tensor* anchor_logits) {
-  torch::Tensor h = eps_fusion(y, e, torch::Tensor());
-  if (!anchor) return {eps_out(h), grip_out(h)};
-  const AnchorReadout::Impl::Out r = anchor->forward(h, e, anchor_logits);
-  return {torch::cat({r.position, eps_out(r.h).narrow(2, 3, kActionDim - 3)}, 2), grip_out(r.h)};
+  return action_heads(eps_fusion(y, e, torch::Tensor()), e, anchor, eps_out, grip_out, anchor_logits);
 }
 
 torch::Tensor TudpNetImpl::score_logits(const Encoded& e, const torch::Tensor& y) {
@@ -301,10 +313,7 @@ std::pair<torch::Tensor, torch::Tensor> DdpmNetImpl::forward(const Encoded& e, c
   const torch::Tensor a = t.to(y.dtype()).unsqueeze(-1) * freq;
   const torch::Tensor emb = torch::cat({torch::sin(a), torch::cos(a)}, -1);
   const torch::Tensor film = t2(torch::silu(t1(emb)));
-  const torch::Tensor h = fusion(y, e, film);
-  if (!anchor) return {eps_out(h), grip_out(h)};
-  const AnchorReadout::Impl::Out r = anchor->forward(h, e, anchor_logits);
-  return {torch::cat({r.position, eps_out(r.h).narrow(2, 3, kActionDim - 3)}, 2), grip_out(r.h)};
+  return action_heads(fusion(y, e, film), e, anchor, eps_out, grip_out, anchor_logits);
 }
 
 }  // namespace tudp::policy::nn

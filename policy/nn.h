@@ -48,9 +48,10 @@ struct Encoded {
   Rotary scene_rotary;        // of scene_pos, for the head width
   torch::Tensor context;      // [B, Lc, W] instruction words and history
   torch::Tensor context_pad;  // [B, Lc] bool, true = padding
-  // what an anchored position readout chooses among: the scene tokens and the past keyframe poses
-  torch::Tensor anchor;      // [B, N + H, W] features
-  torch::Tensor anchor_pos;  // [B, N + H, 3] normalised positions
+  // what an anchored position readout chooses among: the scene tokens (or, with anchor_stride 4, the
+  // finer grid) and, with history_anchors, the past keyframe poses
+  torch::Tensor anchor;      // [B, A, W] features
+  torch::Tensor anchor_pos;  // [B, A, 3] normalised positions
   bool equivariant = false;  // ModelConfig::equivariant: embeddings see no x and y
 };
 

@@ -143,4 +143,27 @@ std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,
   return out;
 }
 
+nlohmann::json to_json(const KeyframeErrors& e) {
+  return {{"samples", e.samples},
+          {"position_median_cm", e.position_median_cm},
+          {"position_p90_cm", e.position_p90_cm},
+          {"rotation_median_deg", e.rotation_median_deg},
+          {"open_accuracy", e.open_accuracy},
+          {"collide_accuracy", e.collide_accuracy},
+          {"iterations_mean", e.iterations_mean}};
+}
+
+KeyframeErrors keyframe_errors_from_json(const std::string& task, const nlohmann::json& j) {
+  KeyframeErrors e;
+  e.task = task;
+  e.samples = j.value("samples", 0);
+  e.position_median_cm = j.value("position_median_cm", 0.0);
+  e.position_p90_cm = j.value("position_p90_cm", 0.0);
+  e.rotation_median_deg = j.value("rotation_median_deg", 0.0);
+  e.open_accuracy = j.value("open_accuracy", 0.0);
+  e.collide_accuracy = j.value("collide_accuracy", 0.0);
+  e.iterations_mean = j.value("iterations_mean", 0.0);
+  return e;
+}
+
 }  // namespace tudp::policy

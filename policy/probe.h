@@ -39,6 +39,11 @@ struct KeyframeErrors {
   double iterations_mean = 0;
 };
 
+// One task's figures as JSON, the task's name left out: what done.json and `probe --json` hold.
+nlohmann::json to_json(const KeyframeErrors& e);
+// The figures to_json wrote, named `task` (a missing field reads as 0).
+KeyframeErrors keyframe_errors_from_json(const std::string& task, const nlohmann::json& j);
+
 // Per task (sorted by name) and then "all"; `predicted` is parallel to `samples`.
 std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,
                                             const std::vector<PolicyOutput>& predicted);

@@ -264,20 +264,18 @@ json read_checkpoint_meta(const fs::path& path) {
 
 json checkpoint_config(const json& meta) {
   json c = meta.at("config");
-  auto default_to = [&](const char* section, const char* key, const char* value) {
+  auto default_to = [&](const char* section, const char* key, const json& value) {
     if (c.contains(section) && c[section].is_object() && !c[section].contains(key)) c[section][key] = value;
   };
   default_to("tudp", "field_output", "direct");
   default_to("model", "position_readout", "absolute");
-  if (c.contains("model") && c["model"].is_object() && !c["model"].contains("equivariant")) c["model"]["equivariant"] = false;
+  default_to("model", "equivariant", false);
   default_to("ddpm", "prediction", "epsilon");
   default_to("model", "geometry", "xyz");
-  if (c.contains("model") && c["model"].is_object()) {
-    if (!c["model"].contains("rotary_wavelengths")) c["model"]["rotary_wavelengths"] = json::array({2.0, 200.0});
-    if (!c["model"].contains("anchor_stride")) c["model"]["anchor_stride"] = 8;
-    if (!c["model"].contains("history_anchors")) c["model"]["history_anchors"] = true;
-    if (!c["model"].contains("anchor_features")) c["model"]["anchor_features"] = false;
-  }
+  default_to("model", "rotary_wavelengths", json::array({2.0, 200.0}));
+  default_to("model", "anchor_stride", 8);
+  default_to("model", "history_anchors", true);
+  default_to("model", "anchor_features", false);
   return c;
 }
 

@@ -59,14 +59,9 @@ int run_probe(const ProbeArgs& a) {
   if (a.as_json) {
     nlohmann::json j = {{"checkpoint", a.checkpoint}, {"data", a.data}, {"episodes", episodes}, {"tasks", nlohmann::json::array()}};
     for (const auto& e : errors) {
-      j["tasks"].push_back({{"task", e.task},
-                            {"samples", e.samples},
-                            {"position_median_cm", e.position_median_cm},
-                            {"position_p90_cm", e.position_p90_cm},
-                            {"rotation_median_deg", e.rotation_median_deg},
-                            {"open_accuracy", e.open_accuracy},
-                            {"collide_accuracy", e.collide_accuracy},
-                            {"iterations_mean", e.iterations_mean}});
+      nlohmann::json t = policy::to_json(e);
+      t["task"] = e.task;
+      j["tasks"].push_back(std::move(t));
     }
     std::cout << j.dump(2) << "\n";
     return 0;

@@ -207,8 +207,8 @@ TEST(ReportTest, TrainingErrorsOfTheEvaluatedCheckpoints) {
   const Report report = build_report({run});
   ASSERT_EQ(report.training.size(), 1U);
   EXPECT_EQ(report.training[0].method, "tudp");
-  EXPECT_DOUBLE_EQ(report.training[0].validation.at("open_drawer").median_cm, 1.234);
-  EXPECT_DOUBLE_EQ(report.training[0].train.at("open_drawer").median_cm, 0.25);
+  EXPECT_DOUBLE_EQ(report.training[0].validation.at("open_drawer").position_median_cm, 1.234);
+  EXPECT_DOUBLE_EQ(report.training[0].train.at("open_drawer").position_median_cm, 0.25);
   const Grid g = training_grid(report);
   ASSERT_EQ(g.rows.size(), 2U) << "the task, then all";
   EXPECT_EQ(g.rows[0][0].text, "open_drawer");
