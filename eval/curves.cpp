@@ -5,21 +5,14 @@
 
 #include "eval/plots.h"
 #include "sim/error.h"
+#include "sim/files.h"
 
 namespace tudp::eval {
 namespace fs = std::filesystem;
 
 namespace {
 
-void write_text(const fs::path& file, const std::string& text) {
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << text;
-    if (!out) throw InputError("cannot write '" + file.string() + "'");
-  }
-  fs::rename(tmp, file);
-}
+void write_text(const fs::path& file, const std::string& text) { write_file_atomic(file, text); }
 
 }  // namespace
 

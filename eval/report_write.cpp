@@ -8,6 +8,7 @@
 #include "eval/report.h"
 #include "eval/tables.h"
 #include "sim/error.h"
+#include "sim/files.h"
 
 namespace tudp::eval {
 namespace {
@@ -55,12 +56,7 @@ json row_json(const Row& row) {
           {"failures", failures}};
 }
 
-void write_file(const fs::path& file, const std::string& text) {
-  std::ofstream f(file, std::ios::binary);
-  f << text;
-  f.close();
-  if (!f) throw InputError("cannot write report file '" + file.string() + "'");
-}
+void write_file(const fs::path& file, const std::string& text) { write_file_atomic(file, text); }
 
 // a group name as it may appear in a file name
 std::string file_part(const std::string& s) {

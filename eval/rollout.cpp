@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -16,6 +17,8 @@
 #include "eval/observations.h"
 #include "policy/policy.h"
 #include "sim/error.h"
+#include "sim/files.h"
+#include "sim/progress.h"
 #include "sim/renderer.h"
 #include "tasks/dataset.h"
 #include "tasks/env.h"
@@ -181,6 +184,48 @@ int count_lines(const fs::path& file) {
   return n;
 }
 
+// A run directory holds one configuration: its records mean what its config.json says. More tasks,
+// episodes or repeats extend a run (the config written back holds the union of the tasks and the
+// larger counts); any other difference (another policy, setting, step limit, seed, ...) is refused
+// with the keys named, before anything is written. Keys an older config.json lacks are not compared.
+json merged_config(const fs::path& file, json mine) {
+  if (!fs::exists(file)) return mine;
+  json theirs;
+  try {
+    std::ifstream in(file);
+    theirs = json::parse(in);
+  } catch (const json::exception&) {
+    throw InputError("run directory '" + file.parent_path().string() +
+                     "' has a corrupt config.json; choose another --out or remove it");
+  }
+  std::string differ;
+  for (const auto& [key, value] : mine.items()) {
+    if (key == "tasks" || key == "episodes" || key == "repeats" || !theirs.contains(key)) continue;
+    if (theirs[key] != value) {
+      differ += (differ.empty() ? "" : ", ") + key + " (" + theirs[key].dump() + " there, " + value.dump() + " now)";
+    }
+  }
+  if (!differ.empty()) {
+    throw InputError("run directory '" + file.parent_path().string() + "' holds another evaluation: " + differ +
+                     "; choose another --out or remove it");
+  }
+  if (theirs.contains("tasks") && theirs["tasks"].is_array()) {
+    std::vector<std::string> tasks = mine["tasks"].get<std::vector<std::string>>();
+    for (const auto& t : theirs["tasks"]) {
+      if (t.is_string() && std::find(tasks.begin(), tasks.end(), t.get<std::string>()) == tasks.end()) {
+        tasks.push_back(t.get<std::string>());
+      }
+    }
+    mine["tasks"] = tasks;
+  }
+  for (const char* key : {"episodes", "repeats"}) {
+    if (theirs.contains(key) && theirs[key].is_number_integer()) {
+      mine[key] = std::max(mine[key].get<int>(), theirs[key].get<int>());
+    }
+  }
+  return mine;
+}
+
 }  // namespace
 
 std::vector<std::string> setting_cameras(const std::string& setting) {
@@ -209,7 +254,24 @@ EvalSummary run_evaluation(const EvalOptions& o) {
                        " camera(s); the " + o.setting + " setting gives " + std::to_string(want.size()));
     }
   }
-  fs::create_directories(o.out);
+  json cfg = {{"policy", o.policy},
+              {"method", method},
+              {"tasks", o.tasks},
+              {"setting", o.setting},
+              {"episodes", o.episodes},
+              {"repeats", o.repeats},
+              {"max_steps", o.max_steps},
+              {"iterations", o.iterations},
+              {"early_termination", o.early_termination},
+              {"base_seed", o.base_seed.value},
+              {"split", tasks::to_string(o.split)},
+              {"label", o.label},
+              {"group", o.group},
+              {"params", o.params},
+              // PROTOCOL.md: an unreachable target or a failed plan ends the episode (PerAct)
+              {"failed_step", "ends the episode"}};
+  cfg = merged_config(o.out / "config.json", cfg);
+  create_output_directory(o.out, "run directory (--out)");
   const fs::path records = o.out / "episodes.jsonl";
   // resume: every recorded episode is skipped; a corrupt line is reported and its episode rerun
   std::set<RecordKey> done;
@@ -234,27 +296,10 @@ EvalSummary run_evaluation(const EvalOptions& o) {
       }
     }
   }
-  {
-    json cfg = {{"policy", o.policy},
-                {"method", method},
-                {"tasks", o.tasks},
-                {"setting", o.setting},
-                {"episodes", o.episodes},
-                {"repeats", o.repeats},
-                {"max_steps", o.max_steps},
-                {"iterations", o.iterations},
-                {"early_termination", o.early_termination},
-                {"base_seed", o.base_seed.value},
-                {"split", tasks::to_string(o.split)},
-                {"label", o.label},
-                {"group", o.group},
-                {"params", o.params},
-                // PROTOCOL.md: an unreachable target or a failed plan ends the episode (PerAct)
-                {"failed_step", "ends the episode"}};
-    std::ofstream(o.out / "config.json") << cfg.dump(2) << "\n";
-  }
+  write_file_atomic(o.out / "config.json", cfg.dump(2) + "\n");
   const auto t0 = Clock::now();
   const int total = static_cast<int>(jobs.size()) + s.recorded_before;
+  Progress progress("eval", "episodes", total, s.recorded_before, progress_options(o.progress));
   std::vector<Job> round = jobs;
   while (!round.empty()) {
     const int workers = std::min<int>(o.workers, static_cast<int>(round.size()));
@@ -280,14 +325,7 @@ EvalSummary run_evaluation(const EvalOptions& o) {
         --running;
         continue;
       }
-      if (o.progress) {
-        const int n = count_lines(records);
-        const double el = std::chrono::duration<double>(Clock::now() - t0).count();
-        const double rate = (n - s.recorded_before) / std::max(el, 1e-9);
-        std::fprintf(stderr, "\reval %d/%d episodes  %.2f/min  ETA %.0fs   ", n, total, 60 * rate,
-                     rate > 0 ? (total - n) / rate : 0.0);
-        std::fflush(stderr);
-      }
+      if (progress.mode() != ProgressMode::kQuiet) progress.update(count_lines(records));
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
     // what did not finish: a crashed worker's episode is a physics fault, the rest run again
@@ -310,7 +348,8 @@ EvalSummary run_evaluation(const EvalOptions& o) {
       throw InputError("evaluation workers exited without progress (see above)");
     round = next;
   }
-  if (o.progress) std::fprintf(stderr, "\n");
+  progress.update(count_lines(records));
+  progress.finish();
   for (const auto& r : read_records(records).records) {
     ++s.episodes;
     s.successes += r.success ? 1 : 0;

@@ -14,6 +14,7 @@
 #include "policy/config.h"
 #include "policy/train.h"
 #include "sim/error.h"
+#include "sim/files.h"
 #include "tasks/generate.h"
 #include "tasks/registry.h"
 
@@ -392,7 +393,7 @@ void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::
     };
     if (!r.train_errors.empty()) done["train_errors"] = errors(r.train_errors);
     if (!r.validation_errors.empty()) done["validation_errors"] = errors(r.validation_errors);
-    std::ofstream(report_file(out, job)) << done.dump(2) << "\n";
+    write_file_atomic(report_file(out, job), done.dump(2) + "\n");
     return;
   }
   const EvalJob& job = jobs.eval[index];
@@ -433,14 +434,14 @@ std::vector<fs::path> eval_runs(const fs::path& out, const Jobs& jobs) {
 std::vector<fs::path> write_slurm(const Plan& plan, const Jobs& jobs, const fs::path& plan_file, const fs::path& out,
                                   const fs::path& binary) {
   const fs::path dir = out / "slurm";
-  fs::create_directories(dir / "logs");
+  create_output_directory(dir / "logs", "Slurm directory");
   std::vector<fs::path> files;
   const fs::path abs_out = fs::absolute(out), abs_plan = fs::absolute(plan_file), abs_bin = fs::absolute(binary);
   for (Stage s : {Stage::kData, Stage::kTrain, Stage::kEval}) {
     const int n = jobs.count(s);
     if (n == 0) continue;
     const fs::path f = dir / (std::string(stage_name(s)) + ".sbatch");
-    std::ofstream o(f);
+    std::ostringstream o;
     o << "#!/bin/bash\n"
       << "# " << stage_name(s) << " stage of plan '" << plan.name << "': " << n << " job(s), written by tudp-bench sweep --emit-slurm\n"
       << "#SBATCH --job-name=tudp-" << slug(plan.name) << "-" << stage_name(s) << "\n"
@@ -452,11 +453,12 @@ std::vector<fs::path> write_slurm(const Plan& plan, const Jobs& jobs, const fs::
       << "export OPENBLAS_NUM_THREADS=1\n"
       << "exec '" << abs_bin.string() << "' sweep '" << abs_plan.string() << "' --out '" << abs_out.string()
       << "' --stage " << stage_name(s) << " --job \"${SLURM_ARRAY_TASK_ID}\"\n";
+    write_file_atomic(f, o.str());
     files.push_back(f);
   }
   const fs::path submit = dir / "submit.sh";
   {
-    std::ofstream o(submit);
+    std::ostringstream o;
     o << "#!/bin/bash\n"
       << "# Submits the stages of plan '" << plan.name << "' as Slurm job arrays, each after the last succeeded.\n"
       << "# Afterwards: tudp-bench report " << (abs_out / "eval").string() << "/* --out " << (abs_out / "report").string() << "\n"
@@ -470,6 +472,7 @@ std::vector<fs::path> write_slurm(const Plan& plan, const Jobs& jobs, const fs::
         << "echo \"submitted the " << n << " stage: job ${" << n << "}\"\n"
         << "after=${" << n << "}\n";
     }
+    write_file_atomic(submit, o.str());
   }
   fs::permissions(submit, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add);
   files.push_back(submit);

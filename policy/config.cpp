@@ -2,6 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
+#include <limits>
+#include <regex>
+
 #include "sim/error.h"
 
 namespace tudp::policy {
@@ -13,7 +17,34 @@ json vec3(const sim::Vec3& v) {
   return json::array({v.x(), v.y(), v.z()});
 }
 
-// YAML to JSON, scalars typed as YAML would read them
+// A plain (unquoted, untagged) YAML scalar typed as YAML 1.2's core schema types it: null (~, null,
+// empty), a boolean, an integer (decimal, 0x hex, 0o octal), a float (.5, 1e3, .inf, -.inf, .nan),
+// else a string
+json plain_scalar(const std::string& s) {
+  static const std::regex null_re("~|null|Null|NULL|");
+  static const std::regex true_re("true|True|TRUE"), false_re("false|False|FALSE");
+  static const std::regex int_re("[-+]?[0-9]+"), hex_re("0x[0-9a-fA-F]+"), oct_re("0o[0-7]+");
+  static const std::regex float_re("[-+]?(\\.[0-9]+|[0-9]+(\\.[0-9]*)?)([eE][-+]?[0-9]+)?");
+  static const std::regex inf_re("[-+]?\\.(inf|Inf|INF)"), nan_re("\\.(nan|NaN|NAN)");
+  if (std::regex_match(s, null_re)) return nullptr;
+  if (std::regex_match(s, true_re)) return true;
+  if (std::regex_match(s, false_re)) return false;
+  try {
+    if (std::regex_match(s, int_re)) return std::stoll(s);
+    if (std::regex_match(s, hex_re)) return std::stoll(s.substr(2), nullptr, 16);
+    if (std::regex_match(s, oct_re)) return std::stoll(s.substr(2), nullptr, 8);
+  } catch (const std::out_of_range&) {
+    return std::stod(s.rfind("0", 0) == 0 && s.size() > 1 && !std::isdigit(static_cast<unsigned char>(s[1])) ? "inf" : s);
+  }
+  if (std::regex_match(s, float_re)) return std::stod(s);
+  if (std::regex_match(s, inf_re)) return s[0] == '-' ? -std::numeric_limits<double>::infinity()
+                                                      : std::numeric_limits<double>::infinity();
+  if (std::regex_match(s, nan_re)) return std::numeric_limits<double>::quiet_NaN();
+  return s;
+}
+
+// YAML to JSON, scalars typed as YAML types them: a quoted or !!str-tagged scalar is a string, a
+// plain one is typed by plain_scalar
 json yaml_to_json(const YAML::Node& n) {
   switch (n.Type()) {
     case YAML::NodeType::Map: {
@@ -28,19 +59,12 @@ json yaml_to_json(const YAML::Node& n) {
     }
     case YAML::NodeType::Scalar: {
       const std::string s = n.as<std::string>();
-      if (s == "true" || s == "false") return s == "true";
-      try {
-        size_t used = 0;
-        const long long i = std::stoll(s, &used);
-        if (used == s.size()) return i;
-        const double d = std::stod(s, &used);
-        if (used == s.size()) return d;
-      } catch (const std::exception&) {
-      }
-      return s;
+      // "!" is yaml-cpp's tag of a quoted scalar, "?" that of a plain one
+      if (n.Tag() == "!" || n.Tag() == "tag:yaml.org,2002:str") return s;
+      return plain_scalar(s);
     }
     default:
-      return nullptr;
+      return nullptr;  // ~, null and an empty value
   }
 }
 
@@ -107,7 +131,9 @@ json to_json(const PolicyConfig& c) {
         {"anchor_stride", c.model.anchor_stride},
         {"geometry", c.model.geometry},
         {"history_anchors", c.model.history_anchors},
-        {"anchor_features", c.model.anchor_features}}},
+        {"anchor_features", c.model.anchor_features},
+        {"anchor_window", c.model.anchor_window},
+        {"anchors_in_workspace", c.model.anchors_in_workspace}}},
       {"tudp",
        {{"sigma", c.tudp.sigma},
         {"velocity_limit", c.tudp.velocity_limit},
@@ -186,6 +212,8 @@ PolicyConfig config_from_json(const json& j, const std::string& source) {
   c.model.geometry = get<std::string>(m, "geometry");
   c.model.history_anchors = get<bool>(m, "history_anchors");
   c.model.anchor_features = get<bool>(m, "anchor_features");
+  c.model.anchor_window = get<double>(m, "anchor_window");
+  c.model.anchors_in_workspace = get<bool>(m, "anchors_in_workspace");
   const json& t = full["tudp"];
   c.tudp.sigma = get<double>(t, "sigma");
   c.tudp.velocity_limit = get<double>(t, "velocity_limit");
@@ -300,6 +328,7 @@ void validate(const PolicyConfig& c, const std::string& source) {
   need(c.model.rotary_wavelengths.size() == 2 && c.model.rotary_wavelengths[0] > 0 &&
            c.model.rotary_wavelengths[1] > 0,
        "model.rotary_wavelengths must be two positive numbers (the first and the last wavelength)");
+  need(c.model.anchor_window >= 0, "model.anchor_window must be >= 0 (0 = off)");
   need(c.model.anchor_stride == 4 || c.model.anchor_stride == 8, "model.anchor_stride must be 4 or 8");
   need(c.model.geometry == "xyz" || c.model.geometry == "normals", "model.geometry must be xyz or normals");
   need(c.ddpm.prediction == "epsilon" || c.ddpm.prediction == "sample", "ddpm.prediction must be epsilon or sample");

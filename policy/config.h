@@ -75,6 +75,15 @@ struct ModelConfig {
   // that the rotation can follow the chosen surface (which way the chest faces) rather than be
   // inferred from the query's own attention
   bool anchor_features = true;
+  // The anchored readout's window (normalised units; 0.1 = 5 cm; 0 = off): the position and the read
+  // features are the attention-weighted mean over the anchors within this distance of the most attended
+  // one, not over all of them. A softmax spread over two handles, or over a whole chest, averages to a
+  // point between them that is no anchor at all; within the window the mean stays on one surface
+  double anchor_window = 0.0;
+  // Whether only the scene points inside the normalisation workspace (|x| <= 1 on every axis) are
+  // anchors. Pixels that hit nothing or lie far off are clamped to +-3 units; a softmax that puts a
+  // little weight on such points can reach any position, which stays where it is when the scene moves
+  bool anchors_in_workspace = false;
 };
 
 struct TudpConfig {

@@ -160,6 +160,7 @@ EncoderImpl::EncoderImpl(const ModelConfig& c, int vocabulary_size)
       normals(c.geometry == "normals"),
       anchor_stride(c.anchor_stride),
       history_anchors(c.history_anchors),
+      anchors_in_workspace(c.anchors_in_workspace),
       wavelengths(c.rotary_wavelengths) {
   const int w = c.width;
   c1 = register_module("c1", torch::nn::Conv2d(torch::nn::Conv2dOptions(6, 16, 3).stride(2).padding(1)));
@@ -220,15 +221,20 @@ Encoded EncoderImpl::forward(const Batch& b) {
     e.anchor = e.scene;
     e.anchor_pos = e.scene_pos;
   }
+  if (anchors_in_workspace) e.anchor_off = (e.anchor_pos.abs() > 1.0).any(-1);
   if (history_anchors) {
     e.anchor = torch::cat({e.anchor, hist}, 1);
     e.anchor_pos = torch::cat({e.anchor_pos, b.history.narrow(2, 0, 3)}, 1);
+    if (e.anchor_off.defined()) {
+      e.anchor_off = torch::cat({e.anchor_off, torch::zeros({B, b.history.size(1)}, e.anchor_off.options())}, 1);
+    }
   }
   e.equivariant = equivariant;
   return e;
 }
 
-AnchorReadoutImpl::AnchorReadoutImpl(int width, double offset_scale, bool read_features) : scale(offset_scale) {
+AnchorReadoutImpl::AnchorReadoutImpl(int width, double offset_scale, bool read_features, double window_)
+    : scale(offset_scale), window(window_) {
   if (read_features) read = register_module("read", torch::nn::Linear(width, width));
   wq = register_module("wq", torch::nn::Linear(width, width));
   wk = register_module("wk", torch::nn::Linear(width, width));
@@ -251,9 +257,21 @@ AnchorReadoutImpl::Out AnchorReadoutImpl::forward(const torch::Tensor& h, const 
   // each anchor's key from its feature and its position, so that a query can prefer "the lowest
   // handle" as well as "a handle"
   const torch::Tensor k = wk(e.anchor) + pos2(torch::gelu(pos1(without_xy(e.anchor_pos, e.equivariant))));
-  const torch::Tensor logits =
+  torch::Tensor logits =
       torch::matmul(wq(h), k.transpose(1, 2)) / std::sqrt(static_cast<double>(h.size(2)));  // [B, M, A]
-  const torch::Tensor weights = torch::softmax(logits, -1);
+  if (e.anchor_off.defined()) logits = logits.masked_fill(e.anchor_off.unsqueeze(1), -1e9);
+  torch::Tensor weights;
+  if (window > 0) {
+    // the anchors within the window of each query's most attended one
+    const int64_t B = logits.size(0), M = logits.size(1);
+    const torch::Tensor top = logits.argmax(-1);  // [B, M]
+    const torch::Tensor rows = torch::arange(B, top.options()).unsqueeze(1).expand({B, M});
+    const torch::Tensor centre = e.anchor_pos.index({rows, top});  // [B, M, 3]
+    const torch::Tensor d2 = (e.anchor_pos.unsqueeze(1) - centre.unsqueeze(2)).pow(2).sum(-1);  // [B, M, A]
+    weights = torch::softmax(logits.masked_fill(d2 > window * window, -1e9), -1);
+  } else {
+    weights = torch::softmax(logits, -1);
+  }
   const torch::Tensor point = torch::matmul(weights, e.anchor_pos);  // [B, M, 3]
   if (out_logits) *out_logits = logits;
   Out o;
@@ -283,7 +301,7 @@ TudpNetImpl::TudpNetImpl(const ModelConfig& c, int vocabulary_size) {
   eps_out = register_module("eps_out", torch::nn::Linear(c.width, kActionDim));
   grip_out = register_module("grip_out", torch::nn::Linear(c.width, 2));
   score_out = register_module("score_out", torch::nn::Linear(c.width, 1));
-  if (c.position_readout == "anchored") anchor = register_module("anchor", AnchorReadout(c.width, c.offset_scale, c.anchor_features));
+  if (c.position_readout == "anchored") anchor = register_module("anchor", AnchorReadout(c.width, c.offset_scale, c.anchor_features, c.anchor_window));
 }
 
 std::pair<torch::Tensor, torch::Tensor> TudpNetImpl::field(const Encoded& e, const torch::Tensor& y,
@@ -302,7 +320,7 @@ DdpmNetImpl::DdpmNetImpl(const ModelConfig& c, int vocabulary_size) : width(c.wi
   t2 = register_module("t2", torch::nn::Linear(c.width, 2 * c.width));
   eps_out = register_module("eps_out", torch::nn::Linear(c.width, kActionDim));
   grip_out = register_module("grip_out", torch::nn::Linear(c.width, 2));
-  if (c.position_readout == "anchored") anchor = register_module("anchor", AnchorReadout(c.width, c.offset_scale, c.anchor_features));
+  if (c.position_readout == "anchored") anchor = register_module("anchor", AnchorReadout(c.width, c.offset_scale, c.anchor_features, c.anchor_window));
 }
 
 std::pair<torch::Tensor, torch::Tensor> DdpmNetImpl::forward(const Encoded& e, const torch::Tensor& y,

@@ -52,6 +52,7 @@ struct Encoded {
   // finer grid) and, with history_anchors, the past keyframe poses
   torch::Tensor anchor;      // [B, A, W] features
   torch::Tensor anchor_pos;  // [B, A, 3] normalised positions
+  torch::Tensor anchor_off;  // [B, A] bool, true = not to be chosen (anchors_in_workspace); or undefined
   bool equivariant = false;  // ModelConfig::equivariant: embeddings see no x and y
 };
 
@@ -68,8 +69,10 @@ torch::Tensor without_xy(const torch::Tensor& x, bool on);
 // mean of the anchors' positions plus offset_scale tanh(offset(h)).
 // With read_features (ModelConfig::anchor_features), the chosen anchors' mean feature is added to h
 // (through `read`) before the offset, and the sum is what the other heads take.
+// With a window (ModelConfig::anchor_window), both means run over the anchors within `window` of the
+// query's most attended anchor.
 struct AnchorReadoutImpl : torch::nn::Module {
-  AnchorReadoutImpl(int width, double offset_scale, bool read_features = false);
+  AnchorReadoutImpl(int width, double offset_scale, bool read_features = false, double window = 0.0);
   struct Out {
     torch::Tensor position;  // [B, M, 3]
     torch::Tensor h;         // [B, M, W]: the query the other heads read
@@ -78,6 +81,7 @@ struct AnchorReadoutImpl : torch::nn::Module {
   Out forward(const torch::Tensor& h, const Encoded& e, torch::Tensor* logits = nullptr);
   torch::nn::Linear wq{nullptr}, wk{nullptr}, pos1{nullptr}, pos2{nullptr}, offset{nullptr}, read{nullptr};
   double scale;
+  double window;  // ModelConfig::anchor_window; 0 = the mean over every anchor
 };
 TORCH_MODULE(AnchorReadout);
 
@@ -139,6 +143,7 @@ struct EncoderImpl : torch::nn::Module {
   bool normals;
   int anchor_stride;
   bool history_anchors;
+  bool anchors_in_workspace;
   std::vector<double> wavelengths;
 };
 TORCH_MODULE(Encoder);

@@ -10,6 +10,8 @@
 #include "policy/torch_runtime.h"
 #include "policy/trainer.h"
 #include "sim/error.h"
+#include "sim/files.h"
+#include "sim/progress.h"
 
 namespace tudp::policy {
 namespace fs = std::filesystem;
@@ -74,7 +76,7 @@ void truncate_csv(const fs::path& path, int step) {
     kept += line + "\n";
   }
   in.close();
-  std::ofstream(path) << kept;
+  write_file_atomic(path, kept);
 }
 
 // the rows of step k: drawn uniformly from one generator per step, so any step can be reproduced
@@ -85,15 +87,12 @@ torch::Tensor batch_rows(int64_t n, int batch, std::uint64_t seed, int step) {
   return torch::tensor(rows, torch::kLong);
 }
 
-void draw(int step, int steps, const StepLosses& l, double samples_per_s, double eta_s) {
-  const int width = 24, filled = width * step / std::max(1, steps);
-  std::fprintf(stderr,
-               "\rtrain [%s%s] %d/%d loss %.4f (phase %d: score %.4f noise %.4f gripper %.4f) %.0f samples/s "
-               "ETA %.0fs  ",
-               std::string(static_cast<size_t>(filled), '#').c_str(),
-               std::string(static_cast<size_t>(width - filled), '.').c_str(), step, steps, l.total, l.phase,
-               l.score, l.noise, l.gripper, samples_per_s, eta_s);
-  std::fflush(stderr);
+// the losses of a step, for the progress line
+std::string losses_text(const StepLosses& l, double samples_per_s) {
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "loss %.4f (phase %d: score %.4f noise %.4f gripper %.4f)  %.0f samples/s", l.total,
+                l.phase, l.score, l.noise, l.gripper, samples_per_s);
+  return buf;
 }
 
 }  // namespace
@@ -104,7 +103,7 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   if (samples.empty()) throw InputError("no training samples (is the dataset empty?)");
   prepare_cpu_runtime(config.train.threads);
   const torch::Device device = choose_device(config.train.device);
-  fs::create_directories(options.out);
+  create_output_directory(options.out, "training directory (--out)");
   const nn::Batch data = whole_dataset(samples, vocabulary, config.model);
 
   Trainer trainer(config, vocabulary.size(), device);
@@ -145,17 +144,15 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
       kept += line + "\n";
       logged.push_back({static_cast<int>(v[1]), v[2], v[6]});
     }
-    std::ofstream(curve_path) << kept;
+    write_file_atomic(curve_path, kept);
     truncate_csv(probe_path, start);
   } else {
-    std::ofstream(curve_path) << "step,phase,loss,score,noise,gripper,ms,train_pos_cm,val_pos_cm\n";
-    std::ofstream(probe_path) << "step,split,task,samples,position_median_cm,position_p90_cm,rotation_median_deg,"
-                                 "open_accuracy,collide_accuracy,iterations_mean\n";
+    write_file_atomic(curve_path, "step,phase,loss,score,noise,gripper,ms,train_pos_cm,val_pos_cm\n");
+    write_file_atomic(probe_path,
+                      "step,split,task,samples,position_median_cm,position_p90_cm,rotation_median_deg,"
+                      "open_accuracy,collide_accuracy,iterations_mean\n");
   }
-  {
-    std::ofstream cfg(options.out / "config.json");
-    cfg << to_json(config).dump(2) << "\n";
-  }
+  write_file_atomic(options.out / "config.json", to_json(config).dump(2) + "\n");
   std::ofstream curve(curve_path, std::ios::app);
   std::ofstream probe_csv(probe_path, std::ios::app);
 
@@ -187,6 +184,7 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
 
   report.device = device.str();
   const auto t0 = Clock::now();
+  Progress progress("train", "steps", config.train.steps, start, progress_options(options.progress));
   for (int step = start; step < config.train.steps; ++step) {
     const auto s0 = Clock::now();
     const torch::Tensor rows = batch_rows(data.image.size(0), config.train.batch, config.train.seed, step);
@@ -210,16 +208,14 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
       trainer.save(options.out / ("step_" + std::to_string(done) + ".ckpt"), done, vocabulary);
       trainer.save(last, done, vocabulary);
     }
-    if (options.progress) {
+    if (progress.mode() != ProgressMode::kQuiet) {
       const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-      const double rate = (done - start) / std::max(elapsed, 1e-9);
-      draw(done, config.train.steps, l, rate * config.train.batch,
-           (config.train.steps - done) / std::max(rate, 1e-9));
+      progress.update(done, losses_text(l, (done - start) * config.train.batch / std::max(elapsed, 1e-9)));
     }
     ++report.steps;
     if (options.stop_after >= 0 && report.steps >= options.stop_after) break;
   }
-  if (options.progress) std::fprintf(stderr, "\n");
+  progress.finish();
   report.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   if (report.steps > 0) {
     report.ms_per_step = 1000.0 * report.wall_s / report.steps;

@@ -276,6 +276,8 @@ json checkpoint_config(const json& meta) {
   default_to("model", "anchor_stride", 8);
   default_to("model", "history_anchors", true);
   default_to("model", "anchor_features", false);
+  default_to("model", "anchor_window", 0.0);
+  default_to("model", "anchors_in_workspace", false);
   return c;
 }
 

@@ -7,6 +7,7 @@
 #include <set>
 
 #include "sim/error.h"
+#include "sim/files.h"
 #include "sim/renderer.h"
 #include "tasks/image_io.h"
 
@@ -33,12 +34,7 @@ json vec_json(const sim::VecX& v) {
   return json(std::vector<double>(v.data(), v.data() + v.size()));
 }
 
-void write_json(const fs::path& path, const json& j) {
-  std::ofstream f(path);
-  if (!f) throw InputError("cannot write '" + path.string() + "'");
-  f << j.dump(1) << "\n";
-  if (!f) throw InputError("cannot write '" + path.string() + "'");
-}
+void write_json(const fs::path& path, const json& j) { write_file_atomic(path, j.dump(1) + "\n"); }
 
 json read_json(const fs::path& path) {
   std::ifstream f(path);

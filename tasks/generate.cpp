@@ -11,6 +11,8 @@
 #include <thread>
 
 #include "sim/error.h"
+#include "sim/files.h"
+#include "sim/progress.h"
 #include "sim/renderer.h"
 #include "tasks/registry.h"
 
@@ -77,16 +79,6 @@ int count_done(const GenerateOptions& o) {
   return n;
 }
 
-void draw_progress(int done, int total, int start_done, double elapsed_s) {
-  const int width = 30;
-  const int filled = total > 0 ? width * done / total : width;
-  const double rate = elapsed_s > 0 ? (done - start_done) / elapsed_s : 0.0;
-  const double eta = rate > 0 ? (total - done) / rate : 0.0;
-  std::string bar(static_cast<size_t>(filled), '#');
-  bar += std::string(static_cast<size_t>(width - filled), '.');
-  std::fprintf(stderr, "\rdemos [%s] %d/%d  %.2f/s  ETA %.0fs   ", bar.c_str(), done, total, rate, eta);
-  std::fflush(stderr);
-}
 
 }  // namespace
 
@@ -111,7 +103,7 @@ GenerateReport generate_demos(const GenerateOptions& o) {
   GenerateReport report;
   std::vector<Job> pending;
   for (const auto& t : o.tasks) {
-    fs::create_directories(o.out / t);
+    create_output_directory(o.out / t, "dataset directory (--out)");
     // leftovers of a killed run: half-written episodes and work markers
     for (const auto& entry : fs::directory_iterator(o.out / t)) {
       const std::string name = entry.path().filename().string();
@@ -127,6 +119,7 @@ GenerateReport generate_demos(const GenerateOptions& o) {
   }
   const int total = static_cast<int>(o.tasks.size()) * o.episodes;
   const int start_done = total - static_cast<int>(pending.size());
+  Progress progress("demos", "episodes", total, start_done, progress_options(o.progress));
 
   // rounds of workers: a crashed worker's unfinished jobs go to the next round
   std::vector<Job> round = pending;
@@ -158,10 +151,7 @@ GenerateReport generate_demos(const GenerateOptions& o) {
         --running;
         continue;
       }
-      if (o.progress) {
-        draw_progress(count_done(o), total, start_done,
-                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-      }
+      progress.update(count_done(o));
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
     // what did not finish: the episode a crashed worker was on is failed, the rest run again
@@ -181,11 +171,8 @@ GenerateReport generate_demos(const GenerateOptions& o) {
       throw InputError("demo workers exited without progress (see the messages above)");
     round = next;
   }
-  if (o.progress) {
-    draw_progress(count_done(o), total, start_done,
-                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    std::fprintf(stderr, "\n");
-  }
+  progress.update(count_done(o));
+  progress.finish();
 
   // the report, from what is on disk
   for (const Job& j : pending) {

@@ -42,6 +42,7 @@ struct DemosArgs {
   int size = 128;
   std::string cameras = "front,left_shoulder,right_shoulder,wrist";
   int every_nth = 0;
+  bool quiet = false;
 };
 
 tasks::GenerateOptions options_from(const DemosArgs& a) {
@@ -56,6 +57,7 @@ tasks::GenerateOptions options_from(const DemosArgs& a) {
   o.write.cameras = split_list(a.cameras);
   o.write.every_nth = a.every_nth;
   o.urdf = assets_dir() / "panda" / "panda.urdf";
+  o.progress = !a.quiet;
   return o;
 }
 
@@ -175,6 +177,7 @@ void add_demos_command(CLI::App& app, Action& action) {
   add_demo_options(cmd, *a);
   cmd->add_option("--episodes", a->episodes, "episodes per task")->check(CLI::Range(1, 100000));
   cmd->add_option("--out", a->out, "dataset folder")->required();
+  cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
   cmd->callback([&action, a] { action = [a] { return run_demos(*a); }; });
 
   auto* list =

@@ -18,7 +18,7 @@ struct EvalArgs {
   std::string checkpoint, policy, method, tasks = "all", setting = "multi", out, label, group, split = "test";
   int episodes = 25, repeats = 1, iterations = 0, workers = 1, max_steps = 25;
   std::uint64_t seed = 0;
-  bool no_early_termination = false;
+  bool no_early_termination = false, quiet = false;
 };
 
 int run_eval(const EvalArgs& a) {
@@ -49,6 +49,7 @@ int run_eval(const EvalArgs& a) {
   o.label = a.label;
   o.group = a.group;
   if (a.iterations > 0) o.params["iterations"] = a.iterations;
+  o.progress = !a.quiet;
   const eval::EvalSummary s = eval::run_evaluation(o);
   std::cout << s.episodes << " episodes recorded (" << s.recorded_before << " were already), success "
             << (s.episodes > 0 ? 100.0 * s.successes / s.episodes : 0.0) << " %, " << s.episodes_per_min
@@ -149,6 +150,7 @@ void add_eval_command(CLI::App& app, Action& action) {
   cmd->add_option("--iterations", a->iterations, "denoising iterations (N or K; 0 = the checkpoint's)")
       ->check(CLI::Range(0, 100000));
   cmd->add_flag("--no-early-termination", a->no_early_termination, "TUDP: always run N iterations");
+  cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
   cmd->add_option("--max-steps", a->max_steps, "keyframe steps per episode")->check(CLI::Range(1, 1000));
   cmd->add_option("--workers", a->workers, "worker processes")->check(CLI::Range(1, 256));
   cmd->add_option("--seed", a->seed, "the dataset's base seed (test episodes are its test split)");

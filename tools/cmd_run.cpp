@@ -21,6 +21,7 @@
 #include "eval/sweep.h"
 #include "presets.h"
 #include "sim/error.h"
+#include "sim/files.h"
 #include "tools/commands.h"
 
 namespace tudp::tools {
@@ -44,7 +45,7 @@ fs::path urdf_path() { return assets_dir() / "panda" / "panda.urdf"; }
 
 // OUT/plan.yaml holds the plan a run directory belongs to; a different plan is refused, not mixed in
 fs::path claim_run_dir(const eval::Plan& plan, const fs::path& out) {
-  fs::create_directories(out);
+  create_output_directory(out, "run directory (--out)");
   const fs::path file = out / "plan.yaml";
   if (fs::exists(file)) {
     std::ifstream in(file);
@@ -55,9 +56,7 @@ fs::path claim_run_dir(const eval::Plan& plan, const fs::path& out) {
                        " differs from plan " + plan.source + "); choose another --out or remove it");
     return file;
   }
-  const fs::path tmp = out / "plan.yaml.tmp";
-  std::ofstream(tmp) << plan.text;
-  fs::rename(tmp, file);
+  write_file_atomic(file, plan.text);
   return file;
 }
 
@@ -146,8 +145,8 @@ int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& re
                         {"failed_jobs", failed},
                         {"run_dir", out.string()},
                         {"report", report_out.string()}};
-  std::ofstream(out / "summary.json") << summary.dump(2) << "\n";
-  std::ofstream(report_out / "run.json") << summary.dump(2) << "\n";
+  write_file_atomic(out / "summary.json", summary.dump(2) + "\n");
+  write_file_atomic(report_out / "run.json", summary.dump(2) + "\n");
   std::cout << "done in " << summary["wall_s"].get<double>() / 60 << " min; report: "
             << (report_out / "index.html").string() << "\n";
   return failed.empty() ? 0 : 1;

@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 struct TrainArgs {
   std::string data, val, out, method = "tudp", config, tasks;
   int steps = 0, probe_every = -1;
-  bool resume = false;
+  bool resume = false, quiet = false;
 };
 
 std::vector<std::string> names(const std::string& list) {
@@ -48,6 +48,7 @@ int run_train(const TrainArgs& a) {
   policy::TrainOptions o;
   o.out = a.out;
   o.resume = a.resume;
+  o.progress = !a.quiet;
   if (!a.val.empty()) {
     o.validation = eval::load_training_samples(a.val, so, &episodes);
     std::cout << "validating on " << o.validation.size() << " samples from " << episodes << " episodes of "
@@ -111,6 +112,7 @@ void add_train_command(CLI::App& app, Action& action) {
   cmd->add_option("--tasks", a->tasks, "a,b or all (default: every task in the dataset)");
   cmd->add_option("--out", a->out, "run folder: checkpoints, curve.csv, config.json")->required();
   cmd->add_flag("--resume", a->resume, "continue from OUT/last.ckpt");
+  cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
   cmd->add_option("--val", a->val, "a dataset of the val split whose keyframe errors are written to probe.csv");
   cmd->add_option("--probe-every", a->probe_every, "probe the training and val samples every K steps (train.probe_every)")
       ->check(CLI::Range(0, 100000000));

@@ -3,6 +3,8 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <exception>
+#include <string>
 
 #include "sim/error.h"
 #include "tools/commands.h"
@@ -47,10 +49,17 @@ int main(int argc, char** argv) {
     app.exit(e);
     return 2;  // usage error
   }
+  // what it was doing, for the message of anything that escapes
+  std::string doing = "tudp-bench";
+  for (const CLI::App* sub : app.get_subcommands()) doing += " " + sub->get_name();
   try {
     return action ? action() : 2;
   } catch (const tudp::InputError& e) {
-    std::fprintf(stderr, "tudp-bench: error: %s\n", e.what());
+    std::fprintf(stderr, "%s: error: %s\n", doing.c_str(), e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    // a library or system failure (a filesystem error, torch, out of memory): named, never a crash
+    std::fprintf(stderr, "%s: error: %s\n", doing.c_str(), e.what());
     return 1;
   }
 }

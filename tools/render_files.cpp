@@ -6,6 +6,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "sim/error.h"
+#include "sim/files.h"
 
 namespace tudp::tools {
 namespace {
@@ -124,9 +125,7 @@ void write_camera_files(const std::filesystem::path& dir, const sim::CameraSpec&
   };
   if (!camera.link.empty()) j["X_LC"] = pose_json(camera.X_PC);
   const std::string json_path = base + "_camera.json";
-  std::ofstream out(json_path);
-  out << j.dump(2) << "\n";
-  if (!out) throw InputError("cannot write '" + json_path + "'");
+  write_file_atomic(json_path, j.dump(2) + "\n");
 }
 
 }  // namespace tudp::tools

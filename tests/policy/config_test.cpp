@@ -1,0 +1,71 @@
+// The policy config's YAML reader: scalars typed as YAML 1.2's core schema types them, and the
+// overlay on the defaults refusing what does not fit.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "policy/config.h"
+#include "sim/error.h"
+
+namespace tudp::policy {
+namespace {
+
+using nlohmann::json;
+
+TEST(ConfigYamlTest, ScalarsAreTypedAsYamlTypesThem) {
+  const json j = yaml_text_to_json(
+      "quoted: \"10\"\nsingle: 'true'\ntagged: !!str 5\nint: 10\nneg: -3\nhex: 0x1F\noct: 0o17\n"
+      "half: .5\nexp: 1e3\ninf: .inf\nninf: -.inf\nnan: .nan\nnull_word: null\ntilde: ~\nempty:\n"
+      "yes_word: True\nno_word: FALSE\nword: hello\nversion: 1.2.3\nlist: [1, \"2\", ~, .25]\n",
+      "'test.yaml'");
+  EXPECT_EQ(j["quoted"], json("10"));
+  EXPECT_EQ(j["single"], json("true"));
+  EXPECT_EQ(j["tagged"], json("5"));
+  EXPECT_EQ(j["int"], json(10));
+  EXPECT_TRUE(j["int"].is_number_integer());
+  EXPECT_EQ(j["neg"], json(-3));
+  EXPECT_EQ(j["hex"], json(31));
+  EXPECT_EQ(j["oct"], json(15));
+  EXPECT_TRUE(j["half"].is_number_float());
+  EXPECT_DOUBLE_EQ(j["half"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["exp"].get<double>(), 1000.0);
+  EXPECT_TRUE(std::isinf(j["inf"].get<double>()) && j["inf"].get<double>() > 0);
+  EXPECT_TRUE(std::isinf(j["ninf"].get<double>()) && j["ninf"].get<double>() < 0);
+  EXPECT_TRUE(std::isnan(j["nan"].get<double>()));
+  EXPECT_TRUE(j["null_word"].is_null());
+  EXPECT_TRUE(j["tilde"].is_null());
+  EXPECT_TRUE(j["empty"].is_null());
+  EXPECT_EQ(j["yes_word"], json(true));
+  EXPECT_EQ(j["no_word"], json(false));
+  EXPECT_EQ(j["word"], json("hello"));
+  EXPECT_EQ(j["version"], json("1.2.3"));
+  EXPECT_EQ(j["list"], json::parse("[1, \"2\", null, 0.25]"));
+}
+
+std::filesystem::path write_yaml(const std::string& name, const std::string& text) {
+  const auto p = std::filesystem::temp_directory_path() / ("tudp_config_test_" + std::to_string(getpid()) + name);
+  std::ofstream(p) << text;
+  return p;
+}
+
+TEST(ConfigYamlTest, TheOverlayTakesNumbersAndRefusesAQuotedOne) {
+  const PolicyConfig c = load_config_file(write_yaml("ok.yaml", "train: {lr: .5, steps: 7}\n"));
+  EXPECT_DOUBLE_EQ(c.train.lr, 0.5);
+  EXPECT_EQ(c.train.steps, 7);
+  try {
+    load_config_file(write_yaml("bad.yaml", "train: {steps: \"10\"}\n"));
+    FAIL() << "a quoted number was taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("setting 'train.steps' has the wrong type (expected number)"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(load_config_file(write_yaml("null.yaml", "train: {steps: ~}\n")), InputError);
+}
+
+}  // namespace
+}  // namespace tudp::policy
