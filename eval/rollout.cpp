@@ -1,18 +1,15 @@
 #include "eval/rollout.h"
 
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <numeric>
 #include <set>
-#include <thread>
 
 #include "eval/observations.h"
 #include "policy/policy.h"
@@ -20,6 +17,7 @@
 #include "sim/files.h"
 #include "sim/progress.h"
 #include "sim/renderer.h"
+#include "sim/worker_pool.h"
 #include "tasks/dataset.h"
 #include "tasks/env.h"
 #include "tasks/registry.h"
@@ -150,31 +148,32 @@ fs::path marker_path(const fs::path& out, const Job& j) {
   return out / (".working." + j.task + "." + std::to_string(j.episode) + "." + std::to_string(j.repeat));
 }
 
-int run_worker(const EvalOptions& o, const std::vector<Job>& jobs, int worker, int workers) {
-  const auto robot = std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(o.urdf));
+// what a worker process keeps between its episodes: the robot, the policy and its renderer, a world
+// per task
+struct WorkerState {
+  explicit WorkerState(const EvalOptions& o)
+      : robot(std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(o.urdf))) {
+    if (o.policy != "oracle" && o.policy != "random") {
+      policy::LoadOptions lo;
+      lo.iterations = o.iterations;
+      lo.early_termination = o.early_termination;
+      policy = policy::load_policy(o.policy, lo);
+      rig = sim::make_camera_rig(policy->cameras(), policy->image_size());
+      renderer = std::make_unique<sim::Renderer>();
+    }
+  }
+  std::shared_ptr<const sim::RobotModel> robot;
   std::unique_ptr<policy::Policy> policy;
   std::unique_ptr<sim::Renderer> renderer;
-  sim::CameraRig policy_rig;
-  if (o.policy != "oracle" && o.policy != "random") {
-    policy::LoadOptions lo;
-    lo.iterations = o.iterations;
-    lo.early_termination = o.early_termination;
-    policy = policy::load_policy(o.policy, lo);
-    policy_rig = sim::make_camera_rig(policy->cameras(), policy->image_size());
-    renderer = std::make_unique<sim::Renderer>();
-  }
+  sim::CameraRig rig;
   std::map<std::string, std::unique_ptr<tasks::TaskEnv>> envs;
-  for (size_t j = static_cast<size_t>(worker); j < jobs.size(); j += static_cast<size_t>(workers)) {
-    const Job& job = jobs[j];
-    auto& env = envs[job.task];
-    if (!env) env = std::make_unique<tasks::TaskEnv>(tasks::find_task(job.task), robot);
-    if (renderer) renderer->load(env->world());
-    std::ofstream(marker_path(o.out, job)) << getpid() << "\n";
-    append_record(o.out / "episodes.jsonl",
-                  run_episode(o, job, *env, policy.get(), renderer.get(), policy_rig));
-    fs::remove(marker_path(o.out, job));
-  }
-  return 0;
+};
+
+void run_job(const EvalOptions& o, const Job& job, WorkerState& w) {
+  auto& env = w.envs[job.task];
+  if (!env) env = std::make_unique<tasks::TaskEnv>(tasks::find_task(job.task), w.robot);
+  if (w.renderer) w.renderer->load(env->world());
+  append_record(o.out / "episodes.jsonl", run_episode(o, job, *env, w.policy.get(), w.renderer.get(), w.rig));
 }
 
 int count_lines(const fs::path& file) {
@@ -182,6 +181,21 @@ int count_lines(const fs::path& file) {
   int n = 0;
   for (std::string line; std::getline(in, line);) n += line.empty() ? 0 : 1;
   return n;
+}
+
+// whether two config values name the same checkpoint by other paths: "sw/train/a/last.ckpt" written by
+// a sweep run from one directory, "/abs/sw/train/a/last.ckpt" by its Slurm job run from another
+bool same_file(const json& a, const json& b) {
+  if (!a.is_string() || !b.is_string()) return false;
+  const fs::path pa = a.get<std::string>(), pb = b.get<std::string>();
+  std::error_code ec;
+  if (fs::exists(pa, ec) && fs::exists(pb, ec) && fs::equivalent(pa, pb, ec)) return true;
+  auto ends_with = [](const fs::path& whole, const fs::path& tail) {
+    const std::string w = whole.lexically_normal().string(), t = tail.lexically_normal().string();
+    return tail.is_relative() && w.size() > t.size() && w.compare(w.size() - t.size(), t.size(), t) == 0 &&
+           w[w.size() - t.size() - 1] == '/';
+  };
+  return ends_with(pa, pb) || ends_with(pb, pa);
 }
 
 // A run directory holds one configuration: its records mean what its config.json says. More tasks,
@@ -201,13 +215,14 @@ json merged_config(const fs::path& file, json mine) {
   std::string differ;
   for (const auto& [key, value] : mine.items()) {
     if (key == "tasks" || key == "episodes" || key == "repeats" || !theirs.contains(key)) continue;
-    if (theirs[key] != value) {
-      differ += (differ.empty() ? "" : ", ") + key + " (" + theirs[key].dump() + " there, " + value.dump() + " now)";
+    if (theirs[key] != value && !(key == "policy" && same_file(theirs[key], value))) {
+      differ += (differ.empty() ? "" : ", ") + key + " (" + theirs[key].dump() + " there, " + value.dump() +
+                " now)";
     }
   }
   if (!differ.empty()) {
-    throw InputError("run directory '" + file.parent_path().string() + "' holds another evaluation: " + differ +
-                     "; choose another --out or remove it");
+    throw InputError("run directory '" + file.parent_path().string() +
+                     "' holds another evaluation: " + differ + "; choose another --out or remove it");
   }
   if (theirs.contains("tasks") && theirs["tasks"].is_array()) {
     std::vector<std::string> tasks = mine["tasks"].get<std::vector<std::string>>();
@@ -300,54 +315,36 @@ EvalSummary run_evaluation(const EvalOptions& o) {
   const auto t0 = Clock::now();
   const int total = static_cast<int>(jobs.size()) + s.recorded_before;
   Progress progress("eval", "episodes", total, s.recorded_before, progress_options(o.progress));
-  std::vector<Job> round = jobs;
-  while (!round.empty()) {
-    const int workers = std::min<int>(o.workers, static_cast<int>(round.size()));
-    std::fflush(nullptr);
-    for (int w = 0; w < workers; ++w) {
-      const pid_t pid = fork();
-      if (pid < 0) throw InputError("cannot start an evaluation worker (fork failed)");
-      if (pid == 0) {
-        prctl(PR_SET_PDEATHSIG, SIGKILL);
-        int rc = 1;
-        try {
-          rc = run_worker(o, round, w, workers);
-        } catch (const std::exception& e) {
-          std::fprintf(stderr, "\neval worker %d: %s\n", w, e.what());
-        }
-        std::fflush(nullptr);
-        _exit(rc);
-      }
-    }
-    for (int running = workers; running > 0;) {
-      int status = 0;
-      if (waitpid(-1, &status, WNOHANG) > 0) {
-        --running;
-        continue;
-      }
-      if (progress.mode() != ProgressMode::kQuiet) progress.update(count_lines(records));
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    }
-    // what did not finish: a crashed worker's episode is a physics fault, the rest run again
+  std::unique_ptr<WorkerState> state;  // made in each worker process on its first episode
+  WorkerPool pool;
+  pool.workers = o.workers;
+  pool.name = "eval";
+  pool.marker = [&](size_t i) { return marker_path(o.out, jobs[i]); };
+  pool.run = [&](size_t i) {
+    if (!state) state = std::make_unique<WorkerState>(o);
+    run_job(o, jobs[i], *state);
+  };
+  pool.unfinished = [&](const std::vector<size_t>& round) {
     std::set<RecordKey> now;
     for (const auto& r : read_records(records).records) now.insert(record_key(r));
-    std::vector<Job> next;
-    for (const Job& j : round) {
-      EpisodeRecord probe = blank_record(o, method, j);
-      if (now.count(record_key(probe))) continue;
-      if (fs::exists(marker_path(o.out, j))) {
-        probe.failure = Failure::kPhysicsFault;
-        probe.seed = tasks::episode_seed(o.base_seed, j.task, o.split, j.episode);
-        append_record(records, probe);
-        fs::remove(marker_path(o.out, j));
-      } else {
-        next.push_back(j);
-      }
-    }
-    if (next.size() == round.size())
-      throw InputError("evaluation workers exited without progress (see above)");
-    round = next;
-  }
+    std::vector<size_t> left;
+    for (size_t i : round)
+      if (!now.count(record_key(blank_record(o, method, jobs[i])))) left.push_back(i);
+    return left;
+  };
+  pool.crashed = [&](size_t i) {
+    // a crashed worker's episode is a physics fault
+    EpisodeRecord r = blank_record(o, method, jobs[i]);
+    r.failure = Failure::kPhysicsFault;
+    r.seed = tasks::episode_seed(o.base_seed, jobs[i].task, o.split, jobs[i].episode);
+    append_record(records, r);
+  };
+  pool.poll = [&] {
+    if (progress.mode() != ProgressMode::kQuiet) progress.update(count_lines(records));
+  };
+  std::vector<size_t> todo(jobs.size());
+  std::iota(todo.begin(), todo.end(), size_t{0});
+  run_jobs(pool, todo);
   progress.update(count_lines(records));
   progress.finish();
   for (const auto& r : read_records(records).records) {

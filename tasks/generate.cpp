@@ -1,19 +1,15 @@
 #include "tasks/generate.h"
 
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <fstream>
-#include <thread>
+#include <numeric>
 
 #include "sim/error.h"
 #include "sim/files.h"
 #include "sim/progress.h"
 #include "sim/renderer.h"
+#include "sim/worker_pool.h"
 #include "tasks/registry.h"
 
 namespace tudp::tasks {
@@ -27,48 +23,51 @@ struct Job {
   int k = 0;
 };
 
-// one worker process: its share of the jobs, one world per task and one renderer
-int run_worker(const GenerateOptions& o, const std::vector<Job>& jobs, int worker, int workers) {
-  const auto robot = std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(o.urdf));
+// what a worker process keeps between its jobs: the robot, a renderer, a world per task
+struct WorkerState {
+  explicit WorkerState(const GenerateOptions& o)
+      : robot(std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(o.urdf))),
+        config(generation_config(o)) {}
+  std::shared_ptr<const sim::RobotModel> robot;
   sim::Renderer renderer;
   std::map<std::string, std::unique_ptr<TaskEnv>> envs;
-  const json config = generation_config(o);
-  for (size_t j = static_cast<size_t>(worker); j < jobs.size(); j += static_cast<size_t>(workers)) {
-    const Job& job = jobs[j];
-    const Task& task = find_task(job.task);
-    auto& env = envs[job.task];
-    if (!env) env = std::make_unique<TaskEnv>(task, robot, o.env);
-    // a marker names the episode this worker is on, so a crash can be pinned on it
-    const fs::path marker = o.out / job.task / (".episode" + std::to_string(job.k) + ".working");
-    std::ofstream(marker) << getpid() << "\n";
-    const Seed seed = episode_seed(o.base_seed, job.task, o.split, job.k);
-    const int variation = episode_variation(seed, task.variations());
-    std::vector<std::string> failures;
-    const auto demo = record_demo(*env, variation, seed, o.demo, &failures);
-    if (!demo) {
-      write_failure(o.out, job.task, job.k,
-                    {{"task", job.task},
-                     {"episode", job.k},
-                     {"variation", variation},
-                     {"seed", seed.value},
-                     {"reason", "every try of the scripted demo failed"},
-                     {"tries", failures}});
-    } else {
-      EpisodeMeta meta;
-      meta.task = job.task;
-      meta.split = o.split;
-      meta.index = job.k;
-      meta.variation = variation;
-      meta.seed = seed;
-      meta.demo_seed = demo->episode.seed;
-      meta.tries = demo->tries;
-      meta.instructions = demo->episode.instructions;
-      meta.config = config;
-      write_episode(o.out, meta, *demo, env->world(), renderer, o.write);
-    }
-    fs::remove(marker);
+  json config;
+};
+
+fs::path marker_path(const fs::path& out, const Job& j) {
+  return out / j.task / (".episode" + std::to_string(j.k) + ".working");
+}
+
+// one demo: its episode written, or its failure when every try of the scripted demo failed
+void run_job(const GenerateOptions& o, const Job& job, WorkerState& w) {
+  const Task& task = find_task(job.task);
+  auto& env = w.envs[job.task];
+  if (!env) env = std::make_unique<TaskEnv>(task, w.robot, o.env);
+  const Seed seed = episode_seed(o.base_seed, job.task, o.split, job.k);
+  const int variation = episode_variation(seed, task.variations());
+  std::vector<std::string> failures;
+  const auto demo = record_demo(*env, variation, seed, o.demo, &failures);
+  if (!demo) {
+    write_failure(o.out, job.task, job.k,
+                  {{"task", job.task},
+                   {"episode", job.k},
+                   {"variation", variation},
+                   {"seed", seed.value},
+                   {"reason", "every try of the scripted demo failed"},
+                   {"tries", failures}});
+    return;
   }
-  return 0;
+  EpisodeMeta meta;
+  meta.task = job.task;
+  meta.split = o.split;
+  meta.index = job.k;
+  meta.variation = variation;
+  meta.seed = seed;
+  meta.demo_seed = demo->episode.seed;
+  meta.tries = demo->tries;
+  meta.instructions = demo->episode.instructions;
+  meta.config = w.config;
+  write_episode(o.out, meta, *demo, env->world(), w.renderer, o.write);
 }
 
 int count_done(const GenerateOptions& o) {
@@ -78,7 +77,6 @@ int count_done(const GenerateOptions& o) {
   }
   return n;
 }
-
 
 }  // namespace
 
@@ -121,56 +119,31 @@ GenerateReport generate_demos(const GenerateOptions& o) {
   const int start_done = total - static_cast<int>(pending.size());
   Progress progress("demos", "episodes", total, start_done, progress_options(o.progress));
 
-  // rounds of workers: a crashed worker's unfinished jobs go to the next round
-  std::vector<Job> round = pending;
-  while (!round.empty()) {
-    const int workers = std::min<int>(o.workers, static_cast<int>(round.size()));
-    std::fflush(nullptr);
-    std::vector<pid_t> pids;
-    for (int w = 0; w < workers; ++w) {
-      const pid_t pid = fork();
-      if (pid < 0) throw InputError("cannot start a worker process (fork failed)");
-      if (pid == 0) {
-        prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed generator takes its workers with it
-        int rc = 1;
-        try {
-          rc = run_worker(o, round, w, workers);
-        } catch (const std::exception& e) {
-          std::fprintf(stderr, "\ndemos worker %d: %s\n", w, e.what());
-        }
-        std::fflush(nullptr);
-        _exit(rc);
-      }
-      pids.push_back(pid);
-    }
-    size_t running = pids.size();
-    while (running > 0) {
-      int status = 0;
-      const pid_t done = waitpid(-1, &status, WNOHANG);
-      if (done > 0) {
-        --running;
-        continue;
-      }
-      progress.update(count_done(o));
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-    }
-    // what did not finish: the episode a crashed worker was on is failed, the rest run again
-    std::vector<Job> next;
-    for (const Job& j : round) {
-      if (episode_done(o.out, j.task, j.k)) continue;
-      const fs::path marker = o.out / j.task / (".episode" + std::to_string(j.k) + ".working");
-      if (fs::exists(marker)) {
-        write_failure(o.out, j.task, j.k,
-                      {{"task", j.task}, {"episode", j.k}, {"reason", "the worker process crashed"}});
-        fs::remove(marker);
-      } else {
-        next.push_back(j);
-      }
-    }
-    if (next.size() == round.size())
-      throw InputError("demo workers exited without progress (see the messages above)");
-    round = next;
-  }
+  // the worker processes; each makes its state on its first job
+  std::unique_ptr<WorkerState> state;
+  WorkerPool pool;
+  pool.workers = o.workers;
+  pool.name = "demos";
+  pool.marker = [&](size_t i) { return marker_path(o.out, pending[i]); };
+  pool.run = [&](size_t i) {
+    if (!state) state = std::make_unique<WorkerState>(o);
+    run_job(o, pending[i], *state);
+  };
+  pool.unfinished = [&](const std::vector<size_t>& round) {
+    std::vector<size_t> left;
+    for (size_t i : round)
+      if (!episode_done(o.out, pending[i].task, pending[i].k)) left.push_back(i);
+    return left;
+  };
+  pool.crashed = [&](size_t i) {
+    write_failure(
+        o.out, pending[i].task, pending[i].k,
+        {{"task", pending[i].task}, {"episode", pending[i].k}, {"reason", "the worker process crashed"}});
+  };
+  pool.poll = [&] { progress.update(count_done(o)); };
+  std::vector<size_t> todo(pending.size());
+  std::iota(todo.begin(), todo.end(), size_t{0});
+  run_jobs(pool, todo);
   progress.update(count_done(o));
   progress.finish();
 
