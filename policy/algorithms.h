@@ -31,7 +31,8 @@ torch::Tensor action_weight(const torch::Tensor& s, const torch::Tensor& y, cons
 
 // the per-sample score loss of logits against soft labels (L1 on the sigmoid, or BCE, per the config)
 torch::Tensor score_loss(const torch::Tensor& logits, const torch::Tensor& label, const TudpConfig& c);
-// the per-sample noise loss ||pred - target|| (squared or not, per the config), over the last dimension
+// the per-sample noise loss ||W (pred - target)|| (the norm, squared, or L1, per the config) over the last
+// dimension, W weighting the position's dimensions by tudp.position_weight
 torch::Tensor noise_loss(const torch::Tensor& pred, const torch::Tensor& target, const TudpConfig& c);
 
 struct Denoised {

@@ -34,11 +34,12 @@ json plain_scalar(const std::string& s) {
     if (std::regex_match(s, hex_re)) return std::stoll(s.substr(2), nullptr, 16);
     if (std::regex_match(s, oct_re)) return std::stoll(s.substr(2), nullptr, 8);
   } catch (const std::out_of_range&) {
-    return std::stod(s.rfind("0", 0) == 0 && s.size() > 1 && !std::isdigit(static_cast<unsigned char>(s[1])) ? "inf" : s);
+    return std::stod(
+        s.rfind("0", 0) == 0 && s.size() > 1 && !std::isdigit(static_cast<unsigned char>(s[1])) ? "inf" : s);
   }
   if (std::regex_match(s, float_re)) return std::stod(s);
-  if (std::regex_match(s, inf_re)) return s[0] == '-' ? -std::numeric_limits<double>::infinity()
-                                                      : std::numeric_limits<double>::infinity();
+  if (std::regex_match(s, inf_re))
+    return s[0] == '-' ? -std::numeric_limits<double>::infinity() : std::numeric_limits<double>::infinity();
   if (std::regex_match(s, nan_re)) return std::numeric_limits<double>::quiet_NaN();
   return s;
 }
@@ -142,6 +143,7 @@ json to_json(const PolicyConfig& c) {
         {"delta", c.tudp.delta},
         {"w_open", c.tudp.w_open},
         {"noise_loss", c.tudp.noise_loss},
+        {"position_weight", c.tudp.position_weight},
         {"score_loss", c.tudp.score_loss},
         {"field_output", c.tudp.field_output},
         {"iterations", c.tudp.iterations},
@@ -222,6 +224,7 @@ PolicyConfig config_from_json(const json& j, const std::string& source) {
   c.tudp.delta = get<double>(t, "delta");
   c.tudp.w_open = get<double>(t, "w_open");
   c.tudp.noise_loss = get<std::string>(t, "noise_loss");
+  c.tudp.position_weight = get<double>(t, "position_weight");
   c.tudp.score_loss = get<std::string>(t, "score_loss");
   c.tudp.field_output = get<std::string>(t, "field_output");
   c.tudp.iterations = get<int>(t, "iterations");
@@ -302,8 +305,9 @@ void validate(const PolicyConfig& c, const std::string& source) {
   need(
       c.tudp.sigma > 0 && c.tudp.velocity_limit > 0 && c.tudp.radius > 0 && c.tudp.m < 0 && c.tudp.delta >= 0,
       "tudp: sigma, velocity_limit and radius must be > 0, m < 0, delta >= 0");
-  need(c.tudp.noise_loss == "squared" || c.tudp.noise_loss == "norm",
-       "tudp.noise_loss must be squared or norm");
+  need(c.tudp.position_weight > 0, "tudp.position_weight must be > 0");
+  need(c.tudp.noise_loss == "squared" || c.tudp.noise_loss == "norm" || c.tudp.noise_loss == "l1",
+       "tudp.noise_loss must be norm, squared or l1");
   need(c.tudp.score_loss == "l1" || c.tudp.score_loss == "bce", "tudp.score_loss must be l1 or bce");
   need(c.tudp.field_output == "target" || c.tudp.field_output == "direct",
        "tudp.field_output must be target or direct");
@@ -324,24 +328,28 @@ void validate(const PolicyConfig& c, const std::string& source) {
   need(c.model.position_readout == "anchored" || c.model.position_readout == "absolute",
        "model.position_readout must be anchored or absolute");
   need(c.model.offset_scale > 0, "model.offset_scale must be > 0");
-  need(c.model.anchor_loss >= 0 && c.model.anchor_tau > 0, "model.anchor_loss must be >= 0 and anchor_tau > 0");
+  need(c.model.anchor_loss >= 0 && c.model.anchor_tau > 0,
+       "model.anchor_loss must be >= 0 and anchor_tau > 0");
   need(c.model.rotary_wavelengths.size() == 2 && c.model.rotary_wavelengths[0] > 0 &&
            c.model.rotary_wavelengths[1] > 0,
        "model.rotary_wavelengths must be two positive numbers (the first and the last wavelength)");
   need(c.model.anchor_window >= 0, "model.anchor_window must be >= 0 (0 = off)");
   need(c.model.anchor_stride == 4 || c.model.anchor_stride == 8, "model.anchor_stride must be 4 or 8");
   need(c.model.geometry == "xyz" || c.model.geometry == "normals", "model.geometry must be xyz or normals");
-  need(c.ddpm.prediction == "epsilon" || c.ddpm.prediction == "sample", "ddpm.prediction must be epsilon or sample");
+  need(c.ddpm.prediction == "epsilon" || c.ddpm.prediction == "sample",
+       "ddpm.prediction must be epsilon or sample");
   if (c.model.position_readout == "anchored") {
-    need(c.train.method != "tudp" || c.tudp.field_output == "target",
-         "model.position_readout anchored needs tudp.field_output target (an anchor is a point, not a field)");
+    need(
+        c.train.method != "tudp" || c.tudp.field_output == "target",
+        "model.position_readout anchored needs tudp.field_output target (an anchor is a point, not a field)");
     need(c.train.method != "ddpm" || c.ddpm.prediction == "sample",
          "model.position_readout anchored needs ddpm.prediction sample (an anchor is a point, not noise)");
   }
   need(c.train.probe_every >= 0 && c.train.probe_samples >= 1, "train: probe_every >= 0, probe_samples >= 1");
   need(c.train.warmup_steps >= 0 && c.train.lr_floor >= 0 && c.train.lr_floor <= 1,
        "train: warmup_steps >= 0 and lr_floor in [0, 1]");
-  need(c.train.schedule == "cosine" || c.train.schedule == "constant", "train.schedule must be cosine or constant");
+  need(c.train.schedule == "cosine" || c.train.schedule == "constant",
+       "train.schedule must be cosine or constant");
   need(c.train.shift_m >= 0 && c.train.yaw_deg >= 0 && c.train.yaw_deg <= 180,
        "train: shift_m >= 0 and yaw_deg in [0, 180]");
   need(c.train.device == "auto" || c.train.device == "cpu" || c.train.device == "cuda",

@@ -97,8 +97,15 @@ struct TudpConfig {
   // or "squared" (a mean field, in which the other modes' bias that lambda removes is plainest; the toy
   // tests use it). On 10 demos of open_drawer, 1,000 steps, the norm ended TUDP's keyframes 1.0 cm off
   // (median), where squared stayed at several cm: squared lets the far samples, whose targets are large,
-  // outweigh the near ones that place the action
+  // outweigh the near ones that place the action. Or "l1", the sum of the components' absolute errors
+  // (the baseline's loss form): each component keeps its own gradient, where the norm's gradient
+  // e / |e| gives the position's components a share as small as their part of the error
   std::string noise_loss = "norm";
+  // The weight of the position's three dimensions in L_noise's norm (1 = the paper's one norm over
+  // all nine). 1 cm is 0.02 normalised units while a 10-degree rotation error is about 0.25 in the 6-D
+  // rotation, so with one norm the rotation decides the gradient; the baseline weights its position
+  // and rotation L1 terms 30 : 10
+  double position_weight = 1.0;
   // the score branch's loss against its soft label: "l1" (the paper's E|s - s_hat|) or "bce". L1 on a
   // sigmoid stops learning once the sigmoid saturates, and where almost every label is 0 it does:
   // on the toy problem the branch collapsed to 0 at two of three successful actions. BCE with soft
@@ -119,11 +126,11 @@ struct TudpConfig {
   // needed before the last one lands: at N = 5 TUDP stopped 17 cm from the label (median, 10
   // open_drawer demos), at N = 10 it stopped early at 8-9 iterations, 0.4-1 cm from it
   int iterations = 10;
-  bool action_wise = true;        // false: no phase 1, lambda = 1 (ablation)
-  bool velocity_limited = true;   // false: eps = y - y_hat (ablation)
-  bool early_termination = true;  // false: always N iterations (ablation)
-  double phase1_fraction = 0.3;   // of the training steps spent on the discrimination branch
-  bool finetune_encoder = true;   // phase 2 trains the encoder too (else it is frozen after phase 1)
+  bool action_wise = true;         // false: no phase 1, lambda = 1 (ablation)
+  bool velocity_limited = true;    // false: eps = y - y_hat (ablation)
+  bool early_termination = true;   // false: always N iterations (ablation)
+  double phase1_fraction = 0.3;    // of the training steps spent on the discrimination branch
+  bool finetune_encoder = true;    // phase 2 trains the encoder too (else it is frozen after phase 1)
   int noisy_per_observation = 16;  // M: noisy actions per encoded observation per step
   // Of phase 1's training noise, this fraction is drawn near the label instead of at sigma: at
   // l sqrt(2 / D) per axis, so |y - y_hat| is about l sqrt(2) in any dimension D (l per axis in the 2-D

@@ -49,7 +49,8 @@ Rotary rotary_tables(const torch::Tensor& pos, int64_t D, const std::vector<doub
   // frequency 2 pi / wavelength, the wavelengths geometric from the first to the last
   const double first = wavelengths.at(0), last = wavelengths.at(1);
   const torch::Tensor freq =
-      (2 * M_PI / first) * torch::pow(first / last, torch::arange(half, opts) / std::max<int64_t>(1, half - 1));
+      (2 * M_PI / first) *
+      torch::pow(first / last, torch::arange(half, opts) / std::max<int64_t>(1, half - 1));
   const torch::Tensor a = pos.unsqueeze(-1) * freq;  // [B, L, 3, half]
   const torch::Tensor c = torch::cos(a), s = torch::sin(a);
   Rotary r;
@@ -86,7 +87,8 @@ CrossAttentionImpl::CrossAttentionImpl(int width, int heads_, bool rotary_) : he
 }
 
 torch::Tensor CrossAttentionImpl::forward(const torch::Tensor& q_in, const torch::Tensor& kv,
-                                          const Rotary& q_rot, const Rotary& kv_rot, const torch::Tensor& pad) {
+                                          const Rotary& q_rot, const Rotary& kv_rot,
+                                          const torch::Tensor& pad) {
   const int64_t B = q_in.size(0), M = q_in.size(1), N = kv.size(1), W = q_in.size(2), D = W / heads;
   auto split = [&](const torch::Tensor& t, int64_t L) { return t.view({B, L, heads, D}).transpose(1, 2); };
   torch::Tensor q = split(wq(q_in), M), k = split(wk(kv), N), v = split(wv(kv), N);
@@ -124,7 +126,8 @@ torch::Tensor FusionLayerImpl::forward(torch::Tensor q, const Rotary& q_rot, con
   return q;
 }
 
-FusionImpl::FusionImpl(const ModelConfig& c) : head_width(c.width / c.heads), wavelengths(c.rotary_wavelengths) {
+FusionImpl::FusionImpl(const ModelConfig& c)
+    : head_width(c.width / c.heads), wavelengths(c.rotary_wavelengths) {
   embed = register_module("embed", torch::nn::Linear(kActionDim, c.width));
   layers = register_module("layers", torch::nn::ModuleList());
   for (int i = 0; i < c.cross_layers; ++i) layers->push_back(FusionLayer(c.width, c.heads, c.ffn_mult));
@@ -172,7 +175,8 @@ EncoderImpl::EncoderImpl(const ModelConfig& c, int vocabulary_size)
   word_pos = register_parameter("word_pos", torch::randn({c.max_words, w}) * 0.02);
   words = register_module("words", torch::nn::Embedding(vocabulary_size, w));
   proprio = register_module("proprio", torch::nn::Linear(10, w));
-  if (anchor_stride == 4) fine = register_module("fine", torch::nn::Conv2d(torch::nn::Conv2dOptions(32, w, 1)));
+  if (anchor_stride == 4)
+    fine = register_module("fine", torch::nn::Conv2d(torch::nn::Conv2dOptions(32, w, 1)));
 }
 
 Encoded EncoderImpl::forward(const Batch& b) {
@@ -195,12 +199,16 @@ Encoded EncoderImpl::forward(const Batch& b) {
   // a feature map [B*C, W, h, w] as tokens [B, C*h*w, W], each with its camera's embedding
   auto tokens = [&](const torch::Tensor& m) {
     const int64_t n = m.size(2) * m.size(3);
-    return (m.view({B, C, W, n}).permute({0, 1, 3, 2}) + camera_embed.view({1, C, 1, W})).reshape({B, C * n, W});
+    return (m.view({B, C, W, n}).permute({0, 1, 3, 2}) + camera_embed.view({1, C, 1, W}))
+        .reshape({B, C * n, W});
   };
   // each token's position: the mean point of its stride x stride patch
   auto points = [&](int64_t stride) {
     const int64_t n = (S / stride) * (S / stride);
-    return F::avg_pool2d(xyz, F::AvgPool2dFuncOptions(stride)).view({B, C, 3, n}).permute({0, 1, 3, 2}).reshape({B, C * n, 3});
+    return F::avg_pool2d(xyz, F::AvgPool2dFuncOptions(stride))
+        .view({B, C, 3, n})
+        .permute({0, 1, 3, 2})
+        .reshape({B, C * n, 3});
   };
   Encoded e;
   e.scene = tokens(f);
@@ -226,7 +234,8 @@ Encoded EncoderImpl::forward(const Batch& b) {
     e.anchor = torch::cat({e.anchor, hist}, 1);
     e.anchor_pos = torch::cat({e.anchor_pos, b.history.narrow(2, 0, 3)}, 1);
     if (e.anchor_off.defined()) {
-      e.anchor_off = torch::cat({e.anchor_off, torch::zeros({B, b.history.size(1)}, e.anchor_off.options())}, 1);
+      e.anchor_off =
+          torch::cat({e.anchor_off, torch::zeros({B, b.history.size(1)}, e.anchor_off.options())}, 1);
     }
   }
   e.equivariant = equivariant;
@@ -247,13 +256,15 @@ AnchorReadoutImpl::AnchorReadoutImpl(int width, double offset_scale, bool read_f
   offset->bias.zero_();
 }
 
-torch::Tensor anchor_loss(const torch::Tensor& logits, const Encoded& e, const torch::Tensor& target, double tau) {
-  const torch::Tensor d2 = (e.anchor_pos - target.unsqueeze(1)).pow(2).sum(-1);  // [B, A]
-  const torch::Tensor label = torch::softmax(-d2 / (tau * tau), -1).unsqueeze(1);   // [B, 1, A]
+torch::Tensor anchor_loss(const torch::Tensor& logits, const Encoded& e, const torch::Tensor& target,
+                          double tau) {
+  const torch::Tensor d2 = (e.anchor_pos - target.unsqueeze(1)).pow(2).sum(-1);    // [B, A]
+  const torch::Tensor label = torch::softmax(-d2 / (tau * tau), -1).unsqueeze(1);  // [B, 1, A]
   return -(label * torch::log_softmax(logits, -1)).sum(-1).mean();
 }
 
-AnchorReadoutImpl::Out AnchorReadoutImpl::forward(const torch::Tensor& h, const Encoded& e, torch::Tensor* out_logits) {
+AnchorReadoutImpl::Out AnchorReadoutImpl::forward(const torch::Tensor& h, const Encoded& e,
+                                                  torch::Tensor* out_logits) {
   // each anchor's key from its feature and its position, so that a query can prefer "the lowest
   // handle" as well as "a handle"
   const torch::Tensor k = wk(e.anchor) + pos2(torch::gelu(pos1(without_xy(e.anchor_pos, e.equivariant))));
@@ -266,7 +277,7 @@ AnchorReadoutImpl::Out AnchorReadoutImpl::forward(const torch::Tensor& h, const 
     const int64_t B = logits.size(0), M = logits.size(1);
     const torch::Tensor top = logits.argmax(-1);  // [B, M]
     const torch::Tensor rows = torch::arange(B, top.options()).unsqueeze(1).expand({B, M});
-    const torch::Tensor centre = e.anchor_pos.index({rows, top});  // [B, M, 3]
+    const torch::Tensor centre = e.anchor_pos.index({rows, top});                               // [B, M, 3]
     const torch::Tensor d2 = (e.anchor_pos.unsqueeze(1) - centre.unsqueeze(2)).pow(2).sum(-1);  // [B, M, A]
     weights = torch::softmax(logits.masked_fill(d2 > window * window, -1e9), -1);
   } else {
@@ -284,8 +295,9 @@ namespace {
 
 // the heads over the last fusion layer's query h: the action (its position from the anchored readout
 // when there is one, which also gives the query the other heads read) and the gripper logits
-std::pair<torch::Tensor, torch::Tensor> action_heads(const torch::Tensor& h, const Encoded& e, AnchorReadout anchor,
-                                                     torch::nn::Linear eps_out, torch::nn::Linear grip_out,
+std::pair<torch::Tensor, torch::Tensor> action_heads(const torch::Tensor& h, const Encoded& e,
+                                                     AnchorReadout anchor, torch::nn::Linear eps_out,
+                                                     torch::nn::Linear grip_out,
                                                      torch::Tensor* anchor_logits) {
   if (!anchor) return {eps_out(h), grip_out(h)};
   const AnchorReadout::Impl::Out r = anchor->forward(h, e, anchor_logits);
@@ -301,7 +313,9 @@ TudpNetImpl::TudpNetImpl(const ModelConfig& c, int vocabulary_size) {
   eps_out = register_module("eps_out", torch::nn::Linear(c.width, kActionDim));
   grip_out = register_module("grip_out", torch::nn::Linear(c.width, 2));
   score_out = register_module("score_out", torch::nn::Linear(c.width, 1));
-  if (c.position_readout == "anchored") anchor = register_module("anchor", AnchorReadout(c.width, c.offset_scale, c.anchor_features, c.anchor_window));
+  if (c.position_readout == "anchored")
+    anchor =
+        register_module("anchor", AnchorReadout(c.width, c.offset_scale, c.anchor_features, c.anchor_window));
 }
 
 std::pair<torch::Tensor, torch::Tensor> TudpNetImpl::field(const Encoded& e, const torch::Tensor& y,
@@ -320,11 +334,14 @@ DdpmNetImpl::DdpmNetImpl(const ModelConfig& c, int vocabulary_size) : width(c.wi
   t2 = register_module("t2", torch::nn::Linear(c.width, 2 * c.width));
   eps_out = register_module("eps_out", torch::nn::Linear(c.width, kActionDim));
   grip_out = register_module("grip_out", torch::nn::Linear(c.width, 2));
-  if (c.position_readout == "anchored") anchor = register_module("anchor", AnchorReadout(c.width, c.offset_scale, c.anchor_features, c.anchor_window));
+  if (c.position_readout == "anchored")
+    anchor =
+        register_module("anchor", AnchorReadout(c.width, c.offset_scale, c.anchor_features, c.anchor_window));
 }
 
 std::pair<torch::Tensor, torch::Tensor> DdpmNetImpl::forward(const Encoded& e, const torch::Tensor& y,
-                                                             const torch::Tensor& t, torch::Tensor* anchor_logits) {
+                                                             const torch::Tensor& t,
+                                                             torch::Tensor* anchor_logits) {
   // sinusoidal timestep features, then an MLP to a per-layer scale and shift
   const int64_t half = width / 2;
   const torch::Tensor freq = torch::exp(-std::log(10000.0) * torch::arange(half, y.options()) / half);

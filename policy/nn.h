@@ -37,7 +37,8 @@ struct Rotary {
 };
 // the tables for positions pos [B, L, 3] and head width D, at wavelengths spaced geometrically from
 // wavelengths[0] to wavelengths[1] (normalised units; ModelConfig::rotary_wavelengths)
-Rotary rotary_tables(const torch::Tensor& pos, int64_t D, const std::vector<double>& wavelengths = {2.0, 0.1});
+Rotary rotary_tables(const torch::Tensor& pos, int64_t D,
+                     const std::vector<double>& wavelengths = {2.0, 0.1});
 // x [B, heads, L, D] rotated by the tables of its L positions
 torch::Tensor rotate(const torch::Tensor& x, const Rotary& r);
 
@@ -59,7 +60,8 @@ struct Encoded {
 // The anchor supervision (ModelConfig::anchor_loss): cross-entropy of the readout's logits [B, M, A]
 // against soft labels softmax(-|anchor - target|^2 / tau^2) over the anchors [B, A, 3] around each
 // row's target position [B, 3] (normalised units), the mean over rows and queries.
-torch::Tensor anchor_loss(const torch::Tensor& logits, const Encoded& e, const torch::Tensor& target, double tau);
+torch::Tensor anchor_loss(const torch::Tensor& logits, const Encoded& e, const torch::Tensor& target,
+                          double tau);
 
 // x [..., D] with its first two components (x and y) zeroed when `on`; else x itself
 torch::Tensor without_xy(const torch::Tensor& x, bool on);
@@ -172,7 +174,8 @@ struct DdpmNetImpl : torch::nn::Module {
   // t [B, M] integer timesteps; the prediction [B, M, 9] (eps, or x0 with ddpm.prediction sample)
   // and gripper logits [B, M, 2]
   std::pair<torch::Tensor, torch::Tensor> forward(const Encoded& e, const torch::Tensor& y,
-                                                  const torch::Tensor& t, torch::Tensor* anchor_logits = nullptr);
+                                                  const torch::Tensor& t,
+                                                  torch::Tensor* anchor_logits = nullptr);
   Encoder encoder{nullptr};
   Fusion fusion{nullptr};
   torch::nn::Linear t1{nullptr}, t2{nullptr};

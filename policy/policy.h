@@ -39,8 +39,8 @@ struct Observation {
 
 struct PolicyOutput {
   sim::Action action;
-  int iterations = 0;       // denoising iterations actually run
-  double inference_ms = 0;  // encoder included
+  int iterations = 0;         // denoising iterations actually run
+  double inference_ms = 0;    // encoder included
   std::vector<double> steps;  // TUDP: the length of each denoising step (what early termination tests)
 };
 

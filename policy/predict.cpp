@@ -4,8 +4,8 @@
 
 namespace tudp::policy {
 
-Predicted predict_tudp(nn::TudpNet& net, const TudpConfig& c, const nn::Encoded& e, int iterations, bool early,
-                       double delta, at::Generator& gen, const torch::Device& device) {
+Predicted predict_tudp(nn::TudpNet& net, const TudpConfig& c, const nn::Encoded& e, int iterations,
+                       bool early, double delta, at::Generator& gen, const torch::Device& device) {
   const int64_t B = e.scene.size(0);
   torch::Tensor y = c.init_normal ? torch::randn({B, 1, nn::kActionDim}, gen)
                                   : torch::rand({B, 1, nn::kActionDim}, gen) * 2 - 1;
@@ -21,7 +21,8 @@ Predicted predict_tudp(nn::TudpNet& net, const TudpConfig& c, const nn::Encoded&
     // a stopped sample keeps its action and its gripper logits
     y = torch::where(on, y - eps, y);
     grip = grip.defined() ? torch::where(on, g, grip) : g;
-    const torch::Tensor step = torch::where(active, eps.norm(2, -1).squeeze(1), torch::zeros({B}, y.options()));
+    const torch::Tensor step =
+        torch::where(active, eps.norm(2, -1).squeeze(1), torch::zeros({B}, y.options()));
     steps.push_back(step);
     used = used + active.to(torch::kLong);
     if (early) {
@@ -32,8 +33,8 @@ Predicted predict_tudp(nn::TudpNet& net, const TudpConfig& c, const nn::Encoded&
   return {y.squeeze(1), grip.squeeze(1), used, torch::stack(steps)};
 }
 
-Predicted predict_ddpm(nn::DdpmNet& net, const DdpmConfig& c, const torch::Tensor& table, const nn::Encoded& e,
-                       int steps, at::Generator& gen, const torch::Device& device) {
+Predicted predict_ddpm(nn::DdpmNet& net, const DdpmConfig& c, const torch::Tensor& table,
+                       const nn::Encoded& e, int steps, at::Generator& gen, const torch::Device& device) {
   const int64_t B = e.scene.size(0);
   const torch::Tensor xT = torch::randn({B, 1, nn::kActionDim}, gen).to(device);
   const auto long_opts = torch::TensorOptions().dtype(torch::kLong).device(device);

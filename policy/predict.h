@@ -21,13 +21,13 @@ struct Predicted {
 // TUDP: y_0 ~ N(0, I) (or uniform in [-1, 1]), y_{t+1} = y_t - eps(x, y_t), at most `iterations`
 // times; with `early` each sample stops at its first step shorter than `delta` (the batch runs until
 // every sample has stopped). One draw of the start per sample from `gen`.
-Predicted predict_tudp(nn::TudpNet& net, const TudpConfig& c, const nn::Encoded& e, int iterations, bool early,
-                       double delta, at::Generator& gen, const torch::Device& device);
+Predicted predict_tudp(nn::TudpNet& net, const TudpConfig& c, const nn::Encoded& e, int iterations,
+                       bool early, double delta, at::Generator& gen, const torch::Device& device);
 
 // The baseline: K DDPM/DDIM steps from x_T ~ N(0, I) (ddpm.prediction decides how the network's
 // output is read), the gripper heads at t = 0 on the result.
-Predicted predict_ddpm(nn::DdpmNet& net, const DdpmConfig& c, const torch::Tensor& table, const nn::Encoded& e,
-                       int steps, at::Generator& gen, const torch::Device& device);
+Predicted predict_ddpm(nn::DdpmNet& net, const DdpmConfig& c, const torch::Tensor& table,
+                       const nn::Encoded& e, int steps, at::Generator& gen, const torch::Device& device);
 
 // One prediction per row of `data` (observations only), `batch` rows at a time, with the trainer's
 // networks in eval mode; the noise of each chunk is drawn from (seed, chunk).

@@ -31,7 +31,8 @@ std::vector<PolicyOutput> predict_rows(Trainer& trainer, const PolicyConfig& c, 
   torch::NoGradGuard no_grad;
   const torch::Device device = choose_device(c.train.device);
   const bool tudp = c.train.method == "tudp";
-  const int iterations = load.iterations > 0 ? load.iterations : (tudp ? c.tudp.iterations : c.ddpm.inference_steps);
+  const int iterations =
+      load.iterations > 0 ? load.iterations : (tudp ? c.tudp.iterations : c.ddpm.inference_steps);
   const bool early = load.early_termination && c.tudp.early_termination;
   const double delta = load.delta >= 0 ? load.delta : c.tudp.delta;
   if (tudp) {
@@ -46,8 +47,8 @@ std::vector<PolicyOutput> predict_rows(Trainer& trainer, const PolicyConfig& c, 
     const auto t0 = std::chrono::steady_clock::now();
     const int64_t count = std::min<int64_t>(batch, n - first);
     const nn::Batch b = data.index(torch::arange(first, first + count, torch::kLong)).to(device);
-    at::Generator gen =
-        at::detail::createCPUGenerator(seed_hash(Seed{seed}, "probe", {static_cast<std::uint64_t>(chunk)}).value);
+    at::Generator gen = at::detail::createCPUGenerator(
+        seed_hash(Seed{seed}, "probe", {static_cast<std::uint64_t>(chunk)}).value);
     Predicted p;
     if (tudp) {
       p = predict_tudp(trainer.tudp_net, c.tudp, trainer.tudp_net->encoder(b), iterations, early, delta, gen,
@@ -57,7 +58,8 @@ std::vector<PolicyOutput> predict_rows(Trainer& trainer, const PolicyConfig& c, 
                        device);
     }
     const torch::Tensor y = p.y.cpu().contiguous(), g = p.grip.cpu().contiguous(), it = p.iterations.cpu();
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     for (int64_t i = 0; i < count; ++i) {
       PolicyOutput o;
       o.action = to_action(y[i].data_ptr<float>(), g[i][0].item<float>(), g[i][1].item<float>(), c.model);
@@ -93,7 +95,8 @@ std::vector<PolicyOutput> predict_samples(const std::filesystem::path& checkpoin
     obs.push_back(&s.observation);
   }
   if (obs.empty()) return {};
-  return predict_rows(trainer, c, make_batch(obs, {}, vocabulary, c.model), o.load, o.seed, std::max(1, o.batch));
+  return predict_rows(trainer, c, make_batch(obs, {}, vocabulary, c.model), o.load, o.seed,
+                      std::max(1, o.batch));
 }
 
 std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,

@@ -44,7 +44,8 @@ void keep_freed_memory() {
 void prepare_cpu_runtime(int threads) {
   limit_blas_threads();
   keep_freed_memory();
-  set_torch_threads(threads > 0 ? threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
+  set_torch_threads(threads > 0 ? threads
+                                : std::max(1, static_cast<int>(std::thread::hardware_concurrency())));
 }
 
 }  // namespace tudp::policy

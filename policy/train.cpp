@@ -70,7 +70,8 @@ void truncate_csv(const fs::path& path, int step) {
       try {
         if (std::stoi(line.substr(0, line.find(','))) > step) continue;
       } catch (const std::exception&) {
-        throw InputError("'" + path.string() + "' has a line that does not start with a step: '" + line + "'");
+        throw InputError("'" + path.string() + "' has a line that does not start with a step: '" + line +
+                         "'");
       }
     }
     kept += line + "\n";
@@ -90,8 +91,8 @@ torch::Tensor batch_rows(int64_t n, int batch, std::uint64_t seed, int step) {
 // the losses of a step, for the progress line
 std::string losses_text(const StepLosses& l, double samples_per_s) {
   char buf[160];
-  std::snprintf(buf, sizeof buf, "loss %.4f (phase %d: score %.4f noise %.4f gripper %.4f)  %.0f samples/s", l.total,
-                l.phase, l.score, l.noise, l.gripper, samples_per_s);
+  std::snprintf(buf, sizeof buf, "loss %.4f (phase %d: score %.4f noise %.4f gripper %.4f)  %.0f samples/s",
+                l.total, l.phase, l.score, l.noise, l.gripper, samples_per_s);
   return buf;
 }
 
@@ -131,7 +132,8 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
       std::stringstream fields(line);
       try {
         int k = 0;
-        for (std::string f; std::getline(fields, f, ','); ++k) v.push_back(k >= 7 && f.empty() ? -1 : std::stod(f));
+        for (std::string f; std::getline(fields, f, ','); ++k)
+          v.push_back(k >= 7 && f.empty() ? -1 : std::stod(f));
         if (!line.empty() && line.back() == ',') v.push_back(-1);
       } catch (const std::exception&) {
         v.clear();
@@ -171,14 +173,17 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
       const auto predicted = predict_rows(trainer, config, batch, load, config.train.seed, 64);
       const auto errors = keyframe_errors(set, predicted);
       for (const KeyframeErrors& e : errors) {
-        probe_csv << done << "," << split << "," << e.task << "," << e.samples << "," << e.position_median_cm << ","
-                  << e.position_p90_cm << "," << e.rotation_median_deg << "," << e.open_accuracy << ","
+        probe_csv << done << "," << split << "," << e.task << "," << e.samples << "," << e.position_median_cm
+                  << "," << e.position_p90_cm << "," << e.rotation_median_deg << "," << e.open_accuracy << ","
                   << e.collide_accuracy << "," << e.iterations_mean << "\n";
       }
       probe_csv.flush();
       return errors;
     };
-    report.train_errors = one(train_probe, data.index(torch::tensor(std::vector<int64_t>(train_rows.begin(), train_rows.end()), torch::kLong)), "train");
+    report.train_errors = one(
+        train_probe,
+        data.index(torch::tensor(std::vector<int64_t>(train_rows.begin(), train_rows.end()), torch::kLong)),
+        "train");
     if (val_data.image.defined()) report.validation_errors = one(options.validation, val_data, "val");
   };
 
@@ -191,15 +196,16 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
     const StepLosses l = trainer.step(data, rows, step);
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - s0).count();
     const int done = step + 1;
-    const bool probe_now = config.train.probe_every > 0 &&
-                           (done % config.train.probe_every == 0 || done == config.train.steps);
+    const bool probe_now =
+        config.train.probe_every > 0 && (done % config.train.probe_every == 0 || done == config.train.steps);
     if (probe_now) run_probe(done);
     if (done % config.train.log_every == 0 || done == config.train.steps || probe_now) {
       curve << done << "," << l.phase << "," << l.total << "," << l.score << "," << l.noise << ","
             << l.gripper << "," << ms << ",";
       if (probe_now) curve << report.train_errors.back().position_median_cm;
       curve << ",";
-      if (probe_now && !report.validation_errors.empty()) curve << report.validation_errors.back().position_median_cm;
+      if (probe_now && !report.validation_errors.empty())
+        curve << report.validation_errors.back().position_median_cm;
       curve << "\n";
       curve.flush();
       logged.push_back({l.phase, l.total, ms});

@@ -111,8 +111,8 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
   if (c_.train.paraphrases && b.paraphrase_words.defined()) {
     // one of each sample's paraphrases
     const torch::Tensor u = torch::rand({b.words.size(0)}, gen);
-    const torch::Tensor pick =
-        torch::clamp_max((u * b.paraphrase_count.to(torch::kFloat32)).to(torch::kLong), b.paraphrase_count - 1);
+    const torch::Tensor pick = torch::clamp_max((u * b.paraphrase_count.to(torch::kFloat32)).to(torch::kLong),
+                                                b.paraphrase_count - 1);
     b.words = b.paraphrase_words.index({torch::arange(b.words.size(0)), pick});
   }
   {
@@ -167,7 +167,8 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
       torch::Tensor noise =
           alg::noise_loss(eps, lambda.unsqueeze(-1) * alg::conditional_field(y, y_hat, t), t).mean();
       if (logits.defined() && c_.model.anchor_loss > 0) {
-        noise = noise + c_.model.anchor_loss * nn::anchor_loss(logits, e, b.target.narrow(1, 0, 3), c_.model.anchor_tau);
+        noise = noise + c_.model.anchor_loss *
+                            nn::anchor_loss(logits, e, b.target.narrow(1, 0, 3), c_.model.anchor_tau);
       }
       const torch::Tensor g =
           torch::binary_cross_entropy_with_logits(grip.select(2, 0), open.expand_as(grip.select(2, 0))) +
@@ -198,7 +199,8 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
         torch::binary_cross_entropy_with_logits(grip.select(2, 1), collide.expand_as(grip.select(2, 1)));
     torch::Tensor noise = d.position_weight * pos + d.rotation_weight * rot;
     if (logits.defined() && c_.model.anchor_loss > 0) {
-      noise = noise + c_.model.anchor_loss * nn::anchor_loss(logits, e, b.target.narrow(1, 0, 3), c_.model.anchor_tau);
+      noise = noise + c_.model.anchor_loss *
+                          nn::anchor_loss(logits, e, b.target.narrow(1, 0, 3), c_.model.anchor_tau);
     }
     loss = noise + d.w_open * g;
     out.noise = noise.item<double>();
@@ -278,6 +280,7 @@ json checkpoint_config(const json& meta) {
   default_to("model", "anchor_features", false);
   default_to("model", "anchor_window", 0.0);
   default_to("model", "anchors_in_workspace", false);
+  default_to("tudp", "position_weight", 1.0);
   return c;
 }
 

@@ -1,5 +1,7 @@
 // The policy config's YAML reader: scalars typed as YAML 1.2's core schema types them, and the
 // overlay on the defaults refusing what does not fit.
+#include "policy/config.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -8,7 +10,6 @@
 #include <fstream>
 #include <string>
 
-#include "policy/config.h"
 #include "sim/error.h"
 
 namespace tudp::policy {
@@ -47,7 +48,8 @@ TEST(ConfigYamlTest, ScalarsAreTypedAsYamlTypesThem) {
 }
 
 std::filesystem::path write_yaml(const std::string& name, const std::string& text) {
-  const auto p = std::filesystem::temp_directory_path() / ("tudp_config_test_" + std::to_string(getpid()) + name);
+  const auto p =
+      std::filesystem::temp_directory_path() / ("tudp_config_test_" + std::to_string(getpid()) + name);
   std::ofstream(p) << text;
   return p;
 }

@@ -15,8 +15,10 @@ TEST(NnTest, RotaryEncodingRotatesEachAxisPairByItsPositionAndFrequency) {
   // before ModelConfig::rotary_wavelengths, 2 and 200)
   at::Generator gen = at::detail::createCPUGenerator(1);
   const torch::Tensor x = torch::randn({1, 1, 2, 16}, gen), pos = torch::randn({1, 2, 3}, gen);
-  for (const std::vector<double>& wavelengths : {std::vector<double>{2.0, 0.1}, std::vector<double>{2.0, 200.0}}) {
-    const torch::Tensor r = wavelengths[1] == 0.1 ? rope3d(x, pos) : rotate(x, rotary_tables(pos, 16, wavelengths));
+  for (const std::vector<double>& wavelengths :
+       {std::vector<double>{2.0, 0.1}, std::vector<double>{2.0, 200.0}}) {
+    const torch::Tensor r =
+        wavelengths[1] == 0.1 ? rope3d(x, pos) : rotate(x, rotary_tables(pos, 16, wavelengths));
     for (int l = 0; l < 2; ++l) {
       for (int axis = 0; axis < 3; ++axis) {
         for (int i = 0; i < 2; ++i) {
@@ -24,8 +26,10 @@ TEST(NnTest, RotaryEncodingRotatesEachAxisPairByItsPositionAndFrequency) {
           const double a = pos[0][l][axis].item<double>() * f;
           const int j = axis * 4 + i, k = j + 2;
           const double x1 = x[0][0][l][j].item<double>(), x2 = x[0][0][l][k].item<double>();
-          EXPECT_NEAR(r[0][0][l][j].item<double>(), x1 * std::cos(a) - x2 * std::sin(a), 1e-4) << wavelengths[1];
-          EXPECT_NEAR(r[0][0][l][k].item<double>(), x1 * std::sin(a) + x2 * std::cos(a), 1e-4) << wavelengths[1];
+          EXPECT_NEAR(r[0][0][l][j].item<double>(), x1 * std::cos(a) - x2 * std::sin(a), 1e-4)
+              << wavelengths[1];
+          EXPECT_NEAR(r[0][0][l][k].item<double>(), x1 * std::sin(a) + x2 * std::cos(a), 1e-4)
+              << wavelengths[1];
         }
       }
       for (int j = 12; j < 16; ++j) EXPECT_EQ(r[0][0][l][j].item<float>(), x[0][0][l][j].item<float>());
@@ -52,7 +56,9 @@ TEST(NnTest, RotaryAttentionLogitsDependOnRelativePositionsOnly) {
   const torch::Tensor q = torch::randn({2, 4, 5, 16}, gen), k = torch::randn({2, 4, 7, 16}, gen);
   const torch::Tensor qp = torch::rand({2, 5, 3}, gen) * 2 - 1, kp = torch::rand({2, 7, 3}, gen) * 2 - 1;
   const torch::Tensor shift = torch::tensor({0.3F, -0.7F, 0.45F}).view({1, 1, 3});
-  auto logits = [](const torch::Tensor& a, const torch::Tensor& b) { return torch::matmul(a, b.transpose(2, 3)); };
+  auto logits = [](const torch::Tensor& a, const torch::Tensor& b) {
+    return torch::matmul(a, b.transpose(2, 3));
+  };
   const torch::Tensor l0 = logits(rope3d(q, qp), rope3d(k, kp));
   const torch::Tensor l1 = logits(rope3d(q, qp + shift), rope3d(k, kp + shift));
   EXPECT_TRUE(torch::allclose(l0, l1, 1e-4, 1e-4)) << "a common shift leaves every logit";

@@ -126,8 +126,7 @@ TEST(ToyTest, WithoutActionWiseTrainingTheFieldIsBiasedAtTheSuccessfulActions) {
   const torch::Tensor disc = torch::stack({radius * torch::cos(angle), radius * torch::sin(angle)}, 1);
   auto bias = [&](Toy& t) {
     double sum = 0;
-    for (int k = 0; k < 3; ++k)
-      sum += t.field(modes()[k].unsqueeze(0) + disc).mean(0).norm().item<double>();
+    for (int k = 0; k < 3; ++k) sum += t.field(modes()[k].unsqueeze(0) + disc).mean(0).norm().item<double>();
     return sum / 3;
   };
   const double bias_without = bias(b);
@@ -204,7 +203,8 @@ TEST(ToyTest, TargetOutputIsTheLimitedFieldTowardsThePoint) {
   EXPECT_TRUE(torch::allclose(alg::field_from_output(y, y_hat, c), alg::conditional_field(y, y_hat, c)));
   EXPECT_LE(alg::field_from_output(y, y_hat * 100, c).norm(2, -1).max().item<double>(), 0.5 + 1e-6);
   const torch::Tensor near = y + 0.1 * torch::randn({64, 9}, gen).clamp(-1, 1) / 3;
-  EXPECT_TRUE(torch::allclose(alg::field_from_output(near, y, c), near - y)) << "within v: one step to the point";
+  EXPECT_TRUE(torch::allclose(alg::field_from_output(near, y, c), near - y))
+      << "within v: one step to the point";
   c.velocity_limited = false;
   EXPECT_TRUE(torch::allclose(alg::field_from_output(y, y_hat, c), y - y_hat)) << "no limit: y - D";
   c.field_output = "direct";

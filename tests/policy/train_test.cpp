@@ -2,10 +2,9 @@
 #include "policy/train.h"
 
 #include <gtest/gtest.h>
-
-#include <algorithm>
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "eval/observations.h"
@@ -170,8 +169,9 @@ TEST(TrainTest, GeneralisesToValidationDemosItNeverSaw) {
 
 // a checkpoint written before a setting existed loads as what it was trained with, not as today's default
 TEST(TrainTest, OlderCheckpointsKeepTheSettingsTheyWereTrainedWith) {
-  const nlohmann::json meta = {{"config", {{"model", {{"width", 64}}}, {"tudp", nlohmann::json::object()},
-                                           {"ddpm", nlohmann::json::object()}}}};
+  const nlohmann::json meta = {
+      {"config",
+       {{"model", {{"width", 64}}}, {"tudp", nlohmann::json::object()}, {"ddpm", nlohmann::json::object()}}}};
   const PolicyConfig c = config_from_json(checkpoint_config(meta), "old checkpoint");
   EXPECT_EQ(c.model.position_readout, "absolute");
   EXPECT_FALSE(c.model.equivariant);
@@ -280,7 +280,8 @@ TEST(TrainTest, BadInputIsRefusedWithTheShapes) {
     train_policy(data, eval::task_vocabulary(), direct, resume);
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("position_readout 'anchored', expected 'absolute'"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("position_readout 'anchored', expected 'absolute'"),
+              std::string::npos)
         << e.what();
   }
   PolicyConfig absolute = small_config("tudp", 4);
