@@ -12,7 +12,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-void write_text(const fs::path& file, const std::string& text) { write_file_atomic(file, text); }
+void write_text(const fs::path& file, const std::string& text) {
+  write_file_atomic(file, text);
+}
 
 }  // namespace
 
@@ -45,7 +47,8 @@ void write_training_plots(const fs::path& run) {
         val.y.push_back(std::stod(f[8]));
       }
     } catch (const std::exception&) {
-      throw InputError("'" + path.string() + "' line " + std::to_string(n) + " is not a curve row: '" + line + "'");
+      throw InputError("'" + path.string() + "' line " + std::to_string(n) + " is not a curve row: '" + line +
+                       "'");
     }
   }
   LinePlot lp{"Training loss", "step", "loss", {}, {}, {}, false};

@@ -6,11 +6,11 @@
 namespace tudp::eval {
 
 struct Machine {
-  std::string cpu;       // /proc/cpuinfo "model name"
-  int cores = 0;         // hardware threads
-  double memory_gib = 0; // /proc/meminfo MemTotal
-  std::string os;        // /etc/os-release PRETTY_NAME
-  std::string kernel;    // uname -r
+  std::string cpu;        // /proc/cpuinfo "model name"
+  int cores = 0;          // hardware threads
+  double memory_gib = 0;  // /proc/meminfo MemTotal
+  std::string os;         // /etc/os-release PRETTY_NAME
+  std::string kernel;     // uname -r
 };
 
 Machine describe_machine();

@@ -101,10 +101,10 @@ struct TrainingSummary {
 struct Report {
   std::vector<RunSummary> runs;
   std::vector<TrainingSummary> training;  // in order of first appearance over the runs
-  int records = 0;                    // records used, over all runs
-  int skipped_lines = 0;              // corrupt record lines, skipped
-  int duplicates = 0;                 // records whose key an earlier record had, skipped
-  std::vector<std::string> warnings;  // every skipped line and every table caveat, "file:line: what"
+  int records = 0;                        // records used, over all runs
+  int skipped_lines = 0;                  // corrupt record lines, skipped
+  int duplicates = 0;                     // records whose key an earlier record had, skipped
+  std::vector<std::string> warnings;      // every skipped line and every table caveat, "file:line: what"
   std::vector<Table>
       tables;  // multi before single; main, components, radius, variance, iterations, then others
 

@@ -56,7 +56,9 @@ json row_json(const Row& row) {
           {"failures", failures}};
 }
 
-void write_file(const fs::path& file, const std::string& text) { write_file_atomic(file, text); }
+void write_file(const fs::path& file, const std::string& text) {
+  write_file_atomic(file, text);
+}
 
 // a group name as it may appear in a file name
 std::string file_part(const std::string& s) {

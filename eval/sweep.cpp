@@ -1,7 +1,5 @@
 #include "eval/sweep.h"
 
-#include "eval/curves.h"
-
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
@@ -9,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "eval/curves.h"
 #include "eval/observations.h"
 #include "eval/rollout.h"
 #include "policy/config.h"
@@ -57,8 +56,10 @@ void check_keys(const json& j, const std::set<std::string>& known, const std::st
 }
 
 PlanRow parse_row(const json& r, const std::string& where, const Plan& plan) {
-  check_keys(r, {"label", "policy", "group", "settings", "config", "iterations", "early_termination", "vary", "params"},
-             where);
+  check_keys(
+      r,
+      {"label", "policy", "group", "settings", "config", "iterations", "early_termination", "vary", "params"},
+      where);
   PlanRow row;
   if (!r.contains("label") || !r["label"].is_string() || r["label"].get<std::string>().empty())
     throw InputError(where + ": a row needs a label (a string)");
@@ -72,7 +73,8 @@ PlanRow parse_row(const json& r, const std::string& where, const Plan& plan) {
                      "' is not one of main, components, radius, variance, iterations");
   row.settings = r.contains("settings") ? string_list(r["settings"], where + ".settings") : plan.settings;
   for (const auto& s : row.settings)
-    if (s != "multi" && s != "single") throw InputError(where + ".settings: '" + s + "' is not multi or single");
+    if (s != "multi" && s != "single")
+      throw InputError(where + ".settings: '" + s + "' is not multi or single");
   const bool trained = row.policy == "tudp" || row.policy == "ddpm";
   if (r.contains("config")) {
     if (!trained) throw InputError(where + " (" + row.label + "): only tudp and ddpm rows take a config");
@@ -94,7 +96,8 @@ PlanRow parse_row(const json& r, const std::string& where, const Plan& plan) {
     if (!trained) throw InputError(where + " (" + row.label + "): only tudp and ddpm rows take iterations");
   }
   if (r.contains("early_termination")) {
-    if (!r["early_termination"].is_boolean()) throw InputError(where + ".early_termination must be true or false");
+    if (!r["early_termination"].is_boolean())
+      throw InputError(where + ".early_termination must be true or false");
     row.early_termination = r["early_termination"];
   }
   if (r.contains("vary")) {
@@ -102,11 +105,14 @@ PlanRow parse_row(const json& r, const std::string& where, const Plan& plan) {
     check_keys(v, {"param", "key", "symbol", "values"}, where + ".vary");
     if (!v.contains("param") || !v["param"].is_string() || !v.contains("key") || !v["key"].is_string() ||
         !v.contains("values") || !v["values"].is_array() || v["values"].empty())
-      throw InputError(where + ".vary needs param (a name), key (a config path such as tudp.radius) and values");
-    if (!trained) throw InputError(where + " (" + row.label + "): only tudp and ddpm rows can vary a config key");
+      throw InputError(where +
+                       ".vary needs param (a name), key (a config path such as tudp.radius) and values");
+    if (!trained)
+      throw InputError(where + " (" + row.label + "): only tudp and ddpm rows can vary a config key");
     row.vary_param = v["param"];
     row.vary_key = v["key"];
-    if (v.contains("symbol") && !v["symbol"].is_string()) throw InputError(where + ".vary.symbol must be a string");
+    if (v.contains("symbol") && !v["symbol"].is_string())
+      throw InputError(where + ".vary.symbol must be a string");
     row.vary_symbol = v.contains("symbol") ? v["symbol"].get<std::string>() : row.vary_param;
     for (const auto& x : v["values"]) row.vary_values.push_back(x);
   }
@@ -161,7 +167,9 @@ std::vector<std::string> setting_tasks(const Plan& plan, const std::string& sett
   return out;
 }
 
-fs::path report_file(const fs::path& out, const TrainJob& job) { return out / "train" / job.id / "done.json"; }
+fs::path report_file(const fs::path& out, const TrainJob& job) {
+  return out / "train" / job.id / "done.json";
+}
 
 }  // namespace
 
@@ -172,7 +180,8 @@ Plan parse_plan(const std::string& text, const std::string& source) {
   Plan p;
   p.text = text;
   p.source = source;
-  if (!j.contains("name") || !j["name"].is_string()) throw InputError(where + ": name (a string) is required");
+  if (!j.contains("name") || !j["name"].is_string())
+    throw InputError(where + ": name (a string) is required");
   p.name = j["name"];
   if (j.contains("seed")) {
     if (!j["seed"].is_number_integer() || j["seed"].get<long long>() < 0)
@@ -180,8 +189,8 @@ Plan parse_plan(const std::string& text, const std::string& source) {
     p.seed = j["seed"].get<std::uint64_t>();
   }
   p.workers = int_field(j, "workers", 2, 1, where);
-  const std::vector<std::string> names = j.contains("tasks") ? string_list(j["tasks"], where + ".tasks")
-                                                             : std::vector<std::string>{"all"};
+  const std::vector<std::string> names =
+      j.contains("tasks") ? string_list(j["tasks"], where + ".tasks") : std::vector<std::string>{"all"};
   try {
     std::string list;
     for (const auto& n : names) list += (list.empty() ? "" : ",") + n;
@@ -198,7 +207,8 @@ Plan parse_plan(const std::string& text, const std::string& source) {
   p.data_cameras = data.contains("cameras") ? string_list(data["cameras"], where + ".data.cameras")
                                             : setting_cameras("multi");
   if (j.contains("policy")) {
-    if (!j["policy"].is_object()) throw InputError(where + ".policy must be a mapping (policy/config.h's schema)");
+    if (!j["policy"].is_object())
+      throw InputError(where + ".policy must be a mapping (policy/config.h's schema)");
     p.policy = j["policy"];
   }
   const json ev = j.value("eval", json::object());
@@ -216,7 +226,8 @@ Plan parse_plan(const std::string& text, const std::string& source) {
     for (const auto& s : row.settings)
       for (const auto& cam : setting_cameras(s))
         if (std::find(p.data_cameras.begin(), p.data_cameras.end(), cam) == p.data_cameras.end())
-          throw InputError(where + ": the " + s + " setting needs camera '" + cam + "', which data.cameras lacks");
+          throw InputError(where + ": the " + s + " setting needs camera '" + cam +
+                           "', which data.cameras lacks");
   }
   expand(p);  // every config resolves, every setting has tasks
   return p;
@@ -235,9 +246,12 @@ Plan load_plan_file(const fs::path& file) {
 
 const char* stage_name(Stage s) {
   switch (s) {
-    case Stage::kData: return "data";
-    case Stage::kTrain: return "train";
-    case Stage::kEval: return "eval";
+    case Stage::kData:
+      return "data";
+    case Stage::kTrain:
+      return "train";
+    case Stage::kEval:
+      return "eval";
   }
   return "?";
 }
@@ -266,7 +280,8 @@ Jobs expand(const Plan& plan) {
     const std::vector<int> iterations = row.iterations.empty() ? std::vector<int>{0} : row.iterations;
     for (const std::string& setting : row.settings) {
       const std::vector<std::string> tasks = setting_tasks(plan, setting);
-      if (tasks.empty()) throw InputError(where + ": none of the plan's tasks is in the " + setting + " setting");
+      if (tasks.empty())
+        throw InputError(where + ": none of the plan's tasks is in the " + setting + " setting");
       for (const json& value : values) {
         int train = -1;
         json params = row.params;
@@ -314,9 +329,10 @@ Jobs expand(const Plan& plan) {
           if (n > 0) e.params["iterations"] = n;
           // appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on "_" + std::string here
           std::string id = slug(row.label);
-          for (const std::string& part : {setting, row.group == "main" ? std::string() : row.group,
-                                          value.is_null() ? std::string() : slug(row.vary_param + "=" + value_text(value)),
-                                          n > 0 ? std::string(1, 'n').append(std::to_string(n)) : std::string()}) {
+          for (const std::string& part :
+               {setting, row.group == "main" ? std::string() : row.group,
+                value.is_null() ? std::string() : slug(row.vary_param + "=" + value_text(value)),
+                n > 0 ? std::string(1, 'n').append(std::to_string(n)) : std::string()}) {
             if (part.empty()) continue;
             id += '_';
             id += part;
@@ -334,12 +350,21 @@ Jobs expand(const Plan& plan) {
   return jobs;
 }
 
-fs::path data_dir(const fs::path& out) { return out / "data"; }
-fs::path val_data_dir(const fs::path& out) { return out / "data_val"; }
-fs::path checkpoint_path(const fs::path& out, const TrainJob& job) { return out / "train" / job.id / "last.ckpt"; }
-fs::path eval_dir(const fs::path& out, const EvalJob& job) { return out / "eval" / job.id; }
+fs::path data_dir(const fs::path& out) {
+  return out / "data";
+}
+fs::path val_data_dir(const fs::path& out) {
+  return out / "data_val";
+}
+fs::path checkpoint_path(const fs::path& out, const TrainJob& job) {
+  return out / "train" / job.id / "last.ckpt";
+}
+fs::path eval_dir(const fs::path& out, const EvalJob& job) {
+  return out / "eval" / job.id;
+}
 
-void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::path& urdf, Stage stage, int index) {
+void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::path& urdf, Stage stage,
+             int index) {
   if (index < 0 || index >= jobs.count(stage))
     throw InputError(std::string("job ") + std::to_string(index) + " of stage " + stage_name(stage) +
                      " does not exist (the plan has " + std::to_string(jobs.count(stage)) + ")");
@@ -374,7 +399,8 @@ void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::
     so.image_size = c.model.image_size;
     so.history = c.model.history;
     if (!fs::exists(data_dir(out)))
-      throw InputError("training job " + job.id + " needs the data of " + data_dir(out).string() + " (stage data)");
+      throw InputError("training job " + job.id + " needs the data of " + data_dir(out).string() +
+                       " (stage data)");
     const auto samples = load_training_samples(data_dir(out), so);
     policy::TrainOptions to;
     to.out = out / "train" / job.id;
@@ -382,9 +408,15 @@ void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::
     if (plan.data_val_episodes > 0) to.validation = load_training_samples(val_data_dir(out), so);
     const policy::TrainReport r = policy::train_policy(samples, task_vocabulary(), c, to);
     write_training_plots(to.out);
-    json done = {{"job", job.id},          {"setting", job.setting},       {"steps", c.train.steps},
-                 {"samples", samples.size()}, {"wall_s", r.wall_s},        {"ms_per_step", r.ms_per_step},
-                 {"first_loss", r.first_loss}, {"last_loss", r.last_loss}, {"device", r.device}};
+    json done = {{"job", job.id},
+                 {"setting", job.setting},
+                 {"steps", c.train.steps},
+                 {"samples", samples.size()},
+                 {"wall_s", r.wall_s},
+                 {"ms_per_step", r.ms_per_step},
+                 {"first_loss", r.first_loss},
+                 {"last_loss", r.last_loss},
+                 {"device", r.device}};
     // the last probe's keyframe errors per task, training and validation samples
     auto errors = [](const std::vector<policy::KeyframeErrors>& list) {
       json j = json::object();
@@ -431,24 +463,26 @@ std::vector<fs::path> eval_runs(const fs::path& out, const Jobs& jobs) {
   return runs;
 }
 
-std::vector<fs::path> write_slurm(const Plan& plan, const Jobs& jobs, const fs::path& plan_file, const fs::path& out,
-                                  const fs::path& binary) {
+std::vector<fs::path> write_slurm(const Plan& plan, const Jobs& jobs, const fs::path& plan_file,
+                                  const fs::path& out, const fs::path& binary) {
   const fs::path dir = out / "slurm";
   create_output_directory(dir / "logs", "Slurm directory");
   std::vector<fs::path> files;
-  const fs::path abs_out = fs::absolute(out), abs_plan = fs::absolute(plan_file), abs_bin = fs::absolute(binary);
+  const fs::path abs_out = fs::absolute(out), abs_plan = fs::absolute(plan_file),
+                 abs_bin = fs::absolute(binary);
   for (Stage s : {Stage::kData, Stage::kTrain, Stage::kEval}) {
     const int n = jobs.count(s);
     if (n == 0) continue;
     const fs::path f = dir / (std::string(stage_name(s)) + ".sbatch");
     std::ostringstream o;
     o << "#!/bin/bash\n"
-      << "# " << stage_name(s) << " stage of plan '" << plan.name << "': " << n << " job(s), written by tudp-bench sweep --emit-slurm\n"
+      << "# " << stage_name(s) << " stage of plan '" << plan.name << "': " << n
+      << " job(s), written by tudp-bench sweep --emit-slurm\n"
       << "#SBATCH --job-name=tudp-" << slug(plan.name) << "-" << stage_name(s) << "\n"
       << "#SBATCH --array=0-" << n - 1 << "\n"
       << "#SBATCH --cpus-per-task=" << plan.workers << "\n"
-      << (s == Stage::kTrain ? "#SBATCH --gres=gpu:1\n" : "")
-      << "#SBATCH --output=" << (fs::absolute(dir) / "logs" / (std::string(stage_name(s)) + "_%a.log")).string() << "\n"
+      << (s == Stage::kTrain ? "#SBATCH --gres=gpu:1\n" : "") << "#SBATCH --output="
+      << (fs::absolute(dir) / "logs" / (std::string(stage_name(s)) + "_%a.log")).string() << "\n"
       << "set -euo pipefail\n"
       << "export OPENBLAS_NUM_THREADS=1\n"
       << "exec '" << abs_bin.string() << "' sweep '" << abs_plan.string() << "' --out '" << abs_out.string()
@@ -460,8 +494,10 @@ std::vector<fs::path> write_slurm(const Plan& plan, const Jobs& jobs, const fs::
   {
     std::ostringstream o;
     o << "#!/bin/bash\n"
-      << "# Submits the stages of plan '" << plan.name << "' as Slurm job arrays, each after the last succeeded.\n"
-      << "# Afterwards: tudp-bench report " << (abs_out / "eval").string() << "/* --out " << (abs_out / "report").string() << "\n"
+      << "# Submits the stages of plan '" << plan.name
+      << "' as Slurm job arrays, each after the last succeeded.\n"
+      << "# Afterwards: tudp-bench report " << (abs_out / "eval").string() << "/* --out "
+      << (abs_out / "report").string() << "\n"
       << "set -euo pipefail\n"
       << "cd \"$(dirname \"$0\")\"\n"
       << "after=\"\"\n";
@@ -474,7 +510,8 @@ std::vector<fs::path> write_slurm(const Plan& plan, const Jobs& jobs, const fs::
     }
     write_file_atomic(submit, o.str());
   }
-  fs::permissions(submit, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec, fs::perm_options::add);
+  fs::permissions(submit, fs::perms::owner_exec | fs::perms::group_exec | fs::perms::others_exec,
+                  fs::perm_options::add);
   files.push_back(submit);
   return files;
 }

@@ -100,8 +100,8 @@ Jobs expand(const Plan& plan);
 // One job of a stage; a rerun continues a killed job (demos, training and records are all resumable).
 // The data job generates OUT/data; a training job needs it, an evaluation job its training job's
 // checkpoint. Throws InputError when what a job needs is missing.
-void run_job(const Plan& plan, const Jobs& jobs, const std::filesystem::path& out, const std::filesystem::path& urdf,
-             Stage stage, int index);
+void run_job(const Plan& plan, const Jobs& jobs, const std::filesystem::path& out,
+             const std::filesystem::path& urdf, Stage stage, int index);
 
 std::filesystem::path data_dir(const std::filesystem::path& out);
 std::filesystem::path val_data_dir(const std::filesystem::path& out);  // the val split's demos
@@ -114,7 +114,9 @@ std::vector<std::filesystem::path> eval_runs(const std::filesystem::path& out, c
 // A Slurm job array per stage and a submit script that chains them (afterok), each array task running
 // `binary sweep PLAN --out OUT --stage S --job $SLURM_ARRAY_TASK_ID` against the shared OUT. Returns
 // the files written (under OUT/slurm).
-std::vector<std::filesystem::path> write_slurm(const Plan& plan, const Jobs& jobs, const std::filesystem::path& plan_file,
-                                               const std::filesystem::path& out, const std::filesystem::path& binary);
+std::vector<std::filesystem::path> write_slurm(const Plan& plan, const Jobs& jobs,
+                                               const std::filesystem::path& plan_file,
+                                               const std::filesystem::path& out,
+                                               const std::filesystem::path& binary);
 
 }  // namespace tudp::eval

@@ -1,11 +1,11 @@
 #include "eval/tables.h"
 
-#include "tasks/registry.h"
-
 #include <algorithm>
 #include <charconv>
 #include <cstdio>
 #include <set>
+
+#include "tasks/registry.h"
 
 namespace tudp::eval {
 namespace {
@@ -289,9 +289,9 @@ Grid failures_grid(const Table& t) {
       const auto it = row.failures.find(task);
       if (it == row.failures.end()) continue;
       const FailureCounts& f = it->second;
-      std::vector<GridCell> cells = {
-          {not_comparable(task).empty() ? task : task + " †"}, {row.label},
-          {std::to_string(f.unsuccessful) + " / " + std::to_string(f.episodes)}};
+      std::vector<GridCell> cells = {{not_comparable(task).empty() ? task : task + " †"},
+                                     {row.label},
+                                     {std::to_string(f.unsuccessful) + " / " + std::to_string(f.episodes)}};
       for (Failure reason : kFailures) {
         if (reason == Failure::kNone) continue;
         const auto n = f.reasons.find(to_string(reason));
@@ -319,7 +319,8 @@ Grid training_grid(const Report& report) {
     for (const auto& [task, f] : t.validation) tasks.insert(task);
   }
   g.align = "l";
-  auto cell = [](const std::map<std::string, policy::KeyframeErrors>& m, const std::string& task) -> GridCell {
+  auto cell = [](const std::map<std::string, policy::KeyframeErrors>& m,
+                 const std::string& task) -> GridCell {
     const auto it = m.find(task);
     if (it == m.end()) return {kDash};
     return {fixed(it->second.position_median_cm, 2) + " (" + fixed(it->second.position_p90_cm, 1) + ")"};

@@ -67,8 +67,9 @@ std::optional<std::string> validate_action(const Action& a, const Workspace& wor
     if (p >= workspace.lo[i] && p <= workspace.hi[i]) continue;
     std::ostringstream s;
     s << "action position " << kAxes[i] << " = " << p << " m is " << (p < workspace.lo[i] ? "below" : "above")
-      << " the workspace's " << kAxes[i] << " bound " << (p < workspace.lo[i] ? workspace.lo[i] : workspace.hi[i])
-      << " (workspace [" << workspace.lo.transpose() << "] .. [" << workspace.hi.transpose() << "])";
+      << " the workspace's " << kAxes[i] << " bound "
+      << (p < workspace.lo[i] ? workspace.lo[i] : workspace.hi[i]) << " (workspace ["
+      << workspace.lo.transpose() << "] .. [" << workspace.hi.transpose() << "])";
     return s.str();
   }
   return std::nullopt;

@@ -54,8 +54,8 @@ PhysicsBenchResult bench_physics(const PhysicsBenchOptions& options) {
   for (int rep = 0; rep < options.repeats; ++rep) {
     best_harness = std::max(best_harness, best_rate(options.steps, 1, [&](int n) { harness->step(n); }));
     best_raw = std::max(best_raw, best_rate(options.steps, 1, [&](int n) {
-      for (int i = 0; i < n; ++i) bullet.stepSimulation(dt, 0, dt);
-    }));
+                          for (int i = 0; i < n; ++i) bullet.stepSimulation(dt, 0, dt);
+                        }));
   }
   r.steps_per_s = best_harness;
   r.raw_steps_per_s = best_raw;

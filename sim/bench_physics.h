@@ -16,9 +16,9 @@ struct PhysicsBenchOptions {
 };
 
 struct PhysicsBenchResult {
-  double steps_per_s = 0;      // through World::step
-  double raw_steps_per_s = 0;  // bare btMultiBodyDynamicsWorld::stepSimulation on the same bodies
-  double real_time_factor = 0; // simulated seconds per wall second, through World::step
+  double steps_per_s = 0;       // through World::step
+  double raw_steps_per_s = 0;   // bare btMultiBodyDynamicsWorld::stepSimulation on the same bodies
+  double real_time_factor = 0;  // simulated seconds per wall second, through World::step
   double time_step_s = 0;
   int bodies = 0;
   int steps = 0;

@@ -10,8 +10,8 @@ MultiBodyData build_multibody(const MbDesc& desc, ShapeStore& shapes) {
   d.fixed_base = desc.fixed_base;
   const int n = static_cast<int>(desc.links.size());
   const MassProperties& base = desc.base_mass;
-  d.mb = std::make_unique<btMultiBody>(n, btScalar(desc.fixed_base ? 0.0 : base.mass), to_bt(base.principal_inertia),
-                                       desc.fixed_base, /*canSleep=*/false);
+  d.mb = std::make_unique<btMultiBody>(n, btScalar(desc.fixed_base ? 0.0 : base.mass),
+                                       to_bt(base.principal_inertia), desc.fixed_base, /*canSleep=*/false);
   d.mb->setBaseWorldTransform(to_bt(desc.X_WL * base.X_PC));
   d.X_CL.push_back(base.X_PC.inverse());
 
@@ -39,7 +39,8 @@ MultiBodyData build_multibody(const MbDesc& desc, ShapeStore& shapes) {
                              pivot_to_com, true);
         break;
       case JointType::kFixed:
-        d.mb->setupFixed(i, mass, inertia, link.parent, rot_parent_to_this, parent_com_to_pivot, pivot_to_com, true);
+        d.mb->setupFixed(i, mass, inertia, link.parent, rot_parent_to_this, parent_com_to_pivot, pivot_to_com,
+                         true);
         break;
     }
     d.X_CL.push_back(X_LC.inverse());
@@ -64,13 +65,15 @@ MultiBodyData build_multibody(const MbDesc& desc, ShapeStore& shapes) {
     d.colliders.push_back(std::move(col));
   };
   make_collider(-1, desc.base_collision, desc.base_friction);
-  for (int i = 0; i < n; ++i) make_collider(i, desc.links[static_cast<size_t>(i)].collision, desc.links[static_cast<size_t>(i)].surface_friction);
+  for (int i = 0; i < n; ++i)
+    make_collider(i, desc.links[static_cast<size_t>(i)].collision,
+                  desc.links[static_cast<size_t>(i)].surface_friction);
 
   for (int i = 0; i < n; ++i) {
     const MbLinkDesc& link = desc.links[static_cast<size_t>(i)];
     if (link.type == JointType::kFixed) continue;
-    d.constraints.push_back(
-        std::make_unique<btMultiBodyJointLimitConstraint>(d.mb.get(), i, btScalar(link.lower), btScalar(link.upper)));
+    d.constraints.push_back(std::make_unique<btMultiBodyJointLimitConstraint>(
+        d.mb.get(), i, btScalar(link.lower), btScalar(link.upper)));
   }
   return d;
 }

@@ -1,6 +1,7 @@
 #include "sim/bullet_util.h"
 
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
+
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 
@@ -10,8 +11,9 @@
 namespace tudp::sim {
 
 btMatrix3x3 to_bt(const Mat3& R) {
-  return btMatrix3x3(btScalar(R(0, 0)), btScalar(R(0, 1)), btScalar(R(0, 2)), btScalar(R(1, 0)), btScalar(R(1, 1)),
-                     btScalar(R(1, 2)), btScalar(R(2, 0)), btScalar(R(2, 1)), btScalar(R(2, 2)));
+  return btMatrix3x3(btScalar(R(0, 0)), btScalar(R(0, 1)), btScalar(R(0, 2)), btScalar(R(1, 0)),
+                     btScalar(R(1, 1)), btScalar(R(1, 2)), btScalar(R(2, 0)), btScalar(R(2, 1)),
+                     btScalar(R(2, 2)));
 }
 
 btQuaternion to_bt_quat(const Mat3& R) {
@@ -19,7 +21,9 @@ btQuaternion to_bt_quat(const Mat3& R) {
   return btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w()));
 }
 
-btTransform to_bt(const Pose& X) { return btTransform(to_bt(Mat3(X.linear())), to_bt(Vec3(X.translation()))); }
+btTransform to_bt(const Pose& X) {
+  return btTransform(to_bt(Mat3(X.linear())), to_bt(Vec3(X.translation())));
+}
 
 Pose from_bt(const btTransform& X) {
   Pose P = Pose::Identity();
@@ -44,7 +48,8 @@ MassProperties principal_mass_properties(double mass, const Vec3& com, const Mat
 }
 
 MassProperties shape_mass_properties(const std::vector<ShapeInstance>& shapes, double mass) {
-  if (shapes.empty() || mass <= 0) return principal_mass_properties(mass, Vec3::Zero(), Mat3::Identity() * 1e-6);
+  if (shapes.empty() || mass <= 0)
+    return principal_mass_properties(mass, Vec3::Zero(), Mat3::Identity() * 1e-6);
   std::vector<double> volumes;
   double total = 0.0;
   for (const auto& s : shapes) {
@@ -62,7 +67,8 @@ MassProperties shape_mass_properties(const std::vector<ShapeInstance>& shapes, d
         ->calculateLocalInertia(btScalar(m_i), local);
     const Mat3 R = shapes[i].X_PS.linear();
     const Vec3 d = shapes[i].X_PS.translation() - com;
-    I += R * from_bt(local).asDiagonal() * R.transpose() + m_i * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
+    I += R * from_bt(local).asDiagonal() * R.transpose() +
+         m_i * (d.squaredNorm() * Mat3::Identity() - d * d.transpose());
   }
   return principal_mass_properties(mass, com, I);
 }
@@ -81,7 +87,8 @@ btCollisionShape* ShapeStore::make_one(const Shape& shape, bool dynamic) {
             return std::make_unique<btSphereShape>(btScalar(sp.radius));
           },
           [](const Cylinder& c) -> std::unique_ptr<btCollisionShape> {
-            auto cyl = std::make_unique<btCylinderShapeZ>(btVector3(btScalar(c.radius), btScalar(c.radius), btScalar(c.length / 2)));
+            auto cyl = std::make_unique<btCylinderShapeZ>(
+                btVector3(btScalar(c.radius), btScalar(c.radius), btScalar(c.length / 2)));
             cyl->setMargin(btScalar(std::min(0.004, 0.2 * std::min(c.radius, c.length / 2))));
             return cyl;
           },
@@ -92,7 +99,8 @@ btCollisionShape* ShapeStore::make_one(const Shape& shape, bool dynamic) {
                 const auto& a = m.mesh->vertices[t[0]];
                 const auto& b = m.mesh->vertices[t[1]];
                 const auto& c = m.mesh->vertices[t[2]];
-                tm->addTriangle(btVector3(a.x(), a.y(), a.z()), btVector3(b.x(), b.y(), b.z()), btVector3(c.x(), c.y(), c.z()));
+                tm->addTriangle(btVector3(a.x(), a.y(), a.z()), btVector3(b.x(), b.y(), b.z()),
+                                btVector3(c.x(), c.y(), c.z()));
               }
               auto bvh = std::make_unique<btBvhTriangleMeshShape>(tm.get(), true);
               meshes_.push_back(std::move(tm));

@@ -12,8 +12,12 @@
 
 namespace tudp::sim {
 
-inline btVector3 to_bt(const Vec3& v) { return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z())); }
-inline Vec3 from_bt(const btVector3& v) { return Vec3(v.x(), v.y(), v.z()); }
+inline btVector3 to_bt(const Vec3& v) {
+  return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
+}
+inline Vec3 from_bt(const btVector3& v) {
+  return Vec3(v.x(), v.y(), v.z());
+}
 btTransform to_bt(const Pose& X);
 Pose from_bt(const btTransform& X);
 btMatrix3x3 to_bt(const Mat3& R);

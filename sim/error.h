@@ -17,13 +17,14 @@ class InputError : public std::runtime_error {
 };
 
 namespace detail {
-[[noreturn]] void demand_failed(const char* condition, const char* file, int line, const std::string& message);
+[[noreturn]] void demand_failed(const char* condition, const char* file, int line,
+                                const std::string& message);
 }  // namespace detail
 
 }  // namespace tudp
 
-#define TUDP_DEMAND(cond, message)                                            \
-  do {                                                                        \
+#define TUDP_DEMAND(cond, message)                                                  \
+  do {                                                                              \
     if (!(cond)) ::tudp::detail::demand_failed(#cond, __FILE__, __LINE__, message); \
   } while (false)
 

@@ -131,7 +131,8 @@ ActionResult execute_action(World& world, const Action& action, const MotionConf
   IkResult solution = solve_ik(chain, X_WB.inverse() * X_WT, q0, ik);
   r.ik_ms = ms_since(t0);
   if (!solution.success && config.accept_within_reach && solution.q.size() == chain.dof() &&
-      solution.position_error <= config.reach_position_m && solution.rotation_error <= config.reach_rotation_rad) {
+      solution.position_error <= config.reach_position_m &&
+      solution.rotation_error <= config.reach_rotation_rad) {
     solution.success = true;
     solution.solutions = {solution.q};
   }
@@ -218,7 +219,7 @@ ActionResult execute_action(World& world, const Action& action, const MotionConf
   const JointTrajectory trajectory =
       (r.linear || plan.dense)
           ? JointTrajectory::continuous(plan.path, chain.velocity_limits(), accel, config.velocity_scale)
-               : JointTrajectory(plan.path, chain.velocity_limits(), accel, config.velocity_scale);
+          : JointTrajectory(plan.path, chain.velocity_limits(), accel, config.velocity_scale);
   const double dt = world.physics_config().time_step_s;
   const int n = static_cast<int>(std::ceil(trajectory.duration() / dt));
   VecX q, qd;

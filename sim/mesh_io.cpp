@@ -1,8 +1,9 @@
 #include "sim/mesh_io.h"
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
+
+#include <assimp/Importer.hpp>
 #include <map>
 #include <mutex>
 #include <tuple>
@@ -48,10 +49,12 @@ std::vector<std::shared_ptr<const TriMesh>> read_file(const std::filesystem::pat
 
 }  // namespace
 
-std::vector<std::shared_ptr<const TriMesh>> load_mesh_file(const std::filesystem::path& path, const Vec3& scale) {
+std::vector<std::shared_ptr<const TriMesh>> load_mesh_file(const std::filesystem::path& path,
+                                                           const Vec3& scale) {
   static std::mutex mutex;
   static std::map<CacheKey, std::vector<std::shared_ptr<const TriMesh>>> cache;
-  const CacheKey key{std::filesystem::absolute(path).lexically_normal().string(), scale.x(), scale.y(), scale.z()};
+  const CacheKey key{std::filesystem::absolute(path).lexically_normal().string(), scale.x(), scale.y(),
+                     scale.z()};
   {
     const std::lock_guard lock(mutex);
     if (auto it = cache.find(key); it != cache.end()) return it->second;

@@ -19,7 +19,9 @@ inline Pose make_pose(const Vec3& p, const Quat& q) {
   X.translation() = p;
   return X;
 }
-inline Pose make_pose(const Vec3& p) { return make_pose(p, Quat::Identity()); }
+inline Pose make_pose(const Vec3& p) {
+  return make_pose(p, Quat::Identity());
+}
 
 // URDF's rpy: extrinsic roll about x, then pitch about y, then yaw about z (R = Rz * Ry * Rx).
 inline Mat3 rpy_to_matrix(double roll, double pitch, double yaw) {
@@ -31,7 +33,9 @@ inline Mat3 rpy_to_matrix(double roll, double pitch, double yaw) {
 inline Quat quat_from_xyzw(const std::array<double, 4>& xyzw) {
   return Quat(xyzw[3], xyzw[0], xyzw[1], xyzw[2]);
 }
-inline std::array<double, 4> quat_to_xyzw(const Quat& q) { return {q.x(), q.y(), q.z(), q.w()}; }
+inline std::array<double, 4> quat_to_xyzw(const Quat& q) {
+  return {q.x(), q.y(), q.z(), q.w()};
+}
 
 // the rotation angle between two orientations, in [0, pi].
 inline double rotation_angle(const Mat3& R_a, const Mat3& R_b) {

@@ -38,11 +38,14 @@ Progress::Progress(std::string label, std::string unit, std::int64_t total, std:
       done_(start),
       o_(std::move(options)),
       mode_(o_.mode) {
-  if (mode_ == ProgressMode::kAuto) mode_ = isatty(fileno(o_.out)) ? ProgressMode::kBar : ProgressMode::kLines;
+  if (mode_ == ProgressMode::kAuto)
+    mode_ = isatty(fileno(o_.out)) ? ProgressMode::kBar : ProgressMode::kLines;
   t0_ = now();
 }
 
-Progress::~Progress() { finish(); }
+Progress::~Progress() {
+  finish();
+}
 
 double Progress::now() const {
   if (o_.clock) return o_.clock();
@@ -53,13 +56,15 @@ std::string Progress::line(std::int64_t done, double elapsed_s, const std::strin
   std::string s = label_;
   if (mode_ == ProgressMode::kBar) {
     const int width = 24;
-    const int filled = total_ > 0 ? static_cast<int>(width * std::clamp<std::int64_t>(done, 0, total_) / total_) : width;
-    s += " [" + std::string(static_cast<size_t>(filled), '#') + std::string(static_cast<size_t>(width - filled), '.') + "]";
+    const int filled =
+        total_ > 0 ? static_cast<int>(width * std::clamp<std::int64_t>(done, 0, total_) / total_) : width;
+    s += " [" + std::string(static_cast<size_t>(filled), '#') +
+         std::string(static_cast<size_t>(width - filled), '.') + "]";
   }
   char buf[160];
   const double rate = elapsed_s > 0 ? static_cast<double>(done - start_) / elapsed_s : 0.0;
-  std::snprintf(buf, sizeof buf, " %lld/%lld %s", static_cast<long long>(done), static_cast<long long>(total_),
-                unit_.c_str());
+  std::snprintf(buf, sizeof buf, " %lld/%lld %s", static_cast<long long>(done),
+                static_cast<long long>(total_), unit_.c_str());
   s += buf;
   if (rate > 0) {
     // per second when there are several a second, else per minute

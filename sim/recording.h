@@ -11,11 +11,11 @@ namespace tudp::sim {
 // one recorded frame of the robot
 struct RobotFrame {
   double time_s = 0.0;
-  VecX q, qd;                      // (7) rad, rad/s
-  double finger_q[2] = {0, 0};     // m
-  Pose X_WT = Pose::Identity();    // the TCP
-  double opening = 0.0;            // m between the pads
-  bool gripper_open = true;        // PROTOCOL.md: open if the opening is above 95 % of its travel
+  VecX q, qd;                    // (7) rad, rad/s
+  double finger_q[2] = {0, 0};   // m
+  Pose X_WT = Pose::Identity();  // the TCP
+  double opening = 0.0;          // m between the pads
+  bool gripper_open = true;      // PROTOCOL.md: open if the opening is above 95 % of its travel
   bool gripper_commanded_open = true;
 };
 

@@ -15,7 +15,9 @@ std::uint64_t splitmix64(std::uint64_t& x) {
   return z ^ (z >> 31);
 }
 
-std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+std::uint64_t rotl(std::uint64_t x, int k) {
+  return (x << k) | (x >> (64 - k));
+}
 
 std::uint64_t mix(std::uint64_t h, std::uint64_t v) {
   std::uint64_t state = h ^ (v + 0x632BE59BD9B4E019ULL + (h << 6) + (h >> 2));
@@ -56,9 +58,13 @@ std::uint64_t Rng::next_u64() {
   return result;
 }
 
-double Rng::uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
+double Rng::uniform() {
+  return static_cast<double>(next_u64() >> 11) * 0x1.0p-53;
+}
 
-double Rng::uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+double Rng::uniform(double lo, double hi) {
+  return lo + (hi - lo) * uniform();
+}
 
 std::uint64_t Rng::below(std::uint64_t n) {
   TUDP_DEMAND(n > 0, "Rng::below needs n > 0");
@@ -85,6 +91,8 @@ double Rng::normal() {
   return r * std::cos(a);
 }
 
-Rng Rng::split() { return Rng(Seed{next_u64() ^ 0xA0761D6478BD642FULL}); }
+Rng Rng::split() {
+  return Rng(Seed{next_u64() ^ 0xA0761D6478BD642FULL});
+}
 
 }  // namespace tudp

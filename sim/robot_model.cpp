@@ -1,6 +1,7 @@
 #include "sim/robot_model.h"
 
 #include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <algorithm>
 #include <cmath>
@@ -8,7 +9,6 @@
 #include <map>
 #include <mutex>
 #include <sstream>
-#include <urdf_parser/urdf_parser.h>
 
 #include "sim/error.h"
 #include "sim/mesh_io.h"
@@ -19,7 +19,8 @@ namespace {
 // collects urdfdom's error messages (it reports through console_bridge, not exceptions)
 class CaptureHandler : public console_bridge::OutputHandler {
  public:
-  void log(const std::string& text, console_bridge::LogLevel level, const char* /*filename*/, int /*line*/) override {
+  void log(const std::string& text, console_bridge::LogLevel level, const char* /*filename*/,
+           int /*line*/) override {
     if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages += (messages.empty() ? "" : "; ") + text;
   }
   std::string messages;
@@ -82,7 +83,9 @@ Mat3 inertia_matrix(const urdf::Inertial& in) {
   return I;
 }
 
-bool finite(double x) { return std::isfinite(x); }
+bool finite(double x) {
+  return std::isfinite(x);
+}
 
 }  // namespace
 
@@ -116,7 +119,8 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
   model.source_ = source;
   // depth-first from the root; children in urdfdom's (name-sorted, hence deterministic) order
   std::map<std::string, LinkIndex> link_index;
-  auto add_link = [&](const urdf::LinkConstSharedPtr& ul, std::optional<JointIndex> parent_joint, auto&& self) -> void {
+  auto add_link = [&](const urdf::LinkConstSharedPtr& ul, std::optional<JointIndex> parent_joint,
+                      auto&& self) -> void {
     const LinkIndex li{static_cast<int>(model.links_.size())};
     link_index[ul->name] = li;
     Link link;
@@ -172,16 +176,17 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
         const Vec3 axis(uj->axis.x, uj->axis.y, uj->axis.z);
         if (!(axis.norm() > 1e-9)) throw InputError(where + " has a zero axis");
         j.axis = axis.normalized();
-        if (!uj->limits) throw InputError(where + " has no <limit> (lower, upper, velocity and effort are needed)");
+        if (!uj->limits)
+          throw InputError(where + " has no <limit> (lower, upper, velocity and effort are needed)");
         const auto& lim = *uj->limits;
         j.limits = JointLimits{lim.lower, lim.upper, lim.velocity, lim.effort};
         if (!(finite(lim.lower) && finite(lim.upper) && lim.lower < lim.upper)) {
-          throw InputError(where + " has limits lower=" + std::to_string(lim.lower) + " upper=" +
-                           std::to_string(lim.upper) + " (expected finite lower < upper)");
+          throw InputError(where + " has limits lower=" + std::to_string(lim.lower) +
+                           " upper=" + std::to_string(lim.upper) + " (expected finite lower < upper)");
         }
         if (!(lim.velocity > 0 && lim.effort > 0)) {
-          throw InputError(where + " has velocity=" + std::to_string(lim.velocity) + " effort=" +
-                           std::to_string(lim.effort) + " in <limit> (expected both > 0)");
+          throw InputError(where + " has velocity=" + std::to_string(lim.velocity) +
+                           " effort=" + std::to_string(lim.effort) + " in <limit> (expected both > 0)");
         }
         if (uj->dynamics) {
           j.damping = uj->dynamics->damping;
@@ -226,7 +231,8 @@ JointIndex RobotModel::find_joint(const std::string& name) const {
 
 std::vector<JointIndex> RobotModel::path_to(LinkIndex link) const {
   std::vector<JointIndex> path;
-  for (auto j = this->link(link).parent_joint; j; j = this->link(joint(*j).parent).parent_joint) path.push_back(*j);
+  for (auto j = this->link(link).parent_joint; j; j = this->link(joint(*j).parent).parent_joint)
+    path.push_back(*j);
   std::reverse(path.begin(), path.end());
   return path;
 }

@@ -35,27 +35,29 @@ std::pair<Vec3, Vec3> shape_bounds(const ShapeInstance& s) {
     lo = lo.cwiseMin(p);
     hi = hi.cwiseMax(p);
   };
-  std::visit(Overloaded{
-                 [&](const Box& b) {
-                   for (int i = 0; i < 8; ++i) {
-                     add(Vec3((i & 1) ? 1 : -1, (i & 2) ? 1 : -1, (i & 4) ? 1 : -1).cwiseProduct(b.half_extents));
-                   }
-                 },
-                 [&](const Sphere& sp) {
-                   const Vec3 c = s.X_PS.translation();
-                   lo = lo.cwiseMin(c - Vec3::Constant(sp.radius));
-                   hi = hi.cwiseMax(c + Vec3::Constant(sp.radius));
-                 },
-                 [&](const Cylinder& c) {
-                   // bound the cylinder by its enclosing box (exact enough for bounds)
-                   const Vec3 h(c.radius, c.radius, c.length / 2);
-                   for (int i = 0; i < 8; ++i) add(Vec3((i & 1) ? 1 : -1, (i & 2) ? 1 : -1, (i & 4) ? 1 : -1).cwiseProduct(h));
-                 },
-                 [&](const Mesh& m) {
-                   for (const auto& v : m.mesh->vertices) add(v.cast<double>());
-                 },
-             },
-             s.shape);
+  std::visit(
+      Overloaded{
+          [&](const Box& b) {
+            for (int i = 0; i < 8; ++i) {
+              add(Vec3((i & 1) ? 1 : -1, (i & 2) ? 1 : -1, (i & 4) ? 1 : -1).cwiseProduct(b.half_extents));
+            }
+          },
+          [&](const Sphere& sp) {
+            const Vec3 c = s.X_PS.translation();
+            lo = lo.cwiseMin(c - Vec3::Constant(sp.radius));
+            hi = hi.cwiseMax(c + Vec3::Constant(sp.radius));
+          },
+          [&](const Cylinder& c) {
+            // bound the cylinder by its enclosing box (exact enough for bounds)
+            const Vec3 h(c.radius, c.radius, c.length / 2);
+            for (int i = 0; i < 8; ++i)
+              add(Vec3((i & 1) ? 1 : -1, (i & 2) ? 1 : -1, (i & 4) ? 1 : -1).cwiseProduct(h));
+          },
+          [&](const Mesh& m) {
+            for (const auto& v : m.mesh->vertices) add(v.cast<double>());
+          },
+      },
+      s.shape);
   return {lo, hi};
 }
 

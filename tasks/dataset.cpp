@@ -34,7 +34,9 @@ json vec_json(const sim::VecX& v) {
   return json(std::vector<double>(v.data(), v.data() + v.size()));
 }
 
-void write_json(const fs::path& path, const json& j) { write_file_atomic(path, j.dump(1) + "\n"); }
+void write_json(const fs::path& path, const json& j) {
+  write_file_atomic(path, j.dump(1) + "\n");
+}
 
 json read_json(const fs::path& path) {
   std::ifstream f(path);

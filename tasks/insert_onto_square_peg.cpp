@@ -187,9 +187,9 @@ class InsertOntoSquarePeg : public Task {
     const double radius = (p.hole_half + p.bar_width) * std::sqrt(2.0);
     const auto q = sampler.sample(rng, radius, -kPi, kPi);
     TUDP_DEMAND(q.has_value(), "insert_onto_square_peg: no room for the ring");
-    world.set_body_pose(s.ring, X_WF * sim::yaw_pose(p.ring_boundary_at + q->position +
-                                                         Vec3(0, 0, p.bar_height / 2 + 1e-4),
-                                                     q->yaw));
+    world.set_body_pose(
+        s.ring,
+        X_WF * sim::yaw_pose(p.ring_boundary_at + q->position + Vec3(0, 0, p.bar_height / 2 + 1e-4), q->yaw));
     world.set_body_pose(s.base, X_WF * sim::make_pose(Vec3(p.base_x, 0, 0)));
     for (int k = 0; k < 3; ++k) {
       const Vec3 foot(p.base_x, (k - 1) * p.spoke_spacing, p.base_height);
@@ -224,8 +224,9 @@ class InsertOntoSquarePeg : public Task {
       return [this, ring, base, spoke, gap](const sim::World& w) {
         const SquarePegParams& q = params_;
         const Pose X_WR = w.body_pose(ring);
-        const Pose X_RT = w.is_attached(w.body_part(ring)) ? Pose(X_WR.inverse() * w.tcp_pose())
-                                                           : Pose(X_WR.inverse() * grasp_pose(w, ring, base, 0.0));
+        const Pose X_RT = w.is_attached(w.body_part(ring))
+                              ? Pose(X_WR.inverse() * w.tcp_pose())
+                              : Pose(X_WR.inverse() * grasp_pose(w, ring, base, 0.0));
         const Pose X_WS = w.body_pose(spoke);
         const double yaw = yaw_of(X_WR) + wrap_quarter(yaw_of(X_WS) - yaw_of(X_WR));
         const Vec3 centre = X_WS.translation() + Vec3(0, 0, q.spoke_height + gap + q.bar_height / 2);

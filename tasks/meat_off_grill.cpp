@@ -190,9 +190,7 @@ class MeatOffGrill : public Task {
     return {"take the {} off the grill", "pick up the {} and place it next to the grill",
             "remove the {} from the grill and set it down to the side"};
   }
-  std::vector<std::string> instructions(int v) const override {
-    return fill_all(templates(), kMeats[v]);
-  }
+  std::vector<std::string> instructions(int v) const override { return fill_all(templates(), kMeats[v]); }
   bool single_view() const override { return true; }
   double reference_keyframes() const override { return 5.0; }
   SpawnSpec spawn() const override { return params_.spawn; }

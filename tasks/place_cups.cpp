@@ -4,9 +4,9 @@
 // (a 12-gon prism) and a ring of 12 wall staves (boxes), with a handle on one side, a loop of three
 // boxes (a top arm flush with the rim, a bottom arm and an outer bar) around a hole 2.4 cm deep and
 // 3.9 cm high. The mug tree is a trunk on a round base with three horizontal spokes (square rods, 1 cm) at
-// 120 degrees, 0.45 m above the table. For each of the first N mugs in turn (each to the free spoke nearest to it) the robot grasps
-// the rim on the side opposite the handle (the fingers closing across the wall, along the mug's
-// radius through the handle), lifts it a little, carries it beside the tip of the spoke with the
+// 120 degrees, 0.45 m above the table. For each of the first N mugs in turn (each to the free spoke nearest
+// to it) the robot grasps the rim on the side opposite the handle (the fingers closing across the wall, along
+// the mug's radius through the handle), lifts it a little, carries it beside the tip of the spoke with the
 // handle's hole on the spoke's axis, slides it along the spoke towards the trunk in a straight line,
 // the spoke passing through the hole just under the handle's top arm, the mug tilted about the spoke
 // as it will hang, and releases it: the mug drops about 6 mm onto the spoke and hangs from it by its
@@ -21,8 +21,8 @@
 // [-pi, pi]; a layout is also rejected when a grasp would not be clean (the outer finger too near
 // another mug, the hand too near the trunk, the grasp under 0.18 m from the trunk, where the arm over
 // it would reach the spokes, the grasp further from the robot's base than the trunk (by 5 cm), where
-// the arm would reach over the tree, or over 0.25 m from F (the planner's workspace is 0.2 m around the spawn box: the placement check
-// rejects the rare layouts beyond it).
+// the arm would reach over the tree, or over 0.25 m from F (the planner's workspace is 0.2 m around the spawn
+// box: the placement check rejects the rare layouts beyond it).
 //
 // Success: each of the first N mugs has its handle's top arm in the success volume of a spoke (a box
 // along the spoke, from the trunk to the tip, about the rod and a little over it), no two mugs on the
@@ -55,7 +55,8 @@ struct PlaceCupsParams {
   double handle_half_y = 0.006, handle_bar = 0.006;
   double hole_w = 0.024, hole_h = 0.039;
   double handle_embed = 0.002;  // the arms reach into the wall
-  std::array<sim::Rgba, 3> mug_colors = {sim::Rgba{0.85F, 0.85F, 0.82F, 1.0F}, sim::Rgba{0.75F, 0.20F, 0.15F, 1.0F},
+  std::array<sim::Rgba, 3> mug_colors = {sim::Rgba{0.85F, 0.85F, 0.82F, 1.0F},
+                                         sim::Rgba{0.75F, 0.20F, 0.15F, 1.0F},
                                          sim::Rgba{0.20F, 0.35F, 0.70F, 1.0F}};
   // the tree (its frame at its trunk's foot, on the table): a round base, a trunk, three spokes at
   // 120 degrees, `spoke_z` over the table: a hanging mug (tilted about the spoke, up to 11 cm below
@@ -167,7 +168,8 @@ class PlaceCups : public Task {
     for (int i = 0; i < 3; ++i) s->mugs[static_cast<size_t>(i)] = world.add_body(mug_spec(i));
     sim::BodySpec tree;
     tree.name = "mug_tree";
-    tree.shapes.push_back(cylinder(p.base_r, p.base_h, sim::make_pose(Vec3(0, 0, p.base_h / 2)), p.tree_color));
+    tree.shapes.push_back(
+        cylinder(p.base_r, p.base_h, sim::make_pose(Vec3(0, 0, p.base_h / 2)), p.tree_color));
     tree.shapes.push_back(cylinder(p.trunk_r, p.trunk_h - p.base_h,
                                    sim::make_pose(Vec3(0, 0, (p.trunk_h + p.base_h) / 2)), p.tree_color));
     for (int k = 0; k < 3; ++k) {
@@ -175,7 +177,8 @@ class PlaceCups : public Task {
       // holds a handle's thin arms; a thin cylinder sank halfway into them)
       const Pose X_TS = spoke_frame(k);
       tree.shapes.push_back(sim::ShapeInstance{sim::Box{Vec3(p.spoke_len / 2, p.spoke_r, p.spoke_r)},
-                                               X_TS * sim::make_pose(Vec3(p.spoke_len / 2, 0, 0)), p.spoke_color});
+                                               X_TS * sim::make_pose(Vec3(p.spoke_len / 2, 0, 0)),
+                                               p.spoke_color});
     }
     tree.friction = 0.6;
     tree.X_W = sim::make_pose(Vec3(0.8, -0.6, 0.0));  // parked until an episode places it
@@ -232,9 +235,10 @@ class PlaceCups : public Task {
       int k = -1;
       double nearest = 1e9;
       for (int j = 0; j < 3; ++j) {
-        const double d = (Vec3(spoke_pose(world, tree, j) * Vec3(p.hang_at, 0, 0)) - world.body_pose(mug).translation())
-                             .head<2>()
-                             .norm();
+        const double d =
+            (Vec3(spoke_pose(world, tree, j) * Vec3(p.hang_at, 0, 0)) - world.body_pose(mug).translation())
+                .head<2>()
+                .norm();
         if (!taken[static_cast<size_t>(j)] && d < nearest) nearest = d, k = j;
       }
       taken[static_cast<size_t>(k)] = true;
@@ -258,14 +262,15 @@ class PlaceCups : public Task {
       auto on_spoke = [this, mug, tree, k](double along) {
         return [this, mug, tree, k, along](const sim::World& w) {
           const Pose X_WM = w.body_pose(mug);
-          const Pose X_MT = w.is_attached(w.body_part(mug)) ? Pose(X_WM.inverse() * w.tcp_pose())
-                                                            : Pose(X_WM.inverse() * grasp_pose(w, mug, tree, k, 0.0));
+          const Pose X_MT = w.is_attached(w.body_part(mug))
+                                ? Pose(X_WM.inverse() * w.tcp_pose())
+                                : Pose(X_WM.inverse() * grasp_pose(w, mug, tree, k, 0.0));
           return Pose(hung_pose(w, tree, k, along) * X_MT);
         };
       };
       // the TCP backed out `dist` along its pointing axis from where it is (the fingers leave the
-      // hanging mug's rim along their length) and `back_up` up. With the mug still on the table (the placement check
-      // at reset): from the TCP that would hang it
+      // hanging mug's rim along their length) and `back_up` up. With the mug still on the table (the
+      // placement check at reset): from the TCP that would hang it
       auto back_out = [this, mug, tree, on_spoke](double dist) {
         return [this, mug, tree, on_spoke, dist](const sim::World& w) {
           const bool on_table =
@@ -313,7 +318,8 @@ class PlaceCups : public Task {
     bool all = true;
     for (int i = 0; i < s.count; ++i) {
       const int k = spoke_of(world, s, i);
-      const bool hung = k >= 0 && !taken[static_cast<size_t>(k)] && clear_of_table(world, s.tree, s.mugs[static_cast<size_t>(i)]);
+      const bool hung = k >= 0 && !taken[static_cast<size_t>(k)] &&
+                        clear_of_table(world, s.tree, s.mugs[static_cast<size_t>(i)]);
       if (hung) taken[static_cast<size_t>(k)] = true;
       all = all && hung;
       out.conditions.push_back({"mug " + std::to_string(i + 1) + " on a spoke", hung});
@@ -341,25 +347,26 @@ class PlaceCups : public Task {
     const sim::Rgba c = p.mug_colors[static_cast<size_t>(i)];
     const double step = 2 * kPi / p.pieces;
     // the bottom: a prism inside the staves, its edges at the staves' inner faces
-    b.shapes.push_back(sim::ShapeInstance{
-        sim::Mesh{prism((p.radius - p.wall) / std::cos(step / 2), 0.0, p.bottom_t, p.pieces, step / 2,
-                        b.name + " bottom"),
-                  sim::MeshCollision::kConvexHull},
-        Pose::Identity(), c});
+    b.shapes.push_back(sim::ShapeInstance{sim::Mesh{prism((p.radius - p.wall) / std::cos(step / 2), 0.0,
+                                                          p.bottom_t, p.pieces, step / 2, b.name + " bottom"),
+                                                    sim::MeshCollision::kConvexHull},
+                                          Pose::Identity(), c});
     // the staves: the outer faces on the 12-gon of apothem `radius`, stave 0 centred on +x
     const double z0 = p.bottom_t * 0.0, zh = p.height;
     const Vec3 half(p.wall / 2, p.radius * std::tan(step / 2), (zh - z0) / 2);
     for (int k = 0; k < p.pieces; ++k) {
-      const Pose X = sim::yaw_pose(Vec3::Zero(), k * step) * sim::make_pose(Vec3(p.radius - p.wall / 2, 0, (z0 + zh) / 2));
+      const Pose X = sim::yaw_pose(Vec3::Zero(), k * step) *
+                     sim::make_pose(Vec3(p.radius - p.wall / 2, 0, (z0 + zh) / 2));
       b.shapes.push_back(sim::ShapeInstance{sim::Box{half}, X, c});
     }
     // the handle on +x: the arms from inside the wall out to the bar, the bar outside the hole
     const double x0 = p.radius - p.handle_embed, x1 = p.radius + p.hole_w + p.handle_bar;
     const double top = p.height, hole_top = top - p.handle_bar, hole_bottom = hole_top - p.hole_h;
     const double arm_half_x = (x1 - x0) / 2, arm_x = (x0 + x1) / 2;
-    b.shapes.push_back(box(Vec3(arm_half_x, p.handle_half_y, p.handle_bar / 2), Vec3(arm_x, 0, top - p.handle_bar / 2), c));
     b.shapes.push_back(
-        box(Vec3(arm_half_x, p.handle_half_y, p.handle_bar / 2), Vec3(arm_x, 0, hole_bottom - p.handle_bar / 2), c));
+        box(Vec3(arm_half_x, p.handle_half_y, p.handle_bar / 2), Vec3(arm_x, 0, top - p.handle_bar / 2), c));
+    b.shapes.push_back(box(Vec3(arm_half_x, p.handle_half_y, p.handle_bar / 2),
+                           Vec3(arm_x, 0, hole_bottom - p.handle_bar / 2), c));
     b.shapes.push_back(box(Vec3(p.handle_bar / 2, p.handle_half_y, p.hole_h / 2),
                            Vec3(x1 - p.handle_bar / 2, 0, (hole_top + hole_bottom) / 2), c));
     b.mass_kg = p.mug_mass;

@@ -47,7 +47,7 @@ struct ShapeSorterParams {
   double height = 0.034;
   double cube_side = 0.034;
   double cylinder_r = 0.018;
-  double prism_side = 0.042;                  // an equilateral triangle
+  double prism_side = 0.042;                      // an equilateral triangle
   double star_outer = 0.025, star_inner = 0.013;  // a fat 5-pointed star
   // the moon: the disc of radius moon_r minus the bite, a disc of radius bite_r centred at bite_x
   // (a chunky crescent, 3 cm thick along its axis, its horns at x = 19.5 mm: a thinner one turned
@@ -206,8 +206,8 @@ std::shared_ptr<const sim::TriMesh> prism_mesh(Poly poly, double z0, double z1, 
   for (const Vec2& v : poly)
     m->vertices.emplace_back(static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(z1));
   for (std::uint32_t k = 1; k + 1 < n; ++k) {
-    m->triangles.push_back({0, k + 1, k});              // bottom, facing down
-    m->triangles.push_back({n, n + k, n + k + 1});      // top, facing up
+    m->triangles.push_back({0, k + 1, k});          // bottom, facing down
+    m->triangles.push_back({n, n + k, n + k + 1});  // top, facing up
   }
   for (std::uint32_t k = 0; k < n; ++k) {
     const std::uint32_t j = (k + 1) % n;
@@ -218,7 +218,8 @@ std::shared_ptr<const sim::TriMesh> prism_mesh(Poly poly, double z0, double z1, 
   return m;
 }
 
-sim::ShapeInstance piece(const Poly& poly, double z0, double z1, const sim::Rgba& color, const std::string& src) {
+sim::ShapeInstance piece(const Poly& poly, double z0, double z1, const sim::Rgba& color,
+                         const std::string& src) {
   return sim::ShapeInstance{sim::Mesh{prism_mesh(poly, z0, z1, src), sim::MeshCollision::kConvexHull},
                             Pose::Identity(), color};
 }
@@ -334,8 +335,9 @@ class PlaceShapeInShapeSorter : public Task {
         case kMoon:  // slices between the outer arc and the bite's arc
           for (int t = 0; t < moon_segments_; ++t) {
             const auto i = static_cast<size_t>(t);
-            b.shapes.push_back(piece(hull({moon_outer_[i], moon_outer_[i + 1], moon_inner_[i + 1], moon_inner_[i]}),
-                                     -h2, h2, c, src));
+            b.shapes.push_back(
+                piece(hull({moon_outer_[i], moon_outer_[i + 1], moon_inner_[i + 1], moon_inner_[i]}), -h2, h2,
+                      c, src));
           }
           break;
         default:
@@ -357,7 +359,8 @@ class PlaceShapeInShapeSorter : public Task {
         box(Vec3(p.box_half_x, p.box_half_y, p.floor_thickness / 2), Vec3(0, 0, p.floor_thickness / 2),
             p.wall_color),
         box(Vec3(p.box_half_x, p.wall / 2, wall_h / 2), Vec3(0, p.box_half_y - p.wall / 2, wz), p.wall_color),
-        box(Vec3(p.box_half_x, p.wall / 2, wall_h / 2), Vec3(0, -p.box_half_y + p.wall / 2, wz), p.wall_color),
+        box(Vec3(p.box_half_x, p.wall / 2, wall_h / 2), Vec3(0, -p.box_half_y + p.wall / 2, wz),
+            p.wall_color),
         box(Vec3(p.wall / 2, p.box_half_y - p.wall, wall_h / 2), Vec3(p.box_half_x - p.wall / 2, 0, wz),
             p.wall_color),
         box(Vec3(p.wall / 2, p.box_half_y - p.wall, wall_h / 2), Vec3(-p.box_half_x + p.wall / 2, 0, wz),
@@ -389,7 +392,8 @@ class PlaceShapeInShapeSorter : public Task {
         w = clip(w, Vec2(-b.y(), b.x()), Vec2(-b.y(), b.x()).dot(c));
         const Vec2 m(e.y(), -e.x());  // the edge's outward normal
         w = clip(w, -m, -m.dot(a + c));
-        if (w.size() >= 3 && std::abs(signed_area(w)) > 1e-7) sorter.shapes.push_back(piece(w, z0, z1, p.plate_color, src));
+        if (w.size() >= 3 && std::abs(signed_area(w)) > 1e-7)
+          sorter.shapes.push_back(piece(w, z0, z1, p.plate_color, src));
       }
       if (k == kMoon) {
         // the bite: a disc inside the moon's circle, shrunk by the clearance, clipped to the hole
@@ -407,13 +411,15 @@ class PlaceShapeInShapeSorter : public Task {
     return s;
   }
 
-  void init_episode(sim::World& world, TaskScene& scene, int /*v*/, const Pose& X_WF, Rng& rng) const override {
+  void init_episode(sim::World& world, TaskScene& scene, int /*v*/, const Pose& X_WF,
+                    Rng& rng) const override {
     const ShapeSorterParams& p = params_;
     auto& s = static_cast<ShapeSorterScene&>(scene);
     world.set_body_pose(s.sorter, X_WF);
     // the two strips: their frames at their centres in F
     const double hx = p.strip_half_x, hy = (p.strip_hi - p.strip_lo) / 2, cy = (p.strip_hi + p.strip_lo) / 2;
-    const std::array<Pose, 2> X_FS = {sim::yaw_pose(Vec3(0, cy, 0), 0.0), sim::yaw_pose(Vec3(0, -cy, 0), 0.0)};
+    const std::array<Pose, 2> X_FS = {sim::yaw_pose(Vec3(0, cy, 0), 0.0),
+                                      sim::yaw_pose(Vec3(0, -cy, 0), 0.0)};
     std::vector<Placement> placed;
     for (int attempt = 0; attempt < p.layout_tries; ++attempt) {
       std::vector<BoundarySampler> strips(2, BoundarySampler(hx, hy, p.min_distance));
@@ -433,7 +439,8 @@ class PlaceShapeInShapeSorter : public Task {
       }
       if (static_cast<int>(placed.size()) == kShapes) break;
     }
-    TUDP_DEMAND(static_cast<int>(placed.size()) == kShapes, "place_shape_in_shape_sorter: no room for the shapes");
+    TUDP_DEMAND(static_cast<int>(placed.size()) == kShapes,
+                "place_shape_in_shape_sorter: no room for the shapes");
     for (size_t k = 0; k < placed.size(); ++k) {
       const Vec3 c = placed[k].position + Vec3(0, 0, p.height / 2 + 1e-4);
       world.set_body_pose(s.shapes[k], X_WF * sim::yaw_pose(c, placed[k].yaw));
@@ -452,7 +459,8 @@ class PlaceShapeInShapeSorter : public Task {
     // the grasp)
     auto lift = [this, &s, k](double dz) {
       return [this, scene = &s, k, dz](const sim::World& w) {
-        if (!w.is_attached(w.body_part(scene->shapes[static_cast<size_t>(k)]))) return grasp_pose(w, *scene, dz);
+        if (!w.is_attached(w.body_part(scene->shapes[static_cast<size_t>(k)])))
+          return grasp_pose(w, *scene, dz);
         Pose X_WT = w.tcp_pose();
         X_WT.translation().z() += dz;
         return X_WT;
@@ -475,7 +483,8 @@ class PlaceShapeInShapeSorter : public Task {
   Success evaluate(const sim::World& world, const TaskScene& scene) const override {
     const auto& s = static_cast<const ShapeSorterScene&>(scene);
     const ShapeSorterParams& p = params_;
-    const Vec3 half(p.box_half_x - p.wall - p.volume_gap, p.box_half_y - p.wall - p.volume_gap, p.volume_height / 2);
+    const Vec3 half(p.box_half_x - p.wall - p.volume_gap, p.box_half_y - p.wall - p.volume_gap,
+                    p.volume_height / 2);
     const Pose X_WV = world.body_pose(s.sorter) *
                       sim::make_pose(Vec3(0, 0, p.floor_thickness + p.volume_gap + p.volume_height / 2));
     const bool in = body_in_volume(world, s.shapes[static_cast<size_t>(s.variation)], X_WV, half);
@@ -607,8 +616,9 @@ class PlaceShapeInShapeSorter : public Task {
         const double hand = wrap_pi(hand_yaw_for(a) + flip);
         const double turn = turn_to_hole(w, s, shape_yaw, hand);
         const Vec2 hc = hole_centre(k);
-        const double wrist = std::max(std::abs(wrap_pi(hand - neutral_yaw(w, c))),
-                                      std::abs(wrap_pi(hand + turn - neutral_yaw(w, X_WF * Vec3(hc.x(), hc.y(), 0)))));
+        const double wrist =
+            std::max(std::abs(wrap_pi(hand - neutral_yaw(w, c))),
+                     std::abs(wrap_pi(hand + turn - neutral_yaw(w, X_WF * Vec3(hc.x(), hc.y(), 0)))));
         const double score = std::min(clear, p.wanted_clearance) * 1000 - wrist;
         if (score > best_score + 1e-9) {
           best_score = score;
@@ -618,7 +628,8 @@ class PlaceShapeInShapeSorter : public Task {
       }
     }
     const double top = X_WS.translation().z() + p.height / 2;
-    return sim::make_pose(Vec3(best_p.x(), best_p.y(), top - p.grasp_below_top + dz), sim::Quat(tcp_down(best_yaw)));
+    return sim::make_pose(Vec3(best_p.x(), best_p.y(), top - p.grasp_below_top + dz),
+                          sim::Quat(tcp_down(best_yaw)));
   }
 
   // the TCP that puts the target shape level over its hole, turned to it, its bottom `gap` over the

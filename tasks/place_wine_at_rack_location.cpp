@@ -168,9 +168,7 @@ class PlaceWineAtRackLocation : public Task {
             "put the wine on the {}", "leave the wine on the {} section of the shelf",
             "grasp the bottle and put it away on the {}"};
   }
-  std::vector<std::string> instructions(int v) const override {
-    return fill_all(templates(), kLocations[v]);
-  }
+  std::vector<std::string> instructions(int v) const override { return fill_all(templates(), kLocations[v]); }
   bool single_view() const override { return false; }
   double reference_keyframes() const override { return 5.0; }
   std::string not_comparable() const override {

@@ -68,7 +68,7 @@ std::array<int, 3> permutation(int p, int n) {
 
 struct PushButtonsScene : TaskScene {
   std::array<sim::ArticulationId, 3> buttons;
-  int progress = 0;  // how many buttons of the order have been pressed in turn (latched)
+  int progress = 0;                     // how many buttons of the order have been pressed in turn (latched)
   std::array<bool, 3> shown_pressed{};  // caps turned green
 };
 

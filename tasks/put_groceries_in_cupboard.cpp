@@ -44,12 +44,12 @@ constexpr double kPi = std::numbers::pi;
 // its main body; an optional cap (a small cylinder on top: the mustard's nozzle)
 struct Grocery {
   const char* name;
-  bool can;         // a cylinder of `radius` (else a box of half sizes long/2, thin/2)
+  bool can;  // a cylinder of `radius` (else a box of half sizes long/2, thin/2)
   double long_, thin, radius;
-  double height;    // of the main body
+  double height;  // of the main body
   double cap_radius, cap_height;
   double mass;
-  double grasp_depth;  // the TCP this far under the body's top at the grasp
+  double grasp_depth;     // the TCP this far under the body's top at the grasp
   sim::Rgba color, band;  // the body, and a label band around its middle
 };
 
@@ -60,6 +60,7 @@ struct PutGroceriesInCupboardParams {
   // grips the upper part of each body; the taller ones are held 3-4.5 cm under the top, to keep the
   // wrist low in the cupboard (under its roof). The hand's palm is 4.5 cm over the TCP: the mustard's
   // nozzle (1.8 cm) stays under it
+  // clang-format off
   std::vector<Grocery> items = {
       {"crackers", false, 0.13, 0.05, 0, 0.16, 0, 0, 0.20, 0.045, {0.85F, 0.12F, 0.10F, 1}, {0.95F, 0.80F, 0.15F, 1}},
       {"chocolate jello", false, 0.075, 0.032, 0, 0.085, 0, 0, 0.12, 0.02, {0.40F, 0.22F, 0.12F, 1}, {0.90F, 0.85F, 0.75F, 1}},
@@ -71,6 +72,7 @@ struct PutGroceriesInCupboardParams {
       {"mustard", false, 0.075, 0.045, 0, 0.13, 0.010, 0.018, 0.18, 0.02, {0.95F, 0.80F, 0.05F, 1}, {0.85F, 0.15F, 0.10F, 1}},
       {"sugar", false, 0.075, 0.035, 0, 0.14, 0, 0, 0.20, 0.035, {0.95F, 0.95F, 0.92F, 1}, {0.20F, 0.40F, 0.80F, 1}},
   };
+  // clang-format on
   double item_friction = 1.0;
   double band_height = 0.3;    // the label band: this fraction of the body's height
   double band_proud = 0.0008;  // proud of the body's faces
@@ -103,7 +105,7 @@ struct PutGroceriesInCupboardParams {
   // `volume_lo` to `volume_hi` over the shelf
   double volume_inset = 0.005, volume_lo = 0.001, volume_hi = 0.06;
   // waypoints (m)
-  double approach = 0.06;     // the TCP over the grasp before it
+  double approach = 0.06;  // the TCP over the grasp before it
   // and at least this far over the top of any other item within `neighbour_radius` (m) of the TCP
   // (the open fingers and the palm clear it)
   double approach_clear = 0.02, neighbour_radius = 0.16;
@@ -165,7 +167,8 @@ sim::BodySpec item_spec(const PutGroceriesInCupboardParams& p, const Grocery& g,
   b.mass_kg = g.mass;
   b.friction = p.item_friction;
   b.graspable = true;
-  b.X_W = sim::make_pose(Vec3(0.15 * i - 0.6, 0.5, 0.2));  // parked under the table until an episode places it
+  b.X_W =
+      sim::make_pose(Vec3(0.15 * i - 0.6, 0.5, 0.2));  // parked under the table until an episode places it
   return b;
 }
 
@@ -176,15 +179,16 @@ sim::BodySpec cupboard_spec(const PutGroceriesInCupboardParams& p) {
   const double d = p.depth, w = p.width, t = p.wall, z0 = p.shelf_z, h = p.inside_height;
   const sim::Rgba c = p.cupboard_color;
   b.shapes = {
-      box(Vec3(d / 2, w / 2, t / 2), Vec3(d / 2, 0, z0 - t / 2), p.shelf_color),          // bottom shelf
-      box(Vec3(d / 2, w / 2, t / 2), Vec3(d / 2, 0, z0 + h + t / 2), c),                  // roof
-      box(Vec3(t / 2, w / 2, h / 2), Vec3(d + t / 2, 0, z0 + h / 2), c),                  // back
-      box(Vec3(d / 2, t / 2, (h + 2 * t) / 2), Vec3(d / 2, w / 2 + t / 2, z0 + h / 2), c),   // sides
+      box(Vec3(d / 2, w / 2, t / 2), Vec3(d / 2, 0, z0 - t / 2), p.shelf_color),            // bottom shelf
+      box(Vec3(d / 2, w / 2, t / 2), Vec3(d / 2, 0, z0 + h + t / 2), c),                    // roof
+      box(Vec3(t / 2, w / 2, h / 2), Vec3(d + t / 2, 0, z0 + h / 2), c),                    // back
+      box(Vec3(d / 2, t / 2, (h + 2 * t) / 2), Vec3(d / 2, w / 2 + t / 2, z0 + h / 2), c),  // sides
       box(Vec3(d / 2, t / 2, (h + 2 * t) / 2), Vec3(d / 2, -w / 2 - t / 2, z0 + h / 2), c),
   };
   const double lh = (z0 - t) / 2, l = p.leg_half;
   for (double x : {l, d - l}) {
-    for (double y : {w / 2 - l, -w / 2 + l}) b.shapes.push_back(box(Vec3(l, l, lh), Vec3(x, y, lh), p.leg_color));
+    for (double y : {w / 2 - l, -w / 2 + l})
+      b.shapes.push_back(box(Vec3(l, l, lh), Vec3(x, y, lh), p.leg_color));
   }
   b.mass_kg = 0.0;  // static
   b.friction = 0.8;
@@ -195,7 +199,8 @@ sim::BodySpec cupboard_spec(const PutGroceriesInCupboardParams& p) {
 // how far (m) the open hand over item v (the fingers, and the palm where a neighbour's top is over
 // it: each a rectangle in the hand's footprint, the hand at `yaw`) stays from the footprint discs of
 // the other items (centres `c`, on the table); negative where they overlap
-double hand_clearance(const PutGroceriesInCupboardParams& p, size_t v, const std::vector<Vec3>& c, double yaw) {
+double hand_clearance(const PutGroceriesInCupboardParams& p, size_t v, const std::vector<Vec3>& c,
+                      double yaw) {
   const Grocery& g = p.items[v];
   const double palm = g.height - g.grasp_depth + p.palm_over_tcp;  // the palm's underside over the table
   const Vec3 along(-std::sin(yaw), std::cos(yaw), 0), across(std::cos(yaw), std::sin(yaw), 0);
@@ -251,11 +256,11 @@ class PutGroceriesInCupboard : public Task {
     // the layout frame L: at F, turned from the bearing of F from the robot's base by only
     // `layout_turn` of F's yaw off that bearing (the cupboard's opening faces the base within
     // +-0.3 rad: turned further away, the wrist (links 5 and 6) hits its side on the slide in)
-    const double bearing = std::atan2(X_WF.translation().y() - p.robot_base.y(),
-                                      X_WF.translation().x() - p.robot_base.x());
+    const double bearing =
+        std::atan2(X_WF.translation().y() - p.robot_base.y(), X_WF.translation().x() - p.robot_base.x());
     const double yaw_F = yaw_of(X_WF);
-    const Pose X_WL = sim::yaw_pose(X_WF.translation(),
-                                    bearing + p.layout_turn * std::remainder(yaw_F - bearing, 2 * kPi));
+    const Pose X_WL =
+        sim::yaw_pose(X_WF.translation(), bearing + p.layout_turn * std::remainder(yaw_F - bearing, 2 * kPi));
     world.set_body_pose(s.cupboard, X_WL * sim::make_pose(p.cupboard_offset));
     const size_t target = static_cast<size_t>(variation);
     // the named item where the arm grasps it well: inside the workspace, away from the base
@@ -281,7 +286,8 @@ class PutGroceriesInCupboard : public Task {
       std::vector<Vec3> c;
       for (const Placement& q : placed) c.push_back(Vec3(q.position.x(), q.position.y(), 0));
       const Vec3 c_W = X_WL * (p.item_box_centre + c[target]);
-      const double bearing_L = std::atan2(c_W.y() - p.robot_base.y(), c_W.x() - p.robot_base.x()) - yaw_of(X_WL);
+      const double bearing_L =
+          std::atan2(c_W.y() - p.robot_base.y(), c_W.x() - p.robot_base.x()) - yaw_of(X_WL);
       const double clear = p.items[target].can ? best_can_yaw(c, target, bearing_L).second
                                                : hand_clearance(p, target, c, placed[target].yaw);
       if (!reachable(p.item_box_centre + placed[target].position) || clear < p.min_hand_clearance) {
@@ -374,9 +380,10 @@ class PutGroceriesInCupboard : public Task {
         {std::string("above the ") + g.name, Pose::Identity(), true, false, false, above_item},
         {std::string("grasp the ") + g.name, Pose::Identity(), false, true, true, over_item(0.0)},
         {std::string("lift the ") + g.name, Pose::Identity(), false, true, true, lift},
-        {"in front of the cupboard", Pose::Identity(), false, false, false, at_cupboard(pre_x, p.shelf_clear)},
-        {std::string("slide the ") + g.name + " onto the shelf and release", Pose::Identity(), true, true, true,
-         at_cupboard(p.place_x, p.drop_gap)},
+        {"in front of the cupboard", Pose::Identity(), false, false, false,
+         at_cupboard(pre_x, p.shelf_clear)},
+        {std::string("slide the ") + g.name + " onto the shelf and release", Pose::Identity(), true, true,
+         true, at_cupboard(p.place_x, p.drop_gap)},
     };
   }
 
@@ -403,7 +410,8 @@ class PutGroceriesInCupboard : public Task {
     const PutGroceriesInCupboardParams& p = params_;
     const size_t v = static_cast<size_t>(s.variation);
     std::vector<Vec3> c;
-    for (sim::BodyId b : s.items) c.push_back(Vec3(w.body_pose(b).translation().x(), w.body_pose(b).translation().y(), 0));
+    for (sim::BodyId b : s.items)
+      c.push_back(Vec3(w.body_pose(b).translation().x(), w.body_pose(b).translation().y(), 0));
     const double bearing = std::atan2(c[v].y() - p.robot_base.y(), c[v].x() - p.robot_base.x());
     return best_can_yaw(c, v, bearing).first;
   }

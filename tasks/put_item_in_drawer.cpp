@@ -41,21 +41,21 @@ struct PutItemInDrawerParams {
   // above the walls
   double volume_inset = 0.005, volume_over = 0.02;
   // waypoints (m): opening the drawer
-  double approach = 0.10;    // in front of the handle before gripping it
+  double approach = 0.10;     // in front of the handle before gripping it
   double pull = 0.15;         // the handle pulled out by this much (the drawer open by about as much)
   double handle_back = 0.03;  // straight back from the released handle, the lower finger clear of the bar
   double handle_up = 0.10;    // then straight up
   double over_front = 0.02;   // then to this far in front of the handles, over the top, before turning
   // waypoints (m): the item. The pads span +-9 mm around the TCP
-  double grasp_dz = 0.012;     // the TCP over the item's centre at the grasp
-  double above_item = 0.06;    // the TCP over the grasp before it
-  double lift = 0.06;          // the TCP over the grasp after it
-  double drop_x = 0.09;        // the release point: this far in front of the carcass's face (the
-                               // middle of the opened tray's exposed part), clear of the handle above
-  double above_top = 0.04;     // the held item's bottom over the chest's top before lowering
-  double clear_top = 0.10;     // the TCP over the chest's top, raised after the handle
-  double drop_gap = 0.01;      // the held item's bottom over the tray's floor at the release
-  double retreat = 0.12;       // straight up after the release
+  double grasp_dz = 0.012;   // the TCP over the item's centre at the grasp
+  double above_item = 0.06;  // the TCP over the grasp before it
+  double lift = 0.06;        // the TCP over the grasp after it
+  double drop_x = 0.09;      // the release point: this far in front of the carcass's face (the
+                             // middle of the opened tray's exposed part), clear of the handle above
+  double above_top = 0.04;   // the held item's bottom over the chest's top before lowering
+  double clear_top = 0.10;   // the TCP over the chest's top, raised after the handle
+  double drop_gap = 0.01;    // the held item's bottom over the tray's floor at the release
+  double retreat = 0.12;     // straight up after the release
   SpawnSpec spawn{0.23, 0.29, -0.15, 0.25, -kPi / 8, kPi / 8};
   // the chest moved back along x_F (away from the robot) by this much per drawer: opening the bottom
   // drawer holds the hand level, low and close to the robot's base, and at the spawn's near end the
@@ -121,7 +121,7 @@ class PutItemInDrawer : public Task {
 
     // opening the drawer: as open_drawer, from the drawer's pose at the start of the demo
     const Pose X_WD = world.part_pose(world.articulation_part(chest, v));  // its front face
-    const Vec3 out = -(X_WD.linear() * Vec3::UnitX());                      // the pull direction
+    const Vec3 out = -(X_WD.linear() * Vec3::UnitX());                     // the pull direction
     const Vec3 handle = X_WD * Vec3(-p.chest.handle_offset, 0, 0);
     const Pose grasp = sim::make_pose(handle, sim::Quat(tcp_horizontal(-out)));
     auto at = [&](double along, double up) {
@@ -176,19 +176,22 @@ class PutItemInDrawer : public Task {
     over.translation().z() =
         world.part_pose(world.articulation_part(chest, -1)).translation().z() + top() + p.clear_top;
     wps.push_back({"over the chest", over, true, false, true, {}});
-    wps.push_back({"above the item", Pose::Identity(), true, false, false, over_item(p.grasp_dz + p.above_item)});
+    wps.push_back(
+        {"above the item", Pose::Identity(), true, false, false, over_item(p.grasp_dz + p.above_item)});
     wps.push_back({"grasp the item", Pose::Identity(), false, true, true, over_item(p.grasp_dz)});
     wps.push_back({"lift the item", Pose::Identity(), false, true, true, over_item(p.grasp_dz + p.lift)});
-    wps.push_back({"above the drawer", Pose::Identity(), false, true, true,
-                   over_tray(top() + p.above_top -
-                             (p.chest.plinth + (v + 0.5) * p.chest.drawer_h + floor()))});
-    wps.push_back({"lower the item into the drawer", Pose::Identity(), true, true, true, over_tray(p.drop_gap)});
+    wps.push_back(
+        {"above the drawer", Pose::Identity(), false, true, true,
+         over_tray(top() + p.above_top - (p.chest.plinth + (v + 0.5) * p.chest.drawer_h + floor()))});
+    wps.push_back(
+        {"lower the item into the drawer", Pose::Identity(), true, true, true, over_tray(p.drop_gap)});
     // straight up from the release, the hand as it is
-    wps.push_back({"back off", Pose::Identity(), true, true, true, [retreat = p.retreat](const sim::World& w) {
-                     Pose X = w.tcp_pose();
-                     X.translation().z() += retreat;
-                     return X;
-                   }});
+    wps.push_back(
+        {"back off", Pose::Identity(), true, true, true, [retreat = p.retreat](const sim::World& w) {
+           Pose X = w.tcp_pose();
+           X.translation().z() += retreat;
+           return X;
+         }});
     return wps;
   }
 
@@ -216,7 +219,8 @@ class PutItemInDrawer : public Task {
   Vec3 volume_half() const {
     const PutItemInDrawerParams& p = params_;
     const ChestParams& c = p.chest;
-    const double fh = c.drawer_h - 2 * c.gap, iw = c.width - 2 * c.wall - 2 * c.gap, id = c.depth - 2 * c.wall;
+    const double fh = c.drawer_h - 2 * c.gap, iw = c.width - 2 * c.wall - 2 * c.gap,
+                 id = c.depth - 2 * c.wall;
     const double inner_w = iw - 0.02;  // between the side walls (1 cm each)
     const double lo = -fh / 2 + 2 * c.tray_floor, hi = 0.1 * fh + p.volume_over;
     return Vec3((id - 0.01) / 2 - p.volume_inset, inner_w / 2 - p.volume_inset, (hi - lo) / 2);

@@ -97,11 +97,11 @@ sim::BodySpec safe_spec(const PutMoneyInSafeParams& p) {
   const double d = p.depth, w = p.width, h = p.height, t = p.wall;
   const sim::Rgba c = p.safe_color;
   b.shapes = {
-      box(Vec3(d / 2, t / 2, h / 2), Vec3(d / 2, (w - t) / 2, h / 2), c),   // sides
+      box(Vec3(d / 2, t / 2, h / 2), Vec3(d / 2, (w - t) / 2, h / 2), c),  // sides
       box(Vec3(d / 2, t / 2, h / 2), Vec3(d / 2, -(w - t) / 2, h / 2), c),
-      box(Vec3(t / 2, w / 2 - t, h / 2), Vec3(d - t / 2, 0, h / 2), c),      // back
-      box(Vec3(d / 2, w / 2 - t, t / 2), Vec3(d / 2, 0, h - t / 2), c),      // roof
-      box(Vec3(d / 2 - t / 2, w / 2 - t, p.shelf_top[0] / 2),                 // floor: the bottom shelf
+      box(Vec3(t / 2, w / 2 - t, h / 2), Vec3(d - t / 2, 0, h / 2), c),  // back
+      box(Vec3(d / 2, w / 2 - t, t / 2), Vec3(d / 2, 0, h - t / 2), c),  // roof
+      box(Vec3(d / 2 - t / 2, w / 2 - t, p.shelf_top[0] / 2),            // floor: the bottom shelf
           Vec3((d - t) / 2, 0, p.shelf_top[0] / 2), p.shelf_color),
   };
   for (int k = 1; k < 3; ++k) {
@@ -114,11 +114,11 @@ sim::BodySpec safe_spec(const PutMoneyInSafeParams& p) {
   b.shapes.push_back(sim::ShapeInstance{sim::Box{Vec3(p.door_thickness / 2, w / 2, h / 2)},
                                         X_SH * sim::make_pose(Vec3(0, w / 2, h / 2)), c});
   // a combination dial on the door's outer face
-  b.shapes.push_back(cylinder(
-      p.dial_radius, p.dial_length,
-      X_SH * sim::make_pose(Vec3(-p.door_thickness / 2 - p.dial_length / 2, w * 0.6, h * 0.55),
-                            sim::Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()))),
-      p.shelf_color));
+  b.shapes.push_back(
+      cylinder(p.dial_radius, p.dial_length,
+               X_SH * sim::make_pose(Vec3(-p.door_thickness / 2 - p.dial_length / 2, w * 0.6, h * 0.55),
+                                     sim::Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()))),
+               p.shelf_color));
   b.mass_kg = 0.0;  // static
   b.friction = 0.8;
   b.X_W = sim::make_pose(Vec3(0, 0, -1.0));  // out of the way until an episode places it
@@ -133,9 +133,7 @@ class PutMoneyInSafe : public Task {
     return {"put the money away in the safe on the {} shelf", "leave the money on the {} shelf on the safe",
             "place the stack of bank notes on the {} shelf of the safe"};
   }
-  std::vector<std::string> instructions(int v) const override {
-    return fill_all(templates(), kShelves[v]);
-  }
+  std::vector<std::string> instructions(int v) const override { return fill_all(templates(), kShelves[v]); }
   bool single_view() const override { return false; }
   double reference_keyframes() const override { return 5.0; }
   SpawnSpec spawn() const override { return params_.spawn; }
@@ -151,7 +149,8 @@ class PutMoneyInSafe : public Task {
     const double bw = p.band_width / 2, pr = p.band_proud;
     n.shapes = {
         box(Vec3(p.notes_length / 2, p.notes_width / 2, p.notes_thickness / 2), Vec3::Zero(), p.notes_color),
-        box(Vec3(bw, p.notes_width / 2 + pr, p.notes_thickness / 2 + pr / 2), Vec3(0, 0, pr / 2), p.band_color),
+        box(Vec3(bw, p.notes_width / 2 + pr, p.notes_thickness / 2 + pr / 2), Vec3(0, 0, pr / 2),
+            p.band_color),
     };
     n.mass_kg = p.notes_mass;
     n.friction = p.notes_friction;
@@ -169,8 +168,8 @@ class PutMoneyInSafe : public Task {
     BoundarySampler box(p.box_half_x, p.box_half_y, p.min_distance);
     const auto got = box.sample(rng, p.footprint, p.yaw_lo, p.yaw_hi, p.sample_failures);
     TUDP_DEMAND(got.has_value(), "put_money_in_safe: no room for the notes in their spawn box");
-    world.set_body_pose(s.notes,
-                        X_WF * sim::yaw_pose(got->position + Vec3(0, 0, p.notes_thickness / 2 + 1e-4), got->yaw));
+    world.set_body_pose(
+        s.notes, X_WF * sim::yaw_pose(got->position + Vec3(0, 0, p.notes_thickness / 2 + 1e-4), got->yaw));
   }
 
   std::vector<Waypoint> waypoints(const sim::World& /*world*/, const TaskScene& scene) const override {
@@ -212,8 +211,8 @@ class PutMoneyInSafe : public Task {
         {"lift the money", Pose::Identity(), false, true, true, over_notes(p.grasp_dz + p.lift)},
         {std::string("in front of the ") + kShelves[v] + " shelf", Pose::Identity(), false, false, false,
          at_shelf(pre_x)},
-        {std::string("slide the money onto the ") + kShelves[v] + " shelf and release", Pose::Identity(), true,
-         true, true, at_shelf(release_x)},
+        {std::string("slide the money onto the ") + kShelves[v] + " shelf and release", Pose::Identity(),
+         true, true, true, at_shelf(release_x)},
     };
   }
 
@@ -226,8 +225,9 @@ class PutMoneyInSafe : public Task {
     const Pose X_WV = world.body_pose(s.safe) * sim::make_pose(centre);
     const bool on = sim::part_overlaps_box(world, world.body_part(s.notes), X_WV, half);
     const bool free = world.attachments().empty();
-    return {on && free,
-            {{std::string("money on the ") + kShelves[s.variation] + " shelf", on}, {"nothing grasped", free}}};
+    return {
+        on && free,
+        {{std::string("money on the ") + kShelves[s.variation] + " shelf", on}, {"nothing grasped", free}}};
   }
 
  private:

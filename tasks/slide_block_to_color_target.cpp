@@ -25,8 +25,8 @@ struct SlideBlockParams {
   double block_half = 0.025, block_mass = 0.15, block_friction = 0.5;
   double target_half = 0.05, target_thickness = 0.002, target_distance = 0.15;
   double volume_height = 0.01;  // the success volume: the square's footprint, the table to this over it
-  double clearance = 0.04;   // between the fingers and the block before the push (m)
-  double pad_half = 0.0152;  // half the closed pads' thickness along the push (PANDA.md)
+  double clearance = 0.04;      // between the fingers and the block before the push (m)
+  double pad_half = 0.0152;     // half the closed pads' thickness along the push (PANDA.md)
   // the approach and retreat height above the push (m): low, as RLBench's keyposes (within 3 cm of
   // the table's top)
   double above = 0.02;
@@ -125,7 +125,8 @@ class SlideBlockToColorTarget : public Task {
     // the target's frame is at its mid-thickness, its bottom on the table
     const Pose X_WV = world.body_pose(s.targets[static_cast<size_t>(s.variation)]) *
                       sim::make_pose(Vec3(0, 0, p.volume_height / 2 - p.target_thickness / 2));
-    const bool on = body_in_volume(world, s.block, X_WV, Vec3(p.target_half, p.target_half, p.volume_height / 2));
+    const bool on =
+        body_in_volume(world, s.block, X_WV, Vec3(p.target_half, p.target_half, p.volume_height / 2));
     return {on, {{"block on the target", on}}};
   }
 

@@ -58,7 +58,6 @@ struct StackBlocksParams {
   SpawnSpec spawn{0.19, 0.29, -0.16, 0.16, -kPi, kPi};
 };
 
-
 struct StackBlocksScene : TaskScene {
   std::vector<sim::BodyId> targets, distractors;
   sim::BodyId platform;

@@ -125,9 +125,7 @@ class SweepToDustpanOfSize : public Task {
     return {"sweep dirt to the {} dustpan", "sweep the dirt up into the {} dustpan",
             "use the broom to brush the dirt into the {} dustpan", "clean up the dirt with the {} pan"};
   }
-  std::vector<std::string> instructions(int v) const override {
-    return fill_all(templates(), kSizes[v]);
-  }
+  std::vector<std::string> instructions(int v) const override { return fill_all(templates(), kSizes[v]); }
   bool single_view() const override { return true; }
   double reference_keyframes() const override { return 4.6; }
   SpawnSpec spawn() const override { return params_.spawn; }
@@ -248,8 +246,8 @@ class SweepToDustpanOfSize : public Task {
     const DustpanParams& d = params_.pans[v];
     Success out{true, {}};
     // the volume in the pan's frame (x from its mouth, z from the table)
-    const Pose X_WV = world.body_pose(s.pans[v]) *
-                      sim::make_pose(Vec3((d.lip_length + d.depth) / 2, 0, d.wall_height / 2));
+    const Pose X_WV =
+        world.body_pose(s.pans[v]) * sim::make_pose(Vec3((d.lip_length + d.depth) / 2, 0, d.wall_height / 2));
     const Vec3 half((d.depth - d.lip_length) / 2, d.inner_width / 2, d.wall_height / 2);
     for (size_t i = 0; i < 5; ++i) {
       const bool in = body_in_volume(world, s.dirt[i], X_WV, half);

@@ -27,7 +27,7 @@ struct TurnTapParams {
   double riser_h = 0.09;                   // handle hubs stand on risers this tall
   double lever_half_len = 0.045, lever_half_w = 0.009, lever_half_h = 0.009;
   double handle_mass = 0.1, handle_friction = 0.25, handle_damping = 0.05;
-  double turn = 1.8;  // rad, the scripted turn (success at 1.57)
+  double turn = 1.8;            // rad, the scripted turn (success at 1.57)
   double success_angle = 1.57;  // |q - q0|, either way
   double joint_lower = -kPi, joint_upper = kPi;
   SpawnSpec spawn{0.05, 0.35, -0.15, 0.15, -kPi, kPi};
@@ -83,9 +83,7 @@ class TurnTap : public Task {
   std::vector<std::string> templates() const override {
     return {"turn {} tap", "rotate the {} tap", "grasp the {} tap and turn it"};
   }
-  std::vector<std::string> instructions(int v) const override {
-    return fill_all(templates(), kSides[v]);
-  }
+  std::vector<std::string> instructions(int v) const override { return fill_all(templates(), kSides[v]); }
   bool single_view() const override { return true; }
   double reference_keyframes() const override { return 2.0; }
   SpawnSpec spawn() const override { return params_.spawn; }

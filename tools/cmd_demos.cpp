@@ -67,13 +67,14 @@ json report_json(const tasks::GenerateReport& r, int episodes) {
     // scripted success: the share of episodes whose first scripted demo succeeded (RLBench discards
     // and retries the others; we want to need few retries)
     const int episodes_seen = t.complete + t.failed;
-    tasks[name] = {{"written", t.written},
-                   {"skipped", t.skipped},
-                   {"failed", t.failed},
-                   {"retries", t.demos_tried - t.complete},
-                   {"scripted_success", episodes_seen > 0 ? static_cast<double>(t.first_try) / episodes_seen : 0.0},
-                   {"keyframes_mean", t.keyframes_mean},
-                   {"failures", t.failures}};
+    tasks[name] = {
+        {"written", t.written},
+        {"skipped", t.skipped},
+        {"failed", t.failed},
+        {"retries", t.demos_tried - t.complete},
+        {"scripted_success", episodes_seen > 0 ? static_cast<double>(t.first_try) / episodes_seen : 0.0},
+        {"keyframes_mean", t.keyframes_mean},
+        {"failures", t.failures}};
   }
   return {{"tasks", tasks},
           {"episodes_per_task", episodes},

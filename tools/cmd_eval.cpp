@@ -114,7 +114,8 @@ int bench_eval(const BenchEvalArgs& a) {
     std::cout << out.dump(2) << "\n";
   } else {
     std::cout << "oracle: " << out["episodes_per_min_oracle"] << " episodes/min";
-    if (!out["episodes_per_min_tudp"].is_null()) std::cout << ", TUDP: " << out["episodes_per_min_tudp"] << " episodes/min";
+    if (!out["episodes_per_min_tudp"].is_null())
+      std::cout << ", TUDP: " << out["episodes_per_min_tudp"] << " episodes/min";
     std::cout << " (" << a.workers << " workers)\n";
   }
   return 0;
@@ -123,7 +124,8 @@ int bench_eval(const BenchEvalArgs& a) {
 }  // namespace
 
 void add_bench_eval(CLI::App* bench, Action& action) {
-  auto* cmd = bench->add_subcommand("eval", "episodes per minute of the oracle and of a trained TUDP checkpoint");
+  auto* cmd =
+      bench->add_subcommand("eval", "episodes per minute of the oracle and of a trained TUDP checkpoint");
   auto a = std::make_shared<BenchEvalArgs>();
   cmd->add_option("--checkpoint", a->checkpoint, "a TUDP checkpoint (default: the quick run's, runs/quick)");
   cmd->add_option("--tasks", a->tasks, "a,b or all");

@@ -4,12 +4,12 @@
 #include <assimp/version.h>
 #include <fcl/config.h>
 #include <ompl/config.h>
+#include <yaml-cpp/yaml.h>
 
 #include <Eigen/Core>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/version.hpp>
-#include <yaml-cpp/yaml.h>
 
 #include "build_info.h"
 #include "eval/machine.h"
@@ -28,7 +28,8 @@ nlohmann::json collect_info() {
                      {"compiler", build_info::kCompiler},
                      {"configured", build_info::kConfigureDate}};
   const eval::Machine m = eval::describe_machine();
-  j["machine"] = {{"cpu", m.cpu}, {"cores", m.cores}, {"memory_gib", m.memory_gib}, {"os", m.os}, {"kernel", m.kernel}};
+  j["machine"] = {
+      {"cpu", m.cpu}, {"cores", m.cores}, {"memory_gib", m.memory_gib}, {"os", m.os}, {"kernel", m.kernel}};
   const int bullet = btGetVersion();
   j["dependencies"] = {
       {"bullet", std::to_string(bullet / 100) + "." + std::to_string(bullet % 100) +
@@ -43,8 +44,9 @@ nlohmann::json collect_info() {
                    std::to_string(OMPL_PATCH_VERSION)},
       {"opencv", CV_VERSION},
       {"libtorch", policy::torch_version()},
-      {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." + std::to_string(NLOHMANN_JSON_VERSION_MINOR) +
-                            "." + std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
+      {"nlohmann_json", std::to_string(NLOHMANN_JSON_VERSION_MAJOR) + "." +
+                            std::to_string(NLOHMANN_JSON_VERSION_MINOR) + "." +
+                            std::to_string(NLOHMANN_JSON_VERSION_PATCH)},
       {"cli11", CLI11_VERSION},
       {"yaml_cpp", build_info::kYamlCpp},
   };
@@ -54,9 +56,14 @@ nlohmann::json collect_info() {
   try {
     const auto ctx = sim::EglContext::create();
     const sim::EglInfo& e = ctx->info();
-    j["renderer"] = {{"available", true},          {"egl_platform", e.platform}, {"egl_devices", e.devices},
-                     {"egl_vendor", e.egl_vendor}, {"egl_version", e.egl_version}, {"gl_vendor", e.gl_vendor},
-                     {"gl_renderer", e.gl_renderer}, {"gl_version", e.gl_version}};
+    j["renderer"] = {{"available", true},
+                     {"egl_platform", e.platform},
+                     {"egl_devices", e.devices},
+                     {"egl_vendor", e.egl_vendor},
+                     {"egl_version", e.egl_version},
+                     {"gl_vendor", e.gl_vendor},
+                     {"gl_renderer", e.gl_renderer},
+                     {"gl_version", e.gl_version}};
   } catch (const InputError& e) {
     j["renderer"] = {{"available", false}, {"error", e.what()}};
   }
@@ -70,20 +77,22 @@ int run_info(bool json) {
     return 0;
   }
   std::cout << "tudp-bench " << j["tudp_bench"]["version"].get<std::string>() << " ("
-            << j["tudp_bench"]["build_type"].get<std::string>() << ", " << j["tudp_bench"]["compiler"].get<std::string>()
-            << ")\n";
+            << j["tudp_bench"]["build_type"].get<std::string>() << ", "
+            << j["tudp_bench"]["compiler"].get<std::string>() << ")\n";
   std::cout << "machine   " << eval::machine_summary(eval::describe_machine()) << "\n";
   std::cout << "dependencies\n";
   for (const auto& [name, version] : j["dependencies"].items()) {
-    std::cout << "  " << name << std::string(15 - std::min<size_t>(14, name.size()), ' ') << version.get<std::string>() << "\n";
+    std::cout << "  " << name << std::string(15 - std::min<size_t>(14, name.size()), ' ')
+              << version.get<std::string>() << "\n";
   }
   std::cout << "torch     " << j["torch"]["threads"].get<int>() << " thread(s), CUDA "
             << (j["torch"]["cuda"].get<bool>() ? "available" : "not available") << "\n";
   const auto& r = j["renderer"];
   if (r["available"].get<bool>()) {
     std::cout << "renderer  EGL " << r["egl_platform"].get<std::string>() << " platform ("
-              << r["egl_vendor"].get<std::string>() << " " << r["egl_version"].get<std::string>() << "): "
-              << r["gl_renderer"].get<std::string>() << ", OpenGL " << r["gl_version"].get<std::string>() << "\n";
+              << r["egl_vendor"].get<std::string>() << " " << r["egl_version"].get<std::string>()
+              << "): " << r["gl_renderer"].get<std::string>() << ", OpenGL "
+              << r["gl_version"].get<std::string>() << "\n";
   } else {
     std::cout << "renderer  unavailable: " << r["error"].get<std::string>() << "\n";
   }

@@ -43,8 +43,8 @@ int run_probe(const ProbeArgs& a) {
   const auto predicted = policy::predict_samples(a.checkpoint, samples, o);
   const auto errors = policy::keyframe_errors(samples, predicted);
   if (a.per_sample && !a.as_json) {
-    std::printf("%-24s %7s %9s %5s %22s %22s %8s %8s %5s\n", "task", "episode", "variation", "open", "target (m)",
-                "predicted (m)", "err cm", "rot deg", "iters");
+    std::printf("%-24s %7s %9s %5s %22s %22s %8s %8s %5s\n", "task", "episode", "variation", "open",
+                "target (m)", "predicted (m)", "err cm", "rot deg", "iters");
     for (size_t i = 0; i < samples.size(); ++i) {
       const auto& t = samples[i].target;
       const auto& p = predicted[i].action;
@@ -52,12 +52,16 @@ int run_probe(const ProbeArgs& a) {
       const double rot = std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI;
       std::printf("%-24s %7d %9d %2d/%-2d (%6.3f %6.3f %6.3f) (%6.3f %6.3f %6.3f) %8.2f %8.1f %5d\n",
                   samples[i].observation.task.c_str(), samples[i].episode, samples[i].observation.variation,
-                  t.open() ? 1 : 0, p.open() ? 1 : 0, t.position.x(), t.position.y(), t.position.z(), p.position.x(),
-                  p.position.y(), p.position.z(), 100.0 * (p.position - t.position).norm(), rot, predicted[i].iterations);
+                  t.open() ? 1 : 0, p.open() ? 1 : 0, t.position.x(), t.position.y(), t.position.z(),
+                  p.position.x(), p.position.y(), p.position.z(), 100.0 * (p.position - t.position).norm(),
+                  rot, predicted[i].iterations);
     }
   }
   if (a.as_json) {
-    nlohmann::json j = {{"checkpoint", a.checkpoint}, {"data", a.data}, {"episodes", episodes}, {"tasks", nlohmann::json::array()}};
+    nlohmann::json j = {{"checkpoint", a.checkpoint},
+                        {"data", a.data},
+                        {"episodes", episodes},
+                        {"tasks", nlohmann::json::array()}};
     for (const auto& e : errors) {
       nlohmann::json t = policy::to_json(e);
       t["task"] = e.task;
@@ -67,12 +71,12 @@ int run_probe(const ProbeArgs& a) {
     return 0;
   }
   std::cout << samples.size() << " samples from " << episodes << " episodes of " << a.data << "\n";
-  std::printf("%-30s %7s %10s %10s %9s %7s %8s %6s\n", "task", "samples", "pos med cm", "pos p90 cm", "rot deg",
-              "open", "collide", "iters");
+  std::printf("%-30s %7s %10s %10s %9s %7s %8s %6s\n", "task", "samples", "pos med cm", "pos p90 cm",
+              "rot deg", "open", "collide", "iters");
   for (const auto& e : errors) {
     std::printf("%-30s %7d %10.2f %10.2f %9.1f %7.2f %8.2f %6.1f\n", e.task.c_str(), e.samples,
-                e.position_median_cm, e.position_p90_cm, e.rotation_median_deg, e.open_accuracy, e.collide_accuracy,
-                e.iterations_mean);
+                e.position_median_cm, e.position_p90_cm, e.rotation_median_deg, e.open_accuracy,
+                e.collide_accuracy, e.iterations_mean);
   }
   return 0;
 }
@@ -91,7 +95,8 @@ void add_probe_command(CLI::App& app, Action& action) {
   cmd->add_option("--iterations", a->iterations, "denoising iterations (default: the checkpoint's)")
       ->check(CLI::Range(1, 100000));
   cmd->add_flag("--no-early-termination", a->no_early, "TUDP: always run N iterations");
-  cmd->add_option("--episodes", a->episodes, "at most this many episodes per task")->check(CLI::Range(1, 1000000));
+  cmd->add_option("--episodes", a->episodes, "at most this many episodes per task")
+      ->check(CLI::Range(1, 1000000));
   cmd->add_option("--seed", a->seed, "draws the denoising noise");
   cmd->add_option("--batch", a->batch, "observations predicted at once")->check(CLI::Range(1, 4096));
   cmd->add_flag("--json", a->as_json, "print one JSON object");

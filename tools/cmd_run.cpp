@@ -31,17 +31,22 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double seconds_since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 // a preset by name (the embedded copies of eval/presets/) or a plan file
 eval::Plan load_named_plan(const std::string& name) {
   if (name == "quick") return eval::parse_plan(presets::kQuick, "'quick'");
   if (name == "paper") return eval::parse_plan(presets::kPaper, "'paper'");
-  if (!fs::exists(name)) throw InputError("preset '" + name + "' is neither quick, paper nor an existing YAML plan file");
+  if (!fs::exists(name))
+    throw InputError("preset '" + name + "' is neither quick, paper nor an existing YAML plan file");
   return eval::load_plan_file(name);
 }
 
-fs::path urdf_path() { return assets_dir() / "panda" / "panda.urdf"; }
+fs::path urdf_path() {
+  return assets_dir() / "panda" / "panda.urdf";
+}
 
 // OUT/plan.yaml holds the plan a run directory belongs to; a different plan is refused, not mixed in
 fs::path claim_run_dir(const eval::Plan& plan, const fs::path& out) {
@@ -70,8 +75,8 @@ int run_child(const fs::path& plan_file, const fs::path& out, eval::Stage stage,
   if (pid < 0) throw InputError("cannot start a job process (fork failed)");
   if (pid == 0) {
     prctl(PR_SET_PDEATHSIG, SIGTERM);  // a killed sweep takes its job with it
-    const char* argv[] = {self.c_str(), "sweep", plan.c_str(), "--out", dir.c_str(), "--stage", st.c_str(),
-                          "--job", job.c_str(), nullptr};
+    const char* argv[] = {self.c_str(), "sweep",    plan.c_str(), "--out",     dir.c_str(),
+                          "--stage",    st.c_str(), "--job",      job.c_str(), nullptr};
     // through the kernel's link to the running file, not its path: a binary rebuilt (replaced) while a
     // run goes on still runs every job, the same code from the first job to the last
     execv("/proc/self/exe", const_cast<char* const*>(argv));
@@ -95,8 +100,9 @@ int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& re
   const auto t0 = Clock::now();
   const fs::path plan_file = claim_run_dir(plan, out);
   const eval::Jobs jobs = eval::expand(plan);
-  std::cout << "plan " << plan.name << ": " << plan.tasks.size() << " tasks, 1 data job, " << jobs.train.size()
-            << " training job(s), " << jobs.eval.size() << " evaluation job(s) in " << out.string() << "\n";
+  std::cout << "plan " << plan.name << ": " << plan.tasks.size() << " tasks, 1 data job, "
+            << jobs.train.size() << " training job(s), " << jobs.eval.size() << " evaluation job(s) in "
+            << out.string() << "\n";
   json stages = json::object(), failed = json::array();
   std::vector<bool> train_ok(jobs.train.size(), true);
   int step = 0;
@@ -112,7 +118,8 @@ int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& re
         failed.push_back(name);
         continue;
       }
-      std::cout << "[" << step << "/" << total << "] " << eval::stage_name(s) << " " << name << "\n" << std::flush;
+      std::cout << "[" << step << "/" << total << "] " << eval::stage_name(s) << " " << name << "\n"
+                << std::flush;
       const auto tj = Clock::now();
       const int rc = run_child(plan_file, out, s, i);
       per_job[name] = seconds_since(tj);
@@ -120,7 +127,8 @@ int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& re
       std::cerr << "job " << name << " failed (exit " << rc << ")\n";
       failed.push_back(name);
       if (s == eval::Stage::kData)
-        throw InputError("the demos of " + out.string() + " could not be completed; rerun the same command to retry");
+        throw InputError("the demos of " + out.string() +
+                         " could not be completed; rerun the same command to retry");
       if (s == eval::Stage::kTrain) train_ok[i] = false;
     }
     stages[std::string(eval::stage_name(s)) + "_s"] = seconds_since(ts);
@@ -137,18 +145,14 @@ int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& re
     if (in) training[t.id] = json::parse(in, nullptr, false);
   }
   const eval::Machine m = eval::describe_machine();
-  const json summary = {{"plan", plan.name},
-                        {"machine", eval::machine_summary(m)},
-                        {"wall_s", seconds_since(t0)},
-                        {"stages", stages},
-                        {"training", training},
-                        {"failed_jobs", failed},
-                        {"run_dir", out.string()},
-                        {"report", report_out.string()}};
+  const json summary = {{"plan", plan.name},           {"machine", eval::machine_summary(m)},
+                        {"wall_s", seconds_since(t0)}, {"stages", stages},
+                        {"training", training},        {"failed_jobs", failed},
+                        {"run_dir", out.string()},     {"report", report_out.string()}};
   write_file_atomic(out / "summary.json", summary.dump(2) + "\n");
   write_file_atomic(report_out / "run.json", summary.dump(2) + "\n");
-  std::cout << "done in " << summary["wall_s"].get<double>() / 60 << " min; report: "
-            << (report_out / "index.html").string() << "\n";
+  std::cout << "done in " << summary["wall_s"].get<double>() / 60
+            << " min; report: " << (report_out / "index.html").string() << "\n";
   return failed.empty() ? 0 : 1;
 }
 
@@ -203,31 +207,38 @@ int sweep_main(const SweepArgs& a) {
 }  // namespace
 
 void add_run_command(CLI::App& app, Action& action) {
-  auto* cmd = app.add_subcommand("run", "the main job: demos, training of TUDP and the baseline, evaluation, report");
+  auto* cmd =
+      app.add_subcommand("run", "the main job: demos, training of TUDP and the baseline, evaluation, report");
   auto preset = std::make_shared<std::string>("quick");
   auto out = std::make_shared<std::string>();
   auto report = std::make_shared<std::string>();
-  cmd->add_option("--preset", *preset, "quick (minutes on this machine), paper (the paper's protocol) or a plan file");
+  cmd->add_option("--preset", *preset,
+                  "quick (minutes on this machine), paper (the paper's protocol) or a plan file");
   cmd->add_option("--out", *out, "run directory (default runs/PRESET)");
-  cmd->add_option("--report", *report, "where the report goes (default results/PRESET for quick and paper, else OUT/report)");
+  cmd->add_option("--report", *report,
+                  "where the report goes (default results/PRESET for quick and paper, else OUT/report)");
   cmd->callback([&action, preset, out, report] {
     action = [preset, out, report] {
       const eval::Plan plan = load_named_plan(*preset);
       const bool named = *preset == "quick" || *preset == "paper";
       const fs::path dir = out->empty() ? fs::path("runs") / plan.name : fs::path(*out);
-      const fs::path rep = !report->empty() ? fs::path(*report) : named ? fs::path("results") / plan.name : dir / "report";
+      const fs::path rep = !report->empty() ? fs::path(*report)
+                           : named          ? fs::path("results") / plan.name
+                                            : dir / "report";
       return execute_plan(plan, dir, rep);
     };
   });
 
-  auto* sweep = app.add_subcommand("sweep", "expand a plan into demo, training and evaluation jobs and run them (or emit Slurm)");
+  auto* sweep = app.add_subcommand(
+      "sweep", "expand a plan into demo, training and evaluation jobs and run them (or emit Slurm)");
   auto a = std::make_shared<SweepArgs>();
   sweep->add_option("plan", a->plan, "the plan (YAML; eval/plans/ has the paper's)")->required();
   sweep->add_option("--out", a->out, "run directory (shared by every job)");
   sweep->add_flag("--emit-slurm", a->emit_slurm, "write OUT/slurm/*.sbatch and submit.sh instead of running");
   sweep->add_flag("--list", a->list, "print the jobs and exit");
   sweep->add_option("--stage", a->stage, "run one job of this stage only (data, train, eval)");
-  sweep->add_option("--job", a->job, "the job's index within its stage (with --stage)")->check(CLI::NonNegativeNumber);
+  sweep->add_option("--job", a->job, "the job's index within its stage (with --stage)")
+      ->check(CLI::NonNegativeNumber);
   sweep->callback([&action, a] { action = [a] { return sweep_main(*a); }; });
 }
 

@@ -61,7 +61,8 @@ int run_train(const TrainArgs& a) {
   eval::write_training_plots(a.out);
   if (!r.train_errors.empty()) {
     std::cout << "median keyframe error: train " << r.train_errors.back().position_median_cm << " cm";
-    if (!r.validation_errors.empty()) std::cout << ", val " << r.validation_errors.back().position_median_cm << " cm";
+    if (!r.validation_errors.empty())
+      std::cout << ", val " << r.validation_errors.back().position_median_cm << " cm";
     std::cout << " (" << (fs::path(a.out) / "probe.csv").string() << ")\n";
   }
   return 0;
@@ -113,8 +114,10 @@ void add_train_command(CLI::App& app, Action& action) {
   cmd->add_option("--out", a->out, "run folder: checkpoints, curve.csv, config.json")->required();
   cmd->add_flag("--resume", a->resume, "continue from OUT/last.ckpt");
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
-  cmd->add_option("--val", a->val, "a dataset of the val split whose keyframe errors are written to probe.csv");
-  cmd->add_option("--probe-every", a->probe_every, "probe the training and val samples every K steps (train.probe_every)")
+  cmd->add_option("--val", a->val,
+                  "a dataset of the val split whose keyframe errors are written to probe.csv");
+  cmd->add_option("--probe-every", a->probe_every,
+                  "probe the training and val samples every K steps (train.probe_every)")
       ->check(CLI::Range(0, 100000000));
   cmd->callback([&action, a] { action = [a] { return run_train(*a); }; });
 }
@@ -124,8 +127,11 @@ void add_bench_policy(CLI::App* bench, Action& action) {
   auto as_json = std::make_shared<bool>(false);
   auto config = std::make_shared<std::string>();
   cmd->add_flag("--json", *as_json, "print one JSON object");
-  cmd->add_option("--config", *config, "a YAML file over the default settings (model sizes and readout, batch, M)");
-  cmd->callback([&action, as_json, config] { action = [as_json, config] { return run_bench_policy(*as_json, *config); }; });
+  cmd->add_option("--config", *config,
+                  "a YAML file over the default settings (model sizes and readout, batch, M)");
+  cmd->callback([&action, as_json, config] {
+    action = [as_json, config] { return run_bench_policy(*as_json, *config); };
+  });
 }
 
 }  // namespace tudp::tools

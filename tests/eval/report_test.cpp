@@ -190,20 +190,33 @@ TEST(ReportTest, TrainingErrorsOfTheEvaluatedCheckpoints) {
   fs::create_directories(run);
   fs::create_directories(train);
   const std::string checkpoint = (train / "last.ckpt").string();
-  std::ofstream(run / "config.json") << json{{"policy", checkpoint}, {"method", "tudp"}, {"setting", "multi"}}.dump();
+  std::ofstream(run / "config.json") << json{
+      {"policy", checkpoint},
+      {"method", "tudp"},
+      {"setting", "multi"}}.dump();
   for (int e = 0; e < 2; ++e)
-    append_record(run / "episodes.jsonl",
-                  fixtures::make_record("training", "tudp", "TUDP", "multi", "", "open_drawer", e, 0, e == 0));
-  const json errors = {{"open_drawer", {{"samples", 30}, {"position_median_cm", 1.234}, {"position_p90_cm", 9.87},
-                                        {"rotation_median_deg", 0.5}}},
-                       {"all", {{"samples", 30}, {"position_median_cm", 1.234}, {"position_p90_cm", 9.87},
-                                {"rotation_median_deg", 0.5}}}};
+    append_record(run / "episodes.jsonl", fixtures::make_record("training", "tudp", "TUDP", "multi", "",
+                                                                "open_drawer", e, 0, e == 0));
+  const json errors = {{"open_drawer",
+                        {{"samples", 30},
+                         {"position_median_cm", 1.234},
+                         {"position_p90_cm", 9.87},
+                         {"rotation_median_deg", 0.5}}},
+                       {"all",
+                        {{"samples", 30},
+                         {"position_median_cm", 1.234},
+                         {"position_p90_cm", 9.87},
+                         {"rotation_median_deg", 0.5}}}};
   json train_errors = errors;
   train_errors["open_drawer"]["position_median_cm"] = 0.25;
-  std::ofstream(train / "done.json") << json{{"job", "tudp_multi_1"}, {"setting", "multi"}, {"steps", 1000},
-                                             {"samples", 32}, {"ms_per_step", 86.5},
-                                             {"train_errors", train_errors}, {"validation_errors", errors}}
-                                            .dump();
+  std::ofstream(train / "done.json") << json{
+      {"job", "tudp_multi_1"},
+      {"setting", "multi"},
+      {"steps", 1000},
+      {"samples", 32},
+      {"ms_per_step", 86.5},
+      {"train_errors", train_errors},
+      {"validation_errors", errors}}.dump();
   const Report report = build_report({run});
   ASSERT_EQ(report.training.size(), 1U);
   EXPECT_EQ(report.training[0].method, "tudp");

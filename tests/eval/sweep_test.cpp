@@ -1,13 +1,14 @@
 // Plans and their expansion into jobs (eval/sweep.h): one training per distinct training config,
 // labels and params that the report's tables need, the shipped plans all valid, and bad plans refused
 // with a message that names the plan and the offending key.
+#include "eval/sweep.h"
+
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <fstream>
 #include <set>
 
-#include "eval/sweep.h"
 #include "sim/error.h"
 
 namespace tudp::eval {
@@ -52,11 +53,12 @@ TEST(SweepTest, ThePaperPresetTrainsOncePerDistinctConfig) {
   // the components row of the full model, the radius 0.1 row, sigma 0.5 and every N share its training
   for (const auto& e : jobs.eval) {
     if (e.policy != "tudp" || e.setting != "multi") continue;
-    const bool shares = e.label == "TUDP" || e.label == "TUDP l=0.1" ||
-                        e.label == "TUDP σ=0.5" || e.group == "iterations" || e.label == "w/o early termination";
+    const bool shares = e.label == "TUDP" || e.label == "TUDP l=0.1" || e.label == "TUDP σ=0.5" ||
+                        e.group == "iterations" || e.label == "w/o early termination";
     EXPECT_EQ(e.train == main.train, shares) << e.label;
   }
-  EXPECT_EQ(find_eval(jobs, "w/o velocity limit").train, find_eval(jobs, "w/o velocity limit and early termination").train);
+  EXPECT_EQ(find_eval(jobs, "w/o velocity limit").train,
+            find_eval(jobs, "w/o velocity limit and early termination").train);
   // the components table's params come from the resolved config and the row
   const EvalJob& no_aw = find_eval(jobs, "w/o action-wise training");
   EXPECT_EQ(no_aw.params["action_wise"], false);
@@ -104,14 +106,14 @@ TEST(SweepTest, TheQuickPresetCoversEveryRegisteredTaskAndBothMethods) {
 }
 
 TEST(SweepTest, BadPlansAreRefusedNamingThePlanAndTheKey) {
-  EXPECT_NE(error_of("name: t\ntasks: [open_drawer, nope]\nrows: [{label: a, policy: oracle}]\n").find(
-                "plan 'test.yaml'.tasks: unknown task 'nope'"),
+  EXPECT_NE(error_of("name: t\ntasks: [open_drawer, nope]\nrows: [{label: a, policy: oracle}]\n")
+                .find("plan 'test.yaml'.tasks: unknown task 'nope'"),
             std::string::npos);
-  EXPECT_NE(error_of(std::string(kHead) + "rows: [{label: a, policy: ppo}]\n").find(
-                "plan 'test.yaml'.rows[0] (a): policy must be tudp, ddpm, oracle or random"),
+  EXPECT_NE(error_of(std::string(kHead) + "rows: [{label: a, policy: ppo}]\n")
+                .find("plan 'test.yaml'.rows[0] (a): policy must be tudp, ddpm, oracle or random"),
             std::string::npos);
-  EXPECT_NE(error_of(std::string(kHead) + "rows: [{label: a, policy: tudp, colour: red}]\n").find(
-                "plan 'test.yaml'.rows[0]: unknown key 'colour'"),
+  EXPECT_NE(error_of(std::string(kHead) + "rows: [{label: a, policy: tudp, colour: red}]\n")
+                .find("plan 'test.yaml'.rows[0]: unknown key 'colour'"),
             std::string::npos);
   EXPECT_NE(error_of(std::string(kHead) + "rows: [{label: a, policy: tudp, config: {tudp: {radius: -1}}}]\n")
                 .find("rows[0] (a)"),
@@ -122,13 +124,15 @@ TEST(SweepTest, BadPlansAreRefusedNamingThePlanAndTheKey) {
   EXPECT_NE(error_of(std::string(kHead) + "rows: [{label: a, policy: oracle, iterations: [2]}]\n")
                 .find("only tudp and ddpm rows take iterations"),
             std::string::npos);
-  EXPECT_NE(error_of(std::string(kHead)).find("rows (a list of the table rows to fill) is required"), std::string::npos);
+  EXPECT_NE(error_of(std::string(kHead)).find("rows (a list of the table rows to fill) is required"),
+            std::string::npos);
   EXPECT_NE(error_of("name: t\ndata: {cameras: [wrist]}\nrows: [{label: a, policy: tudp}]\n")
                 .find("the multi setting needs camera 'front', which data.cameras lacks"),
             std::string::npos);
   EXPECT_NE(error_of("name: [unclosed\n").find("plan 'test.yaml' is not valid YAML"), std::string::npos);
-  EXPECT_NE(error_of(std::string(kHead) + "rows: [{label: a, policy: tudp, group: speed}]\n").find("group 'speed'"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of(std::string(kHead) + "rows: [{label: a, policy: tudp, group: speed}]\n").find("group 'speed'"),
+      std::string::npos);
   try {
     load_plan_file("/nonexistent/plan.yaml");
     ADD_FAILURE() << "an unreadable plan was accepted";

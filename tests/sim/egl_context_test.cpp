@@ -10,7 +10,8 @@ namespace tudp::sim {
 namespace {
 
 TEST(EglContextTest, MakesAHeadlessContextWithoutADisplay) {
-  ASSERT_EQ(std::getenv("DISPLAY") == nullptr || *std::getenv("DISPLAY") == '\0', true) << "tests run without DISPLAY";
+  ASSERT_EQ(std::getenv("DISPLAY") == nullptr || *std::getenv("DISPLAY") == '\0', true)
+      << "tests run without DISPLAY";
   const auto ctx = EglContext::create();
   EXPECT_FALSE(ctx->info().gl_renderer.empty());
   EXPECT_NE(ctx->info().gl_version.find("4.5"), std::string::npos) << ctx->info().gl_version;

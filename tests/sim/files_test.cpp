@@ -1,4 +1,6 @@
 // The one way files are written (sim/files.h) and long work reports progress (sim/progress.h).
+#include "sim/files.h"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -9,7 +11,6 @@
 #include <string>
 
 #include "sim/error.h"
-#include "sim/files.h"
 #include "sim/progress.h"
 
 namespace fs = std::filesystem;
@@ -133,9 +134,11 @@ TEST(ProgressTest, OnATerminalItRedrawsOneBarAndEndsTheLine) {
   EXPECT_EQ(count(t, "\r"), 3u) << t;
   EXPECT_EQ(count(t, "\n"), 1u) << t;
   // two steps were done before: the rate counts what this run did, one a minute
-  EXPECT_NE(t.find("train [##################......] 3/4 steps  1.0/min  ETA 1m00s  loss 0.5"), std::string::npos)
+  EXPECT_NE(t.find("train [##################......] 3/4 steps  1.0/min  ETA 1m00s  loss 0.5"),
+            std::string::npos)
       << t;
-  EXPECT_NE(t.find("train [########################] 4/4 steps  1.0/min  in 2m00s  loss 0.25"), std::string::npos)
+  EXPECT_NE(t.find("train [########################] 4/4 steps  1.0/min  in 2m00s  loss 0.25"),
+            std::string::npos)
       << t;
 }
 

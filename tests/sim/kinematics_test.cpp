@@ -103,7 +103,8 @@ TEST_F(KinematicsTest, IkRoundTrip200Poses) {
     const Pose X_BT = forward_kinematics(chain, q);
     const Vec3 p_W = X_WB * X_BT.translation();
     // the workspace of PROTOCOL.md: spawn area grown by 0.2 m, from the table up to +1.0 m
-    if (p_W.x() < -0.2 || p_W.x() > 0.7 || std::abs(p_W.y()) > 0.6 || p_W.z() < 0.77 || p_W.z() > 1.75) continue;
+    if (p_W.x() < -0.2 || p_W.x() > 0.7 || std::abs(p_W.y()) > 0.6 || p_W.z() < 0.77 || p_W.z() > 1.75)
+      continue;
     ++tried;
     const IkResult r = solve_ik(chain, X_BT, ready, options);
     const Pose X = forward_kinematics(chain, r.q);

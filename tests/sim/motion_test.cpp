@@ -122,7 +122,9 @@ TEST(ActionTest, ValidationNamesTheProblem) {
   Action q = move_to(Vec3(0.3, 0, 1.0), true);
   q.quat_xyzw = {0, 0, 0, 2};
   EXPECT_NE(validate_action(q, w).value_or("").find("norm 2"), std::string::npos);
-  EXPECT_NE(validate_action(move_to(Vec3(0.3, 0, 2.5), true), w).value_or("").find("above the workspace's z bound 1.6"),
+  EXPECT_NE(validate_action(move_to(Vec3(0.3, 0, 2.5), true), w)
+                .value_or("")
+                .find("above the workspace's z bound 1.6"),
             std::string::npos);
   // the array form is xyzw
   const auto arr = move_to(Vec3(0.1, 0.2, 0.9), false, true).to_array();

@@ -78,16 +78,18 @@ TEST(RobotModelTest, JointWithoutLimitsIsRefused) {
 }
 
 TEST(RobotModelTest, ZeroVelocityLimitIsRefused) {
-  const auto path = write_temp("zerovel.urdf", two_links("", R"(<limit lower="-1" upper="1" velocity="0" effort="5"/>)"));
+  const auto path =
+      write_temp("zerovel.urdf", two_links("", R"(<limit lower="-1" upper="1" velocity="0" effort="5"/>)"));
   const std::string msg = message_of([&] { RobotModel::from_urdf_file(path); });
   EXPECT_NE(msg.find("joint 'j'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("velocity"), std::string::npos) << msg;
 }
 
 TEST(RobotModelTest, UnknownMeshPathNamesTheMesh) {
-  const auto path = write_temp(
-      "nomesh.urdf", two_links(R"(<visual><geometry><mesh filename="meshes/missing.obj"/></geometry></visual>)",
-                               R"(<limit lower="-1" upper="1" velocity="1" effort="5"/>)"));
+  const auto path =
+      write_temp("nomesh.urdf",
+                 two_links(R"(<visual><geometry><mesh filename="meshes/missing.obj"/></geometry></visual>)",
+                           R"(<limit lower="-1" upper="1" velocity="1" effort="5"/>)"));
   const std::string msg = message_of([&] { RobotModel::from_urdf_file(path); });
   EXPECT_NE(msg.find("missing.obj"), std::string::npos) << msg;
   EXPECT_NE(msg.find("does not exist"), std::string::npos) << msg;

@@ -10,6 +10,8 @@ inline std::filesystem::path assets_dir() {
   if (const char* env = std::getenv("TUDP_ASSETS")) return env;
   return std::filesystem::path(TUDP_SOURCE_DIR) / "assets";
 }
-inline std::filesystem::path panda_urdf() { return assets_dir() / "panda" / "panda.urdf"; }
+inline std::filesystem::path panda_urdf() {
+  return assets_dir() / "panda" / "panda.urdf";
+}
 
 }  // namespace tudp::testing

@@ -16,11 +16,14 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 
 std::shared_ptr<const RobotModel> panda() {
-  static const auto model = std::make_shared<const RobotModel>(RobotModel::from_urdf_file(testing::panda_urdf()));
+  static const auto model =
+      std::make_shared<const RobotModel>(RobotModel::from_urdf_file(testing::panda_urdf()));
   return model;
 }
 
-std::unique_ptr<World> make_world() { return std::make_unique<World>(PhysicsConfig{}, TableConfig{}, panda()); }
+std::unique_ptr<World> make_world() {
+  return std::make_unique<World>(PhysicsConfig{}, TableConfig{}, panda());
+}
 
 BodySpec box_spec(const std::string& name, const Vec3& p, double half = 0.025, double mass = 0.1) {
   BodySpec b;
@@ -227,7 +230,8 @@ void run_scenario(World& world, int steps) {
 std::unique_ptr<World> scenario_world() {
   auto world = make_world();
   for (int i = 0; i < 6; ++i) {
-    world->add_body(box_spec("box" + std::to_string(i), Vec3(0.1 + 0.07 * i, -0.2 + 0.08 * i, 0.9 + 0.05 * i), 0.02));
+    world->add_body(
+        box_spec("box" + std::to_string(i), Vec3(0.1 + 0.07 * i, -0.2 + 0.08 * i, 0.9 + 0.05 * i), 0.02));
   }
   return world;
 }
@@ -261,7 +265,6 @@ TEST(WorldTest, PhysicsFaultIsContainedAndResetRecovers) {
   EXPECT_TRUE(world->step(240).ok);
   EXPECT_NEAR(world->body_pose(box).translation().z(), 0.752 + 0.025, 2e-3);
 }
-
 
 // a mesh body: a 6 cm octahedron written as OBJ, loaded through assimp, simulated as its convex hull
 TEST(WorldTest, MeshBodyRestsOnTheTableAtItsHullHeight) {

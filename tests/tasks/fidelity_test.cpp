@@ -24,9 +24,9 @@ std::shared_ptr<const sim::RobotModel> panda() {
 }
 
 // rlbench/const.py's colours, by name, in its order
-const std::vector<std::string> kColors = {"red",    "maroon", "lime",   "green",  "blue",  "navy",   "yellow",
-                                          "cyan",   "magenta", "silver", "gray",   "orange", "olive",  "purple",
-                                          "teal",   "azure",  "violet", "rose",   "black", "white"};
+const std::vector<std::string> kColors = {"red",  "maroon",  "lime",   "green", "blue",   "navy",  "yellow",
+                                          "cyan", "magenta", "silver", "gray",  "orange", "olive", "purple",
+                                          "teal", "azure",   "violet", "rose",  "black",  "white"};
 
 // each "{}" in turn takes the next of `args` (the last one again when they run out)
 std::string format(const std::string& templ, const std::vector<std::string>& args) {
@@ -44,14 +44,16 @@ std::string format(const std::string& templ, const std::vector<std::string>& arg
 }
 
 struct RlbenchInstructions {
-  std::vector<std::string> templates;                       // RLBench's, its %s / %d as {}
-  std::function<std::vector<std::string>(int v)> args;      // what fills them for variation v
+  std::vector<std::string> templates;                   // RLBench's, its %s / %d as {}
+  std::function<std::vector<std::string>(int v)> args;  // what fills them for variation v
 };
 
 std::function<std::vector<std::string>(int)> from(std::vector<std::string> words) {
   return [words](int v) { return std::vector<std::string>{words.at(static_cast<size_t>(v))}; };
 }
-std::vector<std::string> color_of(int v) { return {kColors.at(static_cast<size_t>(v))}; }
+std::vector<std::string> color_of(int v) {
+  return {kColors.at(static_cast<size_t>(v))};
+}
 
 // push_buttons.py: the colour list without red and lime, itertools.permutations(colors, 3),
 // variation v = permutation v / 3 with 1 + v % 3 buttons; the first sentence, then ", then ..." per
@@ -97,7 +99,8 @@ const std::map<std::string, RlbenchInstructions>& rlbench() {
       {"open_drawer",
        {{"open the {} drawer", "grip the {} handle and pull the {} drawer open", "slide the {} drawer open"},
         from({"bottom", "middle", "top"})}},
-      {"turn_tap", {{"turn {} tap", "rotate the {} tap", "grasp the {} tap and turn it"}, from({"left", "right"})}},
+      {"turn_tap",
+       {{"turn {} tap", "rotate the {} tap", "grasp the {} tap and turn it"}, from({"left", "right"})}},
       {"slide_block_to_color_target",
        {{"slide the block to {} target", "slide the block onto the {} square",
          "push the block until it is sitting on top of the {} target", "slide the block towards the {} plane",
@@ -149,11 +152,13 @@ const std::map<std::string, RlbenchInstructions>& rlbench() {
         from({"crackers", "chocolate jello", "strawberry jello", "soup", "tuna", "spam", "coffee", "mustard",
               "sugar"})}},
       {"insert_onto_square_peg",
-       {{"put the ring on the {} spoke", "slide the ring onto the {} colored spoke", "place the ring onto the {} spoke"},
+       {{"put the ring on the {} spoke", "slide the ring onto the {} colored spoke",
+         "place the ring onto the {} spoke"},
         color_of}},
       {"light_bulb_in",
        {{"screw in the {} light bulb", "screw the light bulb from the {} holder into the lamp",
-         "pick up the light bulb from the {} stand, lift it up to just above the lamp, then screw it down into "
+         "pick up the light bulb from the {} stand, lift it up to just above the lamp, then screw it down "
+         "into "
          "the lamp in a clockwise fashion",
          "put the light bulb from the {} casing into the lamp"},
         color_of}},
@@ -183,16 +188,24 @@ std::vector<std::string> expected_instructions(const std::string& task, int v) {
 }
 
 TEST(RlbenchFidelity, EveryTaskIsInTheTableAndTheCountsAreRlbenchs) {
-  const std::map<std::string, int> variations = {
-      {"open_drawer", 3},        {"turn_tap", 2},
-      {"push_buttons", 50},      {"slide_block_to_color_target", 4},
-      {"stack_blocks", 60},      {"close_jar", 20},
-      {"reach_and_drag", 20},    {"sweep_to_dustpan_of_size", 2},
-      {"meat_off_grill", 2},     {"place_wine_at_rack_location", 3},
-      {"put_item_in_drawer", 3}, {"put_money_in_safe", 3},
-      {"put_groceries_in_cupboard", 9}, {"insert_onto_square_peg", 20},
-      {"light_bulb_in", 20},     {"stack_cups", 20},
-      {"place_shape_in_shape_sorter", 5}, {"place_cups", 3}};
+  const std::map<std::string, int> variations = {{"open_drawer", 3},
+                                                 {"turn_tap", 2},
+                                                 {"push_buttons", 50},
+                                                 {"slide_block_to_color_target", 4},
+                                                 {"stack_blocks", 60},
+                                                 {"close_jar", 20},
+                                                 {"reach_and_drag", 20},
+                                                 {"sweep_to_dustpan_of_size", 2},
+                                                 {"meat_off_grill", 2},
+                                                 {"place_wine_at_rack_location", 3},
+                                                 {"put_item_in_drawer", 3},
+                                                 {"put_money_in_safe", 3},
+                                                 {"put_groceries_in_cupboard", 9},
+                                                 {"insert_onto_square_peg", 20},
+                                                 {"light_bulb_in", 20},
+                                                 {"stack_cups", 20},
+                                                 {"place_shape_in_shape_sorter", 5},
+                                                 {"place_cups", 3}};
   ASSERT_EQ(all_tasks().size(), 18U);
   int total = 0;
   for (const Task* t : all_tasks()) {
@@ -237,7 +250,8 @@ TEST(RlbenchFidelity, PushButtonsWaitsForTheNextButtonOfTheOrder) {
   env.reset(2, Seed{11});  // three buttons, in the order 0, 1, 2
   sim::World& w = env.world();
   std::array<sim::ArticulationId, 3> b;
-  for (int i = 0; i < 3; ++i) b[static_cast<size_t>(i)] = w.part(part(w, "button" + std::to_string(i) + "/cap")).articulation;
+  for (int i = 0; i < 3; ++i)
+    b[static_cast<size_t>(i)] = w.part(part(w, "button" + std::to_string(i) + "/cap")).articulation;
   auto press = [&](int i) {
     w.set_joint_position(b[static_cast<size_t>(i)], 0, 0.006);
     task.update(w, env.scene());

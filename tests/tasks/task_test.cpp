@@ -150,7 +150,8 @@ BoundsDeparture bounds_departure(const std::string& task) {
       {"sweep_to_dustpan_of_size",
        {Vec3::Constant(0.02), Vec3(0.04, 0.02, 0.02), "the scene spans 0.2 m and the yaw is free"}},
       {"put_item_in_drawer",
-       {Vec3(0.05, 0.02, 0.02), Vec3::Constant(0.02), "the chest stands nearer the robot, the drawer pulled out"}},
+       {Vec3(0.05, 0.02, 0.02), Vec3::Constant(0.02),
+        "the chest stands nearer the robot, the drawer pulled out"}},
       {"put_money_in_safe",
        {Vec3(0.02, 0.02, 0.04), Vec3(0.12, 0.02, 0.02), "the safe is low and stands farther from the robot"}},
       {"stack_cups", {Vec3(0.02, 0.02, 0.04), Vec3::Constant(0.02), "our 10 cm cups are grasped lower"}},
@@ -175,10 +176,12 @@ TEST_P(TaskTest, OracleKeyposesFallInsidePerActsBounds) {
     }
   }
   for (int i = 0; i < 3; ++i) {
-    EXPECT_GE(lo[i], b.lo[i] - dep.lo[i]) << "axis " << i << ": lowest keypose " << lo[i] << " against PerAct's "
-                                         << b.lo[i] << (dep.why.empty() ? "" : " (" + dep.why + ")");
-    EXPECT_LE(hi[i], b.hi[i] + dep.hi[i]) << "axis " << i << ": highest keypose " << hi[i] << " against PerAct's "
-                                         << b.hi[i] << (dep.why.empty() ? "" : " (" + dep.why + ")");
+    EXPECT_GE(lo[i], b.lo[i] - dep.lo[i])
+        << "axis " << i << ": lowest keypose " << lo[i] << " against PerAct's " << b.lo[i]
+        << (dep.why.empty() ? "" : " (" + dep.why + ")");
+    EXPECT_LE(hi[i], b.hi[i] + dep.hi[i])
+        << "axis " << i << ": highest keypose " << hi[i] << " against PerAct's " << b.hi[i]
+        << (dep.why.empty() ? "" : " (" + dep.why + ")");
   }
   std::cout << task().name() << " keyposes: lo " << lo.transpose() << " hi " << hi.transpose() << "\n";
 }
