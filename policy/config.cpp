@@ -144,6 +144,7 @@ json to_json(const PolicyConfig& c) {
         {"w_open", c.tudp.w_open},
         {"noise_loss", c.tudp.noise_loss},
         {"position_weight", c.tudp.position_weight},
+        {"target_loss", c.tudp.target_loss},
         {"score_loss", c.tudp.score_loss},
         {"field_output", c.tudp.field_output},
         {"iterations", c.tudp.iterations},
@@ -225,6 +226,7 @@ PolicyConfig config_from_json(const json& j, const std::string& source) {
   c.tudp.w_open = get<double>(t, "w_open");
   c.tudp.noise_loss = get<std::string>(t, "noise_loss");
   c.tudp.position_weight = get<double>(t, "position_weight");
+  c.tudp.target_loss = get<double>(t, "target_loss");
   c.tudp.score_loss = get<std::string>(t, "score_loss");
   c.tudp.field_output = get<std::string>(t, "field_output");
   c.tudp.iterations = get<int>(t, "iterations");
@@ -306,6 +308,9 @@ void validate(const PolicyConfig& c, const std::string& source) {
       c.tudp.sigma > 0 && c.tudp.velocity_limit > 0 && c.tudp.radius > 0 && c.tudp.m < 0 && c.tudp.delta >= 0,
       "tudp: sigma, velocity_limit and radius must be > 0, m < 0, delta >= 0");
   need(c.tudp.position_weight > 0, "tudp.position_weight must be > 0");
+  need(c.tudp.target_loss >= 0, "tudp.target_loss must be >= 0 (0 = off)");
+  need(c.tudp.target_loss == 0 || c.tudp.field_output == "target",
+       "tudp.target_loss needs tudp.field_output target");
   need(c.tudp.noise_loss == "squared" || c.tudp.noise_loss == "norm" || c.tudp.noise_loss == "l1",
        "tudp.noise_loss must be norm, squared or l1");
   need(c.tudp.score_loss == "l1" || c.tudp.score_loss == "bce", "tudp.score_loss must be l1 or bce");

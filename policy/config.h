@@ -106,6 +106,12 @@ struct TudpConfig {
   // rotation, so with one norm the rotation decides the gradient; the baseline weights its position
   // and rotation L1 terms 30 : 10
   double position_weight = 1.0;
+  // With field_output "target": the weight of a direct loss on the point D(x, y) the field leads to,
+  // the L1 distance of D from the label with the position weighted 3 : 1 (the baseline's 30 : 10), on
+  // every phase-2 sample (0 = off, the paper's loss alone). The velocity-limited target fixes only
+  // the direction of y - D for samples further than v from the label, so D itself is learned from the
+  // near samples alone; the baseline's sample prediction is supervised from every noise level
+  double target_loss = 0.0;
   // the score branch's loss against its soft label: "l1" (the paper's E|s - s_hat|) or "bce". L1 on a
   // sigmoid stops learning once the sigmoid saturates, and where almost every label is 0 it does:
   // on the toy problem the branch collapsed to 0 at two of three successful actions. BCE with soft

@@ -170,6 +170,12 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
         noise = noise + c_.model.anchor_loss *
                             nn::anchor_loss(logits, e, b.target.narrow(1, 0, 3), c_.model.anchor_tau);
       }
+      if (t.target_loss > 0) {
+        // the field's point itself against the label, the position weighted 3 : 1
+        torch::Tensor w = torch::ones({raw.size(-1)}, raw.options());
+        w.narrow(0, 0, 3).fill_(3.0);
+        noise = noise + t.target_loss * ((raw - y_hat).abs() * w).sum(-1).mean();
+      }
       const torch::Tensor g =
           torch::binary_cross_entropy_with_logits(grip.select(2, 0), open.expand_as(grip.select(2, 0))) +
           torch::binary_cross_entropy_with_logits(grip.select(2, 1), collide.expand_as(grip.select(2, 1)));
@@ -281,6 +287,7 @@ json checkpoint_config(const json& meta) {
   default_to("model", "anchor_window", 0.0);
   default_to("model", "anchors_in_workspace", false);
   default_to("tudp", "position_weight", 1.0);
+  default_to("tudp", "target_loss", 0.0);
   return c;
 }
 

@@ -71,3 +71,26 @@ TEST(ConfigYamlTest, TheOverlayTakesNumbersAndRefusesAQuotedOne) {
 
 }  // namespace
 }  // namespace tudp::policy
+
+namespace tudp::policy {
+namespace {
+
+TEST(ConfigYamlTest, ATargetLossNeedsTheTargetOutput) {
+  PolicyConfig c;
+  c.tudp.target_loss = 0.1;
+  EXPECT_NO_THROW(validate(c, "test"));
+  c.tudp.field_output = "direct";
+  try {
+    validate(c, "test");
+    FAIL() << "taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("tudp.target_loss needs tudp.field_output target"), std::string::npos)
+        << e.what();
+  }
+  c.tudp.target_loss = -1;
+  c.tudp.field_output = "target";
+  EXPECT_THROW(validate(c, "test"), InputError);
+}
+
+}  // namespace
+}  // namespace tudp::policy
