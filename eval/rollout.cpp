@@ -8,7 +8,6 @@
 #include <fstream>
 #include <map>
 #include <numbers>
-#include <numeric>
 #include <set>
 
 #include "eval/observations.h"
@@ -340,11 +339,9 @@ EvalSummary run_evaluation(const EvalOptions& o) {
     append_record(records, r);
   };
   pool.poll = [&] {
-    if (progress.mode() != ProgressMode::kQuiet) progress.update(count_lines(records));
+    if (progress.due()) progress.update(count_lines(records));
   };
-  std::vector<size_t> todo(jobs.size());
-  std::iota(todo.begin(), todo.end(), size_t{0});
-  run_jobs(pool, todo);
+  run_jobs(pool, jobs.size());
   progress.update(count_lines(records));
   progress.finish();
   for (const auto& r : read_records(records).records) {

@@ -48,14 +48,15 @@ torch::Tensor score_loss(const torch::Tensor& logits, const torch::Tensor& label
   return torch::binary_cross_entropy_with_logits(logits, label, {}, {}, at::Reduction::None);
 }
 
+torch::Tensor position_weighted(const torch::Tensor& d, double w) {
+  if (w == 1.0) return d;
+  torch::Tensor scale = torch::ones({d.size(-1)}, d.options());
+  scale.narrow(0, 0, std::min<int64_t>(3, d.size(-1))).fill_(w);
+  return d * scale;
+}
+
 torch::Tensor noise_loss(const torch::Tensor& pred, const torch::Tensor& target, const TudpConfig& c) {
-  torch::Tensor d = pred - target;
-  if (c.position_weight != 1.0) {
-    // the position's dimensions (the first three, or all of a lower-dimensional toy action) weighted
-    torch::Tensor w = torch::ones({d.size(-1)}, d.options());
-    w.narrow(0, 0, std::min<int64_t>(3, d.size(-1))).fill_(c.position_weight);
-    d = d * w;
-  }
+  const torch::Tensor d = position_weighted(pred - target, c.position_weight);
   if (c.noise_loss == "l1") return d.abs().sum(-1);
   const torch::Tensor sq = d.pow(2).sum(-1);
   return c.noise_loss == "squared" ? sq : torch::sqrt(sq + 1e-12);  // the norm, with a gradient at 0

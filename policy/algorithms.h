@@ -31,6 +31,9 @@ torch::Tensor action_weight(const torch::Tensor& s, const torch::Tensor& y, cons
 
 // the per-sample score loss of logits against soft labels (L1 on the sigmoid, or BCE, per the config)
 torch::Tensor score_loss(const torch::Tensor& logits, const torch::Tensor& label, const TudpConfig& c);
+// d [..., D] with its position's dimensions (the first three, or all of a lower-dimensional toy action)
+// times w
+torch::Tensor position_weighted(const torch::Tensor& d, double w);
 // the per-sample noise loss ||W (pred - target)|| (the norm, squared, or L1, per the config) over the last
 // dimension, W weighting the position's dimensions by tudp.position_weight
 torch::Tensor noise_loss(const torch::Tensor& pred, const torch::Tensor& target, const TudpConfig& c);

@@ -2,7 +2,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include <cctype>
 #include <limits>
 #include <regex>
 
@@ -29,13 +28,21 @@ json plain_scalar(const std::string& s) {
   if (std::regex_match(s, null_re)) return nullptr;
   if (std::regex_match(s, true_re)) return true;
   if (std::regex_match(s, false_re)) return false;
-  try {
-    if (std::regex_match(s, int_re)) return std::stoll(s);
-    if (std::regex_match(s, hex_re)) return std::stoll(s.substr(2), nullptr, 16);
-    if (std::regex_match(s, oct_re)) return std::stoll(s.substr(2), nullptr, 8);
-  } catch (const std::out_of_range&) {
-    return std::stod(
-        s.rfind("0", 0) == 0 && s.size() > 1 && !std::isdigit(static_cast<unsigned char>(s[1])) ? "inf" : s);
+  // an integer beyond 64 bits: a decimal one as the nearest real, a hex or octal one as infinity
+  if (std::regex_match(s, int_re)) {
+    try {
+      return std::stoll(s);
+    } catch (const std::out_of_range&) {
+      return std::stod(s);
+    }
+  }
+  const bool hex = std::regex_match(s, hex_re);
+  if (hex || std::regex_match(s, oct_re)) {
+    try {
+      return std::stoll(s.substr(2), nullptr, hex ? 16 : 8);
+    } catch (const std::out_of_range&) {
+      return std::numeric_limits<double>::infinity();
+    }
   }
   if (std::regex_match(s, float_re)) return std::stod(s);
   if (std::regex_match(s, inf_re))

@@ -172,9 +172,7 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
       }
       if (t.target_loss > 0) {
         // the field's point itself against the label, the position weighted 3 : 1
-        torch::Tensor w = torch::ones({raw.size(-1)}, raw.options());
-        w.narrow(0, 0, 3).fill_(3.0);
-        noise = noise + t.target_loss * ((raw - y_hat).abs() * w).sum(-1).mean();
+        noise = noise + t.target_loss * alg::position_weighted(raw - y_hat, 3.0).abs().sum(-1).mean();
       }
       const torch::Tensor g =
           torch::binary_cross_entropy_with_logits(grip.select(2, 0), open.expand_as(grip.select(2, 0))) +

@@ -95,12 +95,17 @@ void Progress::write(bool final) {
   drawn_ = true;
 }
 
+bool Progress::due() const {
+  if (finished_ || mode_ == ProgressMode::kQuiet) return false;
+  const double since = now() - last_draw_;
+  return mode_ == ProgressMode::kBar ? since >= 0.1 : since >= o_.line_interval_s;
+}
+
 void Progress::update(std::int64_t done, const std::string& detail) {
   if (finished_ || mode_ == ProgressMode::kQuiet) return;
   done_ = done;
   detail_ = detail;
-  const double since = now() - last_draw_;
-  if (mode_ == ProgressMode::kBar ? since >= 0.1 : since >= o_.line_interval_s) write(false);
+  if (due()) write(false);
 }
 
 void Progress::finish() {

@@ -41,6 +41,9 @@ class Progress {
   // the last line (and the newline after a bar); once, later calls do nothing
   void finish();
 
+  // whether an update now would be written (not quiet, not finished, its interval over): what a
+  // caller whose count costs I/O asks before counting
+  bool due() const;
   ProgressMode mode() const { return mode_; }
   // the text of a line for `done` items after `elapsed_s` seconds (no '\r', no newline)
   std::string line(std::int64_t done, double elapsed_s, const std::string& detail) const;

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <exception>
 #include <fstream>
+#include <numeric>
 #include <system_error>
 #include <thread>
 
@@ -35,12 +36,13 @@ int work(const WorkerPool& pool, const std::vector<size_t>& round, int w, int n)
 
 }  // namespace
 
-void run_jobs(const WorkerPool& pool, const std::vector<size_t>& todo) {
-  for (size_t job : todo) {
+void run_jobs(const WorkerPool& pool, size_t count) {
+  std::vector<size_t> round(count);
+  std::iota(round.begin(), round.end(), size_t{0});
+  for (size_t job : round) {
     std::error_code ec;
     fs::remove(pool.marker(job), ec);
   }
-  std::vector<size_t> round = todo;
   while (!round.empty()) {
     const int workers = std::min<int>(pool.workers, static_cast<int>(round.size()));
     std::fflush(nullptr);  // nothing buffered is written twice by the children

@@ -28,11 +28,11 @@ struct WorkerPool {
   std::function<void()> poll;
 };
 
-// Runs jobs `todo` (indices into the caller's list) in rounds of worker processes, job k of a round
-// going to worker k mod workers. After a round, a job whose marker is still there is the one its
+// Runs jobs 0 .. count-1 (indices into the caller's list) in rounds of worker processes, job k of a
+// round going to worker k mod workers. After a round, a job whose marker is still there is the one its
 // worker died on: `crashed` records it and it is not run again; the other unfinished jobs make the
-// next round. Markers of `todo` left by a killed earlier run are removed first (those jobs just run).
+// next round. Markers left by a killed earlier run are removed first (those jobs just run).
 // Throws InputError when a round finishes nothing (every worker failed before its first job).
-void run_jobs(const WorkerPool& pool, const std::vector<size_t>& todo);
+void run_jobs(const WorkerPool& pool, size_t count);
 
 }  // namespace tudp

@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <numeric>
 
 #include "sim/error.h"
 #include "sim/files.h"
@@ -140,10 +139,10 @@ GenerateReport generate_demos(const GenerateOptions& o) {
         o.out, pending[i].task, pending[i].k,
         {{"task", pending[i].task}, {"episode", pending[i].k}, {"reason", "the worker process crashed"}});
   };
-  pool.poll = [&] { progress.update(count_done(o)); };
-  std::vector<size_t> todo(pending.size());
-  std::iota(todo.begin(), todo.end(), size_t{0});
-  run_jobs(pool, todo);
+  pool.poll = [&] {
+    if (progress.due()) progress.update(count_done(o));
+  };
+  run_jobs(pool, pending.size());
   progress.update(count_done(o));
   progress.finish();
 

@@ -107,10 +107,12 @@ TEST(ProgressTest, OffATerminalItWritesAPlainLineEveryFewSeconds) {
   {
     Progress p("eval", "episodes", 80, 0, c.options(ProgressMode::kAuto));  // a memory stream is no terminal
     EXPECT_EQ(p.mode(), ProgressMode::kLines);
+    EXPECT_TRUE(p.due());  // the first update is written at once
     for (int k = 1; k <= 80; ++k) {
       c.now = 0.125 * k;  // 10 s in all
       p.update(k);
     }
+    EXPECT_FALSE(p.due());  // 4.875 s after the line at 5.125 s
   }
   const std::string t = c.text();
   EXPECT_EQ(t.find('\r'), std::string::npos) << t;
@@ -146,6 +148,7 @@ TEST(ProgressTest, QuietWritesNothing) {
   Captured c;
   {
     Progress p("demos", "episodes", 3, 0, c.options(ProgressMode::kQuiet));
+    EXPECT_FALSE(p.due());
     p.update(1);
     p.finish();
   }

@@ -7,9 +7,9 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
-#include <numeric>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sim/error.h"
@@ -28,6 +28,7 @@ fs::path scratch(const std::string& name) {
 
 // a pool whose job i writes DIR/i.done, except the jobs `fail` does something else to
 struct Fixture {
+  explicit Fixture(fs::path d) : dir(std::move(d)) {}
   fs::path dir;
   std::vector<size_t> crashed;
   std::function<void(size_t)> fail = [](size_t) {};
@@ -52,15 +53,9 @@ struct Fixture {
   bool done(size_t i) const { return fs::exists(dir / (std::to_string(i) + ".done")); }
 };
 
-std::vector<size_t> jobs(size_t n) {
-  std::vector<size_t> v(n);
-  std::iota(v.begin(), v.end(), size_t{0});
-  return v;
-}
-
 TEST(WorkerPoolTest, EveryJobRunsInAWorkerProcess) {
   Fixture f{scratch("all")};
-  run_jobs(f.pool(3), jobs(10));
+  run_jobs(f.pool(3), 10);
   for (size_t i = 0; i < 10; ++i) {
     ASSERT_TRUE(f.done(i)) << i;
     std::ifstream in(f.dir / (std::to_string(i) + ".done"));
@@ -77,7 +72,7 @@ TEST(WorkerPoolTest, ACrashCostsItsJobAloneAndTheRestRunInTheNextRound) {
     if (i == 3) std::raise(SIGKILL);                             // a segfault, an abort: the process dies
     if (i == 6) throw std::runtime_error("bad state in job 6");  // an escaping exception ends the worker
   };
-  run_jobs(f.pool(2), jobs(10));
+  run_jobs(f.pool(2), 10);
   EXPECT_EQ(f.crashed, (std::vector<size_t>{3, 6}));
   for (size_t i = 0; i < 10; ++i) EXPECT_EQ(f.done(i), i != 3 && i != 6) << i;
   for (size_t i = 0; i < 10; ++i) EXPECT_FALSE(fs::exists(f.dir / (".working." + std::to_string(i)))) << i;
@@ -86,7 +81,7 @@ TEST(WorkerPoolTest, ACrashCostsItsJobAloneAndTheRestRunInTheNextRound) {
 TEST(WorkerPoolTest, AMarkerLeftByAKilledRunIsNoCrash) {
   Fixture f{scratch("leftover")};
   std::ofstream(f.dir / ".working.1") << 12345;
-  run_jobs(f.pool(2), jobs(3));
+  run_jobs(f.pool(2), 3);
   EXPECT_TRUE(f.crashed.empty());
   for (size_t i = 0; i < 3; ++i) EXPECT_TRUE(f.done(i)) << i;
 }
@@ -97,7 +92,7 @@ TEST(WorkerPoolTest, WorkersThatFinishNothingAreAnError) {
   p.marker = [](size_t) { return fs::path("/nonexistent/dir/marker"); };  // no marker can be written
   p.run = [](size_t) { throw std::runtime_error("cannot start"); };
   try {
-    run_jobs(p, jobs(4));
+    run_jobs(p, 4);
     FAIL() << "no error";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("test workers exited without progress"), std::string::npos)
