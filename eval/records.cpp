@@ -10,6 +10,7 @@
 #include <cstring>
 #include <fstream>
 
+#include "eval/policies.h"
 #include "sim/error.h"
 
 namespace tudp::eval {
@@ -20,7 +21,6 @@ using nlohmann::json;
 
 constexpr std::array<const char*, 6> kFailureNames = {"none",    "planning",      "invalid_action",
                                                       "timeout", "physics_fault", "max_steps"};
-constexpr std::array<const char*, 2> kSettings = {"multi", "single"};
 
 template <std::size_t N>
 std::string one_of(const std::array<const char*, N>& names) {
@@ -93,8 +93,12 @@ Failure parse_failure(const std::string& name) {
   throw InputError("failure '" + name + "': expected one of " + one_of(kFailureNames));
 }
 
-bool is_reference_method(const std::string& method) {
-  return method == "oracle" || method == "random";
+bool is_setting(const std::string& setting) {
+  return contains(kSettings, setting);
+}
+
+bool is_known_group(const std::string& group) {
+  return contains(kGroups, group);
 }
 
 const std::string& EpisodeRecord::group_or_main() const {
@@ -138,8 +142,11 @@ void from_json(const json& j, EpisodeRecord& r) {
   if (!j.is_object()) throw InputError("expected a JSON object, got " + j.dump());
   r.run = need_string(j, "run");
   r.method = need_string(j, "method");
-  if (!contains(kMethods, r.method))
-    throw InputError("method '" + r.method + "': expected one of " + one_of(kMethods));
+  if (!valid_method_name(r.method)) {
+    throw InputError(
+        "method '" + r.method +
+        "': expected a policy's name (lower case letters, digits and '_', starting with a letter)");
+  }
   r.label = need_string(j, "label");
   if (r.label.empty()) throw InputError("'label': expected a non-empty display name");
   r.setting = need_string(j, "setting");

@@ -12,7 +12,7 @@
 //
 // The record as JSON (every key is written; `group` and `params` may be absent when read):
 //   run              string   the run's name (usually the run directory's name)
-//   method           string   "tudp", "ddpm", "oracle" or "random"
+//   method           string   the policy's name (eval/policies.h): "tudp", "ddpm", "oracle", "random", ...
 //   label            string   the row's display name ("TUDP", "TUDP w/o velocity limit", "DDPM K=10")
 //   setting          string   "multi" (four cameras) or "single" (the front camera)
 //   group            string   ablation family: "main", "components", "radius", "variance", "iterations";
@@ -60,9 +60,21 @@ inline constexpr std::array<Failure, 6> kFailures = {Failure::kNone,          Fa
 const char* to_string(Failure f);                // "none", "planning", "invalid_action", ...
 Failure parse_failure(const std::string& name);  // InputError naming the value and the allowed ones
 
-// The methods a record may name; oracle and random are the references of every table.
-inline constexpr std::array<const char*, 4> kMethods = {"tudp", "ddpm", "oracle", "random"};
-bool is_reference_method(const std::string& method);  // oracle or random
+// The settings a record may name: four cameras or the front camera alone (PROTOCOL.md).
+inline constexpr std::array<const char*, 2> kSettings = {"multi", "single"};
+bool is_setting(const std::string& setting);
+// The ablation families reports know, in the order their tables come; a record may name another,
+// which gets a plain per-task table after these.
+inline constexpr std::array<const char*, 5> kGroups = {"main", "components", "radius", "variance",
+                                                       "iterations"};
+bool is_known_group(const std::string& group);
+// "a, b or c", for messages
+template <std::size_t N>
+std::string names_of(const std::array<const char*, N>& names) {
+  std::string out;
+  for (std::size_t i = 0; i < N; ++i) out += std::string(i == 0 ? "" : i + 1 == N ? " or " : ", ") + names[i];
+  return out;
+}
 
 struct ConditionRecord {
   std::string name;
@@ -71,7 +83,7 @@ struct ConditionRecord {
 
 struct EpisodeRecord {
   std::string run;
-  std::string method;   // one of kMethods
+  std::string method;   // the policy's name (eval/policies.h): tudp, ddpm, oracle, random, ...
   std::string label;    // the row's display name
   std::string setting;  // "multi" or "single"
   std::string group;    // "" = main

@@ -13,12 +13,10 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr std::array<const char*, 5> kGroupOrder = {"main", "components", "radius", "variance", "iterations"};
-
 int group_order(const std::string& group) {
-  for (std::size_t i = 0; i < kGroupOrder.size(); ++i)
-    if (group == kGroupOrder[i]) return static_cast<int>(i);
-  return static_cast<int>(kGroupOrder.size());
+  for (std::size_t i = 0; i < kGroups.size(); ++i)
+    if (group == kGroups[i]) return static_cast<int>(i);
+  return static_cast<int>(kGroups.size());
 }
 
 // ranks compare means rounded to 1e-6 %, so equal counts reached by different sums still tie

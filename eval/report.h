@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/policies.h"
 #include "eval/records.h"
 #include "eval/stats.h"
 #include "policy/probe.h"

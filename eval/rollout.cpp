@@ -7,10 +7,11 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
-#include <numbers>
+#include <optional>
 #include <set>
 
 #include "eval/observations.h"
+#include "eval/policies.h"
 #include "policy/policy.h"
 #include "sim/error.h"
 #include "sim/files.h"
@@ -35,11 +36,6 @@ struct Job {
   int repeat = 0;
 };
 
-std::string method_of(const EvalOptions& o, const policy::Policy* p) {
-  if (o.policy == "oracle" || o.policy == "random") return o.policy;
-  return p->name();
-}
-
 EpisodeRecord blank_record(const EvalOptions& o, const std::string& method, const Job& j) {
   EpisodeRecord r;
   r.run = o.out.filename().string();
@@ -54,23 +50,12 @@ EpisodeRecord blank_record(const EvalOptions& o, const std::string& method, cons
   return r;
 }
 
-// a random action: a position in the workspace, a uniformly random orientation, random bits
-sim::Action random_action(const sim::Workspace& w, Rng& rng) {
-  sim::Action a;
-  for (int i = 0; i < 3; ++i) a.position[i] = rng.uniform(w.lo[i], w.hi[i]);
-  sim::Quat q(rng.normal(), rng.normal(), rng.normal(), rng.normal());
-  a.quat_xyzw = sim::quat_to_xyzw(q.normalized());
-  a.gripper_open = rng.uniform() < 0.5 ? 1.0 : 0.0;
-  a.ignore_collisions = rng.uniform() < 0.5 ? 1.0 : 0.0;
-  return a;
-}
-
 // one episode of one job in a worker's environment
-EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& env, policy::Policy* policy,
+EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& env, EvalPolicy& policy,
                           sim::Renderer* renderer, const sim::CameraRig& rig) {
   const auto t0 = Clock::now();
   const tasks::Task& task = env.task();
-  EpisodeRecord r = blank_record(o, method_of(o, policy), job);
+  EpisodeRecord r = blank_record(o, policy.method(), job);
   const Seed seed = tasks::episode_seed(o.base_seed, job.task, o.split, job.episode);
   r.seed = seed;
   r.variation = tasks::episode_variation(seed, task.variations());
@@ -87,40 +72,27 @@ EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& 
   if (!info.placed) return finish(false, Failure::kPlanning);
   sim::World& world = env.world();
   std::vector<sim::Pose> history = {world.tcp_pose()};
-  const std::vector<tasks::Waypoint> script =
-      o.policy == "oracle" ? task.waypoints(world, env.scene()) : std::vector<tasks::Waypoint>{};
-  Rng noise(seed_hash(seed, "random policy", {static_cast<std::uint64_t>(job.repeat)}));
+  policy.begin(env, seed, job.repeat);
   std::vector<sim::CameraFrame> frames;
   for (int step = 0; step < o.max_steps; ++step) {
-    sim::Action a;
-    sim::MoveOptions move;
-    int iterations = 0;
-    double ms = 0;
-    if (o.policy == "oracle") {
-      if (step >= static_cast<int>(script.size())) break;
-      const tasks::Waypoint& w = script[static_cast<size_t>(step)];
-      a = sim::Action::from_pose(w.refine ? w.refine(world) : w.X_WT, w.gripper_open, w.ignore_collisions);
-      move.linear = w.linear;
-    } else if (o.policy == "random") {
-      a = random_action(env.config().motion.workspace, noise);
-    } else {
+    std::optional<policy::Observation> obs;
+    if (renderer) {
       renderer->render(world, rig, frames);
       const std::vector<sim::Pose> last(
           history.end() - std::min<std::ptrdiff_t>(3, static_cast<std::ptrdiff_t>(history.size())),
           history.end());
-      const policy::Observation obs =
-          observation_from_frames(frames, last, world.gripper_opening() > 0.95 * 0.08, r.instruction);
-      const policy::PolicyOutput out = policy->act(
-          obs, seed_hash(seed, "policy",
-                         {static_cast<std::uint64_t>(job.repeat), static_cast<std::uint64_t>(step)}));
-      a = out.action;
-      iterations = out.iterations;
-      ms = out.inference_ms;
+      obs = observation_from_frames(frames, last, world.gripper_opening() > 0.95 * 0.08, r.instruction);
     }
-    const sim::ActionResult res = env.step(a, {}, move, /*stop_on_success=*/true);
-    r.actions.push_back(a.to_array());
-    r.iterations_used.push_back(iterations);
-    r.inference_ms.push_back(ms);
+    const std::optional<PolicyAction> next =
+        policy.act({env, obs ? &*obs : nullptr,
+                    seed_hash(seed, "policy",
+                              {static_cast<std::uint64_t>(job.repeat), static_cast<std::uint64_t>(step)}),
+                    step});
+    if (!next) break;
+    const sim::ActionResult res = env.step(next->action, {}, next->move, /*stop_on_success=*/true);
+    r.actions.push_back(next->action.to_array());
+    r.iterations_used.push_back(next->iterations);
+    r.inference_ms.push_back(next->inference_ms);
     r.steps = step + 1;
     history.push_back(world.tcp_pose());
     if (env.evaluate().success) return finish(true, Failure::kNone);
@@ -132,8 +104,8 @@ EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& 
     }
     if (res.failure == sim::MotionFailure::kPhysicsFault) return finish(false, Failure::kPhysicsFault);
   }
-  if (o.policy == "oracle") {
-    // the scripted expert's tail: physics settles what the last waypoint set in motion
+  if (policy.settles()) {
+    // physics settles what the last action set in motion (the scripted expert's tail)
     for (int k = 0; k < 240 && !env.evaluate().success; ++k) {
       world.step();
       env.task().update(world, env.scene());
@@ -141,6 +113,15 @@ EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& 
     if (env.evaluate().success) return finish(true, Failure::kNone);
   }
   return finish(false, Failure::kMaxSteps);
+}
+
+PolicySpec policy_spec(const EvalOptions& o) {
+  PolicySpec p;
+  p.policy = o.policy;
+  p.iterations = o.iterations;
+  p.early_termination = o.early_termination;
+  p.method = o.method;
+  return p;
 }
 
 fs::path marker_path(const fs::path& out, const Job& j) {
@@ -152,17 +133,14 @@ fs::path marker_path(const fs::path& out, const Job& j) {
 struct WorkerState {
   explicit WorkerState(const EvalOptions& o)
       : robot(std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(o.urdf))) {
-    if (o.policy != "oracle" && o.policy != "random") {
-      policy::LoadOptions lo;
-      lo.iterations = o.iterations;
-      lo.early_termination = o.early_termination;
-      policy = policy::load_policy(o.policy, lo);
+    policy = make_policy(policy_spec(o));
+    if (!policy->cameras().empty()) {
       rig = sim::make_camera_rig(policy->cameras(), policy->image_size());
       renderer = std::make_unique<sim::Renderer>();
     }
   }
   std::shared_ptr<const sim::RobotModel> robot;
-  std::unique_ptr<policy::Policy> policy;
+  std::unique_ptr<EvalPolicy> policy;
   std::unique_ptr<sim::Renderer> renderer;
   sim::CameraRig rig;
   std::map<std::string, std::unique_ptr<tasks::TaskEnv>> envs;
@@ -172,7 +150,7 @@ void run_job(const EvalOptions& o, const Job& job, WorkerState& w) {
   auto& env = w.envs[job.task];
   if (!env) env = std::make_unique<tasks::TaskEnv>(tasks::find_task(job.task), w.robot);
   if (w.renderer) w.renderer->load(env->world());
-  append_record(o.out / "episodes.jsonl", run_episode(o, job, *env, w.policy.get(), w.renderer.get(), w.rig));
+  append_record(o.out / "episodes.jsonl", run_episode(o, job, *env, *w.policy, w.renderer.get(), w.rig));
 }
 
 int count_lines(const fs::path& file) {
@@ -248,23 +226,20 @@ std::vector<std::string> setting_cameras(const std::string& setting) {
 }
 
 EvalSummary run_evaluation(const EvalOptions& o) {
-  if (o.setting != "multi" && o.setting != "single")
-    throw InputError("--setting must be multi or single, not '" + o.setting + "'");
+  if (!is_setting(o.setting))
+    throw InputError("--setting must be " + names_of(kSettings) + ", not '" + o.setting + "'");
   if (o.episodes < 1 || o.repeats < 1 || o.max_steps < 1 || o.workers < 1) {
     throw InputError("--episodes, --repeats, --max-steps and --workers must be at least 1");
   }
   for (const auto& t : o.tasks) tasks::find_task(t);
-  std::string method = o.policy;
-  if (o.policy != "oracle" && o.policy != "random") {
-    // the checkpoint is validated here, before any work
-    policy::LoadOptions lo;
-    lo.iterations = o.iterations;
-    lo.method = o.method;
-    auto p = policy::load_policy(o.policy, lo);
-    method = p->name();
-    const auto want = setting_cameras(o.setting);
-    if (p->cameras() != want) {
-      throw InputError("checkpoint '" + o.policy + "' was trained on " + std::to_string(p->cameras().size()) +
+  // the policy (a checkpoint is loaded and checked) before any work, then let go: workers make their own
+  std::string method;
+  {
+    const std::unique_ptr<EvalPolicy> chosen = make_policy(policy_spec(o));
+    method = chosen->method();
+    const std::vector<std::string> want = setting_cameras(o.setting);
+    if (!chosen->cameras().empty() && chosen->cameras() != want) {
+      throw InputError("policy '" + o.policy + "' observes " + std::to_string(chosen->cameras().size()) +
                        " camera(s); the " + o.setting + " setting gives " + std::to_string(want.size()));
     }
   }

@@ -1,7 +1,8 @@
 // Evaluation rollouts (PROTOCOL.md, "Evaluation protocol"): per task the test-split episodes, at
 // most `max_steps` keyframe steps each, success if the task's condition holds after any step (the
-// episode ends there). Policies: a checkpoint, the scripted expert on the test seeds ("oracle"), or
-// random workspace poses ("random"). Observations are rendered only for a checkpoint policy.
+// episode ends there). Policies come from the registry (eval/policies.h): a checkpoint, the scripted
+// expert on the test seeds ("oracle"), random workspace poses ("random") or one registered. Observations
+// are rendered only for a policy that names cameras.
 //
 // One record per episode is appended to RUN/episodes.jsonl as the episode ends; a rerun skips what is
 // recorded. Workers are processes; a record's content (all but its timings) does not depend on their
@@ -20,7 +21,7 @@
 namespace tudp::eval {
 
 struct EvalOptions {
-  std::string policy;  // a checkpoint file, "oracle" or "random"
+  std::string policy;  // a checkpoint file or a registered name ("oracle", "random", ...)
   std::vector<std::string> tasks;
   std::string setting = "multi";  // multi: 4 cameras; single: the front camera
   int episodes = 25;              // test episodes per task

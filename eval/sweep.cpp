@@ -9,6 +9,7 @@
 
 #include "eval/curves.h"
 #include "eval/observations.h"
+#include "eval/policies.h"
 #include "eval/rollout.h"
 #include "policy/config.h"
 #include "policy/train.h"
@@ -24,8 +25,11 @@ using nlohmann::json;
 
 namespace {
 
-const std::set<std::string> kPolicies = {"tudp", "ddpm", "oracle", "random"};
-const std::set<std::string> kGroups = {"main", "components", "radius", "variance", "iterations"};
+// whether a plan row's policy is trained by the plan (a checkpoint method) rather than named
+bool trained_policy(const std::string& policy) {
+  const PolicyInfo* p = find_policy(policy);
+  return p && p->checkpoint;
+}
 
 std::vector<std::string> string_list(const json& j, const std::string& what) {
   std::vector<std::string> v;
@@ -64,18 +68,20 @@ PlanRow parse_row(const json& r, const std::string& where, const Plan& plan) {
   if (!r.contains("label") || !r["label"].is_string() || r["label"].get<std::string>().empty())
     throw InputError(where + ": a row needs a label (a string)");
   row.label = r["label"];
-  if (!r.contains("policy") || !r["policy"].is_string() || !kPolicies.count(r["policy"].get<std::string>()))
-    throw InputError(where + " (" + row.label + "): policy must be tudp, ddpm, oracle or random");
+  if (!r.contains("policy") || !r["policy"].is_string() || !find_policy(r["policy"].get<std::string>())) {
+    std::string names;
+    for (const PolicyInfo& p : registered_policies()) names += (names.empty() ? "" : ", ") + p.name;
+    throw InputError(where + " (" + row.label + "): policy must be one of " + names);
+  }
   row.policy = r["policy"];
   row.group = r.value("group", std::string("main"));
-  if (!kGroups.count(row.group))
-    throw InputError(where + " (" + row.label + "): group '" + row.group +
-                     "' is not one of main, components, radius, variance, iterations");
+  if (!is_known_group(row.group))
+    throw InputError(where + " (" + row.label + "): group '" + row.group + "' is not one of " +
+                     names_of(kGroups));
   row.settings = r.contains("settings") ? string_list(r["settings"], where + ".settings") : plan.settings;
   for (const auto& s : row.settings)
-    if (s != "multi" && s != "single")
-      throw InputError(where + ".settings: '" + s + "' is not multi or single");
-  const bool trained = row.policy == "tudp" || row.policy == "ddpm";
+    if (!is_setting(s)) throw InputError(where + ".settings: '" + s + "' is not " + names_of(kSettings));
+  const bool trained = trained_policy(row.policy);
   if (r.contains("config")) {
     if (!trained) throw InputError(where + " (" + row.label + "): only tudp and ddpm rows take a config");
     if (!r["config"].is_object()) throw InputError(where + ".config must be a mapping");
@@ -222,7 +228,7 @@ Plan parse_plan(const std::string& text, const std::string& source) {
     p.rows.push_back(parse_row(j["rows"][i], where + ".rows[" + std::to_string(i) + "]", p));
   // every camera a trained setting needs must be in the data
   for (const auto& row : p.rows) {
-    if (row.policy != "tudp" && row.policy != "ddpm") continue;
+    if (!trained_policy(row.policy)) continue;
     for (const auto& s : row.settings)
       for (const auto& cam : setting_cameras(s))
         if (std::find(p.data_cameras.begin(), p.data_cameras.end(), cam) == p.data_cameras.end())
@@ -275,7 +281,7 @@ Jobs expand(const Plan& plan) {
   for (size_t ri = 0; ri < plan.rows.size(); ++ri) {
     const PlanRow& row = plan.rows[ri];
     const std::string where = "plan " + plan.source + ".rows[" + std::to_string(ri) + "] (" + row.label + ")";
-    const bool trained = row.policy == "tudp" || row.policy == "ddpm";
+    const bool trained = trained_policy(row.policy);
     const std::vector<json> values = row.vary_values.empty() ? std::vector<json>{nullptr} : row.vary_values;
     const std::vector<int> iterations = row.iterations.empty() ? std::vector<int>{0} : row.iterations;
     for (const std::string& setting : row.settings) {

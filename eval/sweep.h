@@ -18,7 +18,7 @@
 //   eval: {episodes: 5, repeats: 1, max_steps: 25}
 //   rows:
 //     - label: TUDP                  # required: the row's name in the tables
-//       policy: tudp                 # required: tudp, ddpm, oracle or random
+//       policy: tudp                 # required: tudp, ddpm (trained here), oracle, random or one registered
 //       group: iterations            # main (default), components, radius, variance, iterations
 //       settings: [multi, single]    # default: the plan's
 //       config: {tudp: {radius: 0.2}}  # over the plan's policy (training and inference)
@@ -82,7 +82,7 @@ struct TrainJob {
 struct EvalJob {
   std::string id;  // the folder under OUT/eval
   std::string label, group, policy, setting;
-  int train = -1;  // index of its training job; -1 for oracle and random
+  int train = -1;  // index of its training job; -1 for a named policy (oracle, random, ...)
   std::vector<std::string> tasks;
   int iterations = 0;
   bool early_termination = true;

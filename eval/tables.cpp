@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <set>
 
+#include "eval/policies.h"
 #include "tasks/registry.h"
 
 namespace tudp::eval {
@@ -182,11 +183,7 @@ std::string escape_html(const std::string& s) {
 }
 
 std::string method_name(const std::string& method) {
-  if (method == "tudp") return "TUDP";
-  if (method == "ddpm") return "DDPM";
-  if (method == "oracle") return "Oracle";
-  if (method == "random") return "Random";
-  return method;
+  return display_name(method);
 }
 
 // a registered task's reason not to compare it with RLBench's figures ("" if none or not registered)

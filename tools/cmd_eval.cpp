@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "eval/machine.h"
+#include "eval/policies.h"
 #include "eval/rollout.h"
 #include "sim/error.h"
 #include "tasks/registry.h"
@@ -23,7 +24,7 @@ struct EvalArgs {
 
 int run_eval(const EvalArgs& a) {
   if (a.checkpoint.empty() == a.policy.empty())
-    throw InputError("give exactly one of --checkpoint F and --policy oracle|random");
+    throw InputError("give exactly one of --checkpoint F and --policy NAME");
   eval::EvalOptions o;
   o.policy = a.checkpoint.empty() ? a.policy : a.checkpoint;
   if (!a.method.empty() && a.checkpoint.empty()) throw InputError("--method goes with --checkpoint");
@@ -140,7 +141,12 @@ void add_eval_command(CLI::App& app, Action& action) {
       "eval", "evaluate a checkpoint, the scripted expert or random poses on the test split");
   auto a = std::make_shared<EvalArgs>();
   cmd->add_option("--checkpoint", a->checkpoint, "a checkpoint written by train");
-  cmd->add_option("--policy", a->policy, "oracle or random")->check(CLI::IsMember({"oracle", "random"}));
+  std::string named;
+  for (const eval::PolicyInfo& p : eval::registered_policies()) {
+    if (!p.checkpoint) named += (named.empty() ? "" : "; ") + p.name + ": " + p.description;
+  }
+  cmd->add_option("--policy", a->policy, "a named policy (" + named + ")")
+      ->check(CLI::IsMember(eval::named_policies()));
   cmd->add_option("--method", a->method, "tudp or ddpm: refuse a checkpoint of another method")
       ->check(CLI::IsMember({"tudp", "ddpm"}));
   cmd->add_option("--tasks", a->tasks, "a,b or all");

@@ -126,8 +126,10 @@ TEST(RecordsTest, InvalidRecordsNameTheKeyAndTheExpectation) {
   EXPECT_NE(error_of(j).find("expected \"none\" exactly for successful episodes"), std::string::npos)
       << error_of(j);
   j = good;
-  j["method"] = "ppo";
-  EXPECT_EQ(error_of(j), "method 'ppo': expected one of tudp, ddpm, oracle, random");
+  j["method"] = "PPO 2";
+  EXPECT_EQ(error_of(j),
+            "method 'PPO 2': expected a policy's name (lower case letters, digits and '_', starting with a "
+            "letter)");
   j = good;
   j["setting"] = "stereo";
   EXPECT_EQ(error_of(j), "setting 'stereo': expected one of multi, single");
