@@ -2,8 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <concepts>
 #include <limits>
 #include <regex>
+#include <type_traits>
 
 #include "sim/error.h"
 
@@ -95,15 +97,125 @@ void overlay(json& target, const json& j, const std::string& source, const std::
   }
 }
 
-template <class T>
-T get(const json& j, const char* key) {
-  return j.at(key).get<T>();
+// Each section's fields, named once: the visitor f(key, field) sees every field of s (const or not)
+// in the order config.json lists them.
+template <class S, class F>
+requires std::same_as<std::remove_const_t<S>, ModelConfig>
+void each_field(S& m, F&& f) {
+  f("cameras", m.cameras);
+  f("image_size", m.image_size);
+  f("encoder_size", m.encoder_size);
+  f("width", m.width);
+  f("heads", m.heads);
+  f("cross_layers", m.cross_layers);
+  f("ffn_mult", m.ffn_mult);
+  f("history", m.history);
+  f("max_words", m.max_words);
+  f("workspace_lo", m.workspace_lo);
+  f("workspace_hi", m.workspace_hi);
+  f("position_readout", m.position_readout);
+  f("equivariant", m.equivariant);
+  f("offset_scale", m.offset_scale);
+  f("anchor_loss", m.anchor_loss);
+  f("anchor_tau", m.anchor_tau);
+  f("rotary_wavelengths", m.rotary_wavelengths);
+  f("anchor_stride", m.anchor_stride);
+  f("geometry", m.geometry);
+  f("history_anchors", m.history_anchors);
+  f("anchor_features", m.anchor_features);
+  f("anchor_window", m.anchor_window);
+  f("anchor_votes", m.anchor_votes);
+  f("anchors_in_workspace", m.anchors_in_workspace);
 }
 
-sim::Vec3 get_vec3(const json& j, const char* key, const std::string& source) {
-  const auto v = j.at(key).get<std::vector<double>>();
-  if (v.size() != 3) throw InputError(source + ": '" + key + "' needs 3 numbers");
-  return sim::Vec3(v[0], v[1], v[2]);
+template <class S, class F>
+requires std::same_as<std::remove_const_t<S>, TudpConfig>
+void each_field(S& t, F&& f) {
+  f("sigma", t.sigma);
+  f("velocity_limit", t.velocity_limit);
+  f("radius", t.radius);
+  f("m", t.m);
+  f("delta", t.delta);
+  f("w_open", t.w_open);
+  f("noise_loss", t.noise_loss);
+  f("position_weight", t.position_weight);
+  f("target_loss", t.target_loss);
+  f("score_loss", t.score_loss);
+  f("field_output", t.field_output);
+  f("iterations", t.iterations);
+  f("action_wise", t.action_wise);
+  f("velocity_limited", t.velocity_limited);
+  f("early_termination", t.early_termination);
+  f("phase1_fraction", t.phase1_fraction);
+  f("finetune_encoder", t.finetune_encoder);
+  f("noisy_per_observation", t.noisy_per_observation);
+  f("near_fraction", t.near_fraction);
+  f("field_near_fraction", t.field_near_fraction);
+  f("init_normal", t.init_normal);
+  f("start_fraction", t.start_fraction);
+}
+
+template <class S, class F>
+requires std::same_as<std::remove_const_t<S>, DdpmConfig>
+void each_field(S& d, F&& f) {
+  f("train_timesteps", d.train_timesteps);
+  f("inference_steps", d.inference_steps);
+  f("position_weight", d.position_weight);
+  f("rotation_weight", d.rotation_weight);
+  f("w_open", d.w_open);
+  f("noisy_per_observation", d.noisy_per_observation);
+  f("prediction", d.prediction);
+}
+
+template <class S, class F>
+requires std::same_as<std::remove_const_t<S>, TrainConfig>
+void each_field(S& t, F&& f) {
+  f("method", t.method);
+  f("steps", t.steps);
+  f("batch", t.batch);
+  f("lr", t.lr);
+  f("weight_decay", t.weight_decay);
+  f("warmup_steps", t.warmup_steps);
+  f("schedule", t.schedule);
+  f("lr_floor", t.lr_floor);
+  f("per_phase", t.per_phase);
+  f("shift_m", t.shift_m);
+  f("yaw_deg", t.yaw_deg);
+  f("paraphrases", t.paraphrases);
+  f("checkpoint_every", t.checkpoint_every);
+  f("log_every", t.log_every);
+  f("probe_every", t.probe_every);
+  f("probe_samples", t.probe_samples);
+  f("seed", t.seed);
+  f("threads", t.threads);
+  f("device", t.device);
+}
+
+// the sections, in config.json's order
+template <class P, class F>
+void each_section(P& c, F&& f) {
+  f("model", c.model);
+  f("tudp", c.tudp);
+  f("ddpm", c.ddpm);
+  f("train", c.train);
+}
+
+json field_json(const sim::Vec3& v) {
+  return vec3(v);
+}
+template <class T>
+json field_json(const T& v) {
+  return json(v);
+}
+
+void read_field(const json& j, sim::Vec3& v, const std::string& where) {
+  const auto n = j.get<std::vector<double>>();
+  if (n.size() != 3) throw InputError(where + " needs 3 numbers");
+  v = sim::Vec3(n[0], n[1], n[2]);
+}
+template <class T>
+void read_field(const json& j, T& v, const std::string&) {
+  v = j.get<T>();
 }
 
 }  // namespace
@@ -117,164 +229,26 @@ nlohmann::json yaml_text_to_json(const std::string& text, const std::string& sou
 }
 
 json to_json(const PolicyConfig& c) {
-  return {
-      {"model",
-       {{"cameras", c.model.cameras},
-        {"image_size", c.model.image_size},
-        {"encoder_size", c.model.encoder_size},
-        {"width", c.model.width},
-        {"heads", c.model.heads},
-        {"cross_layers", c.model.cross_layers},
-        {"ffn_mult", c.model.ffn_mult},
-        {"history", c.model.history},
-        {"max_words", c.model.max_words},
-        {"workspace_lo", vec3(c.model.workspace_lo)},
-        {"workspace_hi", vec3(c.model.workspace_hi)},
-        {"position_readout", c.model.position_readout},
-        {"equivariant", c.model.equivariant},
-        {"offset_scale", c.model.offset_scale},
-        {"anchor_loss", c.model.anchor_loss},
-        {"anchor_tau", c.model.anchor_tau},
-        {"rotary_wavelengths", c.model.rotary_wavelengths},
-        {"anchor_stride", c.model.anchor_stride},
-        {"geometry", c.model.geometry},
-        {"history_anchors", c.model.history_anchors},
-        {"anchor_features", c.model.anchor_features},
-        {"anchor_window", c.model.anchor_window},
-        {"anchors_in_workspace", c.model.anchors_in_workspace}}},
-      {"tudp",
-       {{"sigma", c.tudp.sigma},
-        {"velocity_limit", c.tudp.velocity_limit},
-        {"radius", c.tudp.radius},
-        {"m", c.tudp.m},
-        {"delta", c.tudp.delta},
-        {"w_open", c.tudp.w_open},
-        {"noise_loss", c.tudp.noise_loss},
-        {"position_weight", c.tudp.position_weight},
-        {"target_loss", c.tudp.target_loss},
-        {"score_loss", c.tudp.score_loss},
-        {"field_output", c.tudp.field_output},
-        {"iterations", c.tudp.iterations},
-        {"action_wise", c.tudp.action_wise},
-        {"velocity_limited", c.tudp.velocity_limited},
-        {"early_termination", c.tudp.early_termination},
-        {"phase1_fraction", c.tudp.phase1_fraction},
-        {"finetune_encoder", c.tudp.finetune_encoder},
-        {"noisy_per_observation", c.tudp.noisy_per_observation},
-        {"near_fraction", c.tudp.near_fraction},
-        {"field_near_fraction", c.tudp.field_near_fraction},
-        {"init_normal", c.tudp.init_normal},
-        {"start_fraction", c.tudp.start_fraction}}},
-      {"ddpm",
-       {{"train_timesteps", c.ddpm.train_timesteps},
-        {"inference_steps", c.ddpm.inference_steps},
-        {"position_weight", c.ddpm.position_weight},
-        {"rotation_weight", c.ddpm.rotation_weight},
-        {"w_open", c.ddpm.w_open},
-        {"noisy_per_observation", c.ddpm.noisy_per_observation},
-        {"prediction", c.ddpm.prediction}}},
-      {"train",
-       {{"method", c.train.method},
-        {"steps", c.train.steps},
-        {"batch", c.train.batch},
-        {"lr", c.train.lr},
-        {"weight_decay", c.train.weight_decay},
-        {"warmup_steps", c.train.warmup_steps},
-        {"schedule", c.train.schedule},
-        {"lr_floor", c.train.lr_floor},
-        {"per_phase", c.train.per_phase},
-        {"shift_m", c.train.shift_m},
-        {"yaw_deg", c.train.yaw_deg},
-        {"paraphrases", c.train.paraphrases},
-        {"checkpoint_every", c.train.checkpoint_every},
-        {"log_every", c.train.log_every},
-        {"probe_every", c.train.probe_every},
-        {"probe_samples", c.train.probe_samples},
-        {"seed", c.train.seed},
-        {"threads", c.train.threads},
-        {"device", c.train.device}}},
-  };
+  json out = json::object();
+  each_section(c, [&](const char* name, const auto& section) {
+    json& j = out[name];
+    j = json::object();
+    each_field(section, [&](const char* key, const auto& v) { j[key] = field_json(v); });
+  });
+  return out;
 }
 
 PolicyConfig config_from_json(const json& j, const std::string& source) {
+  // the defaults with the given values over them (unknown keys and wrong types refused), then read
   json full = to_json(PolicyConfig{});
   overlay(full, j, source, "");
   PolicyConfig c;
-  const json& m = full["model"];
-  c.model.cameras = get<std::vector<std::string>>(m, "cameras");
-  c.model.image_size = get<int>(m, "image_size");
-  c.model.encoder_size = get<int>(m, "encoder_size");
-  c.model.width = get<int>(m, "width");
-  c.model.heads = get<int>(m, "heads");
-  c.model.cross_layers = get<int>(m, "cross_layers");
-  c.model.ffn_mult = get<int>(m, "ffn_mult");
-  c.model.history = get<int>(m, "history");
-  c.model.max_words = get<int>(m, "max_words");
-  c.model.workspace_lo = get_vec3(m, "workspace_lo", source);
-  c.model.workspace_hi = get_vec3(m, "workspace_hi", source);
-  c.model.position_readout = get<std::string>(m, "position_readout");
-  c.model.equivariant = get<bool>(m, "equivariant");
-  c.model.offset_scale = get<double>(m, "offset_scale");
-  c.model.anchor_loss = get<double>(m, "anchor_loss");
-  c.model.anchor_tau = get<double>(m, "anchor_tau");
-  c.model.rotary_wavelengths = get<std::vector<double>>(m, "rotary_wavelengths");
-  c.model.anchor_stride = get<int>(m, "anchor_stride");
-  c.model.geometry = get<std::string>(m, "geometry");
-  c.model.history_anchors = get<bool>(m, "history_anchors");
-  c.model.anchor_features = get<bool>(m, "anchor_features");
-  c.model.anchor_window = get<double>(m, "anchor_window");
-  c.model.anchors_in_workspace = get<bool>(m, "anchors_in_workspace");
-  const json& t = full["tudp"];
-  c.tudp.sigma = get<double>(t, "sigma");
-  c.tudp.velocity_limit = get<double>(t, "velocity_limit");
-  c.tudp.radius = get<double>(t, "radius");
-  c.tudp.m = get<double>(t, "m");
-  c.tudp.delta = get<double>(t, "delta");
-  c.tudp.w_open = get<double>(t, "w_open");
-  c.tudp.noise_loss = get<std::string>(t, "noise_loss");
-  c.tudp.position_weight = get<double>(t, "position_weight");
-  c.tudp.target_loss = get<double>(t, "target_loss");
-  c.tudp.score_loss = get<std::string>(t, "score_loss");
-  c.tudp.field_output = get<std::string>(t, "field_output");
-  c.tudp.iterations = get<int>(t, "iterations");
-  c.tudp.action_wise = get<bool>(t, "action_wise");
-  c.tudp.velocity_limited = get<bool>(t, "velocity_limited");
-  c.tudp.early_termination = get<bool>(t, "early_termination");
-  c.tudp.phase1_fraction = get<double>(t, "phase1_fraction");
-  c.tudp.finetune_encoder = get<bool>(t, "finetune_encoder");
-  c.tudp.noisy_per_observation = get<int>(t, "noisy_per_observation");
-  c.tudp.near_fraction = get<double>(t, "near_fraction");
-  c.tudp.field_near_fraction = get<double>(t, "field_near_fraction");
-  c.tudp.init_normal = get<bool>(t, "init_normal");
-  c.tudp.start_fraction = get<double>(t, "start_fraction");
-  const json& d = full["ddpm"];
-  c.ddpm.train_timesteps = get<int>(d, "train_timesteps");
-  c.ddpm.inference_steps = get<int>(d, "inference_steps");
-  c.ddpm.position_weight = get<double>(d, "position_weight");
-  c.ddpm.rotation_weight = get<double>(d, "rotation_weight");
-  c.ddpm.w_open = get<double>(d, "w_open");
-  c.ddpm.noisy_per_observation = get<int>(d, "noisy_per_observation");
-  c.ddpm.prediction = get<std::string>(d, "prediction");
-  const json& tr = full["train"];
-  c.train.method = get<std::string>(tr, "method");
-  c.train.steps = get<int>(tr, "steps");
-  c.train.batch = get<int>(tr, "batch");
-  c.train.lr = get<double>(tr, "lr");
-  c.train.weight_decay = get<double>(tr, "weight_decay");
-  c.train.warmup_steps = get<int>(tr, "warmup_steps");
-  c.train.schedule = get<std::string>(tr, "schedule");
-  c.train.lr_floor = get<double>(tr, "lr_floor");
-  c.train.per_phase = get<bool>(tr, "per_phase");
-  c.train.shift_m = get<double>(tr, "shift_m");
-  c.train.yaw_deg = get<double>(tr, "yaw_deg");
-  c.train.paraphrases = get<bool>(tr, "paraphrases");
-  c.train.checkpoint_every = get<int>(tr, "checkpoint_every");
-  c.train.log_every = get<int>(tr, "log_every");
-  c.train.probe_every = get<int>(tr, "probe_every");
-  c.train.probe_samples = get<int>(tr, "probe_samples");
-  c.train.seed = get<std::uint64_t>(tr, "seed");
-  c.train.threads = get<int>(tr, "threads");
-  c.train.device = get<std::string>(tr, "device");
+  each_section(c, [&](const char* name, auto& section) {
+    const json& js = full.at(name);
+    each_field(section, [&](const char* key, auto& v) {
+      read_field(js.at(key), v, source + ": '" + name + "." + key + "'");
+    });
+  });
   validate(c, source);
   return c;
 }
@@ -346,6 +320,8 @@ void validate(const PolicyConfig& c, const std::string& source) {
            c.model.rotary_wavelengths[1] > 0,
        "model.rotary_wavelengths must be two positive numbers (the first and the last wavelength)");
   need(c.model.anchor_window >= 0, "model.anchor_window must be >= 0 (0 = off)");
+  need(c.model.anchor_votes >= 0 && c.model.anchor_votes <= 256,
+       "model.anchor_votes must be in [0, 256] (0 = off; else the vote's hidden width)");
   need(c.model.anchor_stride == 4 || c.model.anchor_stride == 8, "model.anchor_stride must be 4 or 8");
   need(c.model.geometry == "xyz" || c.model.geometry == "normals", "model.geometry must be xyz or normals");
   need(c.ddpm.prediction == "epsilon" || c.ddpm.prediction == "sample",

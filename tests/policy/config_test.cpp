@@ -69,6 +69,43 @@ TEST(ConfigYamlTest, TheOverlayTakesNumbersAndRefusesAQuotedOne) {
   EXPECT_THROW(load_config_file(write_yaml("null.yaml", "train: {steps: ~}\n")), InputError);
 }
 
+TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
+  PolicyConfig c;
+  c.model.cameras = {"front", "wrist"};
+  c.model.workspace_lo = sim::Vec3(-0.25, -0.5, 0.75);
+  c.model.rotary_wavelengths = {1.0, 0.2};
+  c.model.anchor_votes = 8;
+  c.tudp.radius = 0.2;
+  c.tudp.noise_loss = "l1";
+  c.tudp.early_termination = false;
+  c.ddpm.inference_steps = 10;
+  c.train.method = "ddpm";
+  c.train.seed = 18446744073709551557ull;  // beyond int64
+  const json j = to_json(c);
+  // the four sections in order, each with its fields, none twice
+  ASSERT_EQ(j.size(), 4u);
+  EXPECT_EQ(j.begin().key(), "ddpm");  // nlohmann's object keeps its keys sorted
+  EXPECT_EQ(j["model"].size(), 24u);
+  EXPECT_EQ(j["tudp"].size(), 22u);
+  EXPECT_EQ(j["ddpm"].size(), 7u);
+  EXPECT_EQ(j["train"].size(), 19u);
+  const PolicyConfig back = config_from_json(j, "test");
+  EXPECT_EQ(to_json(back), j);
+  EXPECT_EQ(back.train.seed, c.train.seed);
+  EXPECT_EQ(back.model.workspace_lo, c.model.workspace_lo);
+  EXPECT_EQ(back.model.cameras, c.model.cameras);
+  EXPECT_FALSE(back.tudp.early_termination);
+}
+
+TEST(ConfigJsonTest, AVectorOfTheWrongLengthIsNamed) {
+  try {
+    config_from_json(json{{"model", {{"workspace_lo", {0.0, 1.0}}}}}, "config file 'c.yaml'");
+    FAIL() << "taken";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "config file 'c.yaml': 'model.workspace_lo' needs 3 numbers");
+  }
+}
+
 }  // namespace
 }  // namespace tudp::policy
 
