@@ -84,6 +84,14 @@ struct ModelConfig {
   // anchors. Pixels that hit nothing or lie far off are clamped to +-3 units; a softmax that puts a
   // little weight on such points can reach any position, which stays where it is when the scene moves
   bool anchors_in_workspace = false;
+  // Votes (0 = off; else the width of each vote's hidden layer): every anchor proposes its own point,
+  // its position plus offset_scale tanh(vote(anchor feature, query)), and the position is the
+  // attention-weighted mean of the proposals, in place of the mean of the anchors' positions plus one
+  // offset. A spread softmax then averages proposals that agree, where the plain mean averages the
+  // anchors themselves, which pulls the point towards the middle of what was attended (round 3: the
+  // approach keyframe's lateral error is the training positions' mean, the bottom drawer's height the
+  // table's)
+  int anchor_votes = 0;
 };
 
 struct TudpConfig {

@@ -242,9 +242,15 @@ Encoded EncoderImpl::forward(const Batch& b) {
   return e;
 }
 
-AnchorReadoutImpl::AnchorReadoutImpl(int width, double offset_scale, bool read_features, double window_)
+AnchorReadoutImpl::AnchorReadoutImpl(int width, double offset_scale, bool read_features, double window_,
+                                     int votes)
     : scale(offset_scale), window(window_) {
   if (read_features) read = register_module("read", torch::nn::Linear(width, width));
+  if (votes > 0) {
+    vote_anchor = register_module("vote_anchor", torch::nn::Linear(width, votes));
+    vote_query = register_module("vote_query", torch::nn::Linear(width, votes));
+    vote_out = register_module("vote_out", torch::nn::Linear(votes, 3));
+  }
   wq = register_module("wq", torch::nn::Linear(width, width));
   wk = register_module("wk", torch::nn::Linear(width, width));
   pos1 = register_module("pos1", torch::nn::Linear(3, width));
@@ -254,6 +260,10 @@ AnchorReadoutImpl::AnchorReadoutImpl(int width, double offset_scale, bool read_f
   torch::NoGradGuard g;
   offset->weight.mul_(0.1);
   offset->bias.zero_();
+  if (vote_out) {
+    vote_out->weight.mul_(0.1);
+    vote_out->bias.zero_();
+  }
 }
 
 torch::Tensor anchor_loss(const torch::Tensor& logits, const Encoded& e, const torch::Tensor& target,
@@ -283,11 +293,18 @@ AnchorReadoutImpl::Out AnchorReadoutImpl::forward(const torch::Tensor& h, const 
   } else {
     weights = torch::softmax(logits, -1);
   }
-  const torch::Tensor point = torch::matmul(weights, e.anchor_pos);  // [B, M, 3]
   if (out_logits) *out_logits = logits;
   Out o;
   o.h = read ? h + read(torch::matmul(weights, e.anchor)) : h;
-  o.position = point + scale * torch::tanh(offset(o.h));
+  if (vote_out) {
+    // each anchor's proposal from its feature and the query, [B, M, A, 3]; their weighted mean
+    const torch::Tensor hidden =
+        torch::gelu(vote_anchor(e.anchor).unsqueeze(1) + vote_query(h).unsqueeze(2));  // [B, M, A, k]
+    const torch::Tensor proposals = e.anchor_pos.unsqueeze(1) + scale * torch::tanh(vote_out(hidden));
+    o.position = (weights.unsqueeze(-1) * proposals).sum(2);
+  } else {
+    o.position = torch::matmul(weights, e.anchor_pos) + scale * torch::tanh(offset(o.h));  // [B, M, 3]
+  }
   return o;
 }
 
@@ -314,8 +331,8 @@ TudpNetImpl::TudpNetImpl(const ModelConfig& c, int vocabulary_size) {
   grip_out = register_module("grip_out", torch::nn::Linear(c.width, 2));
   score_out = register_module("score_out", torch::nn::Linear(c.width, 1));
   if (c.position_readout == "anchored")
-    anchor =
-        register_module("anchor", AnchorReadout(c.width, c.offset_scale, c.anchor_features, c.anchor_window));
+    anchor = register_module(
+        "anchor", AnchorReadout(c.width, c.offset_scale, c.anchor_features, c.anchor_window, c.anchor_votes));
 }
 
 std::pair<torch::Tensor, torch::Tensor> TudpNetImpl::field(const Encoded& e, const torch::Tensor& y,
@@ -335,8 +352,8 @@ DdpmNetImpl::DdpmNetImpl(const ModelConfig& c, int vocabulary_size) : width(c.wi
   eps_out = register_module("eps_out", torch::nn::Linear(c.width, kActionDim));
   grip_out = register_module("grip_out", torch::nn::Linear(c.width, 2));
   if (c.position_readout == "anchored")
-    anchor =
-        register_module("anchor", AnchorReadout(c.width, c.offset_scale, c.anchor_features, c.anchor_window));
+    anchor = register_module(
+        "anchor", AnchorReadout(c.width, c.offset_scale, c.anchor_features, c.anchor_window, c.anchor_votes));
 }
 
 std::pair<torch::Tensor, torch::Tensor> DdpmNetImpl::forward(const Encoded& e, const torch::Tensor& y,

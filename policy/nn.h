@@ -73,8 +73,12 @@ torch::Tensor without_xy(const torch::Tensor& x, bool on);
 // (through `read`) before the offset, and the sum is what the other heads take.
 // With a window (ModelConfig::anchor_window), both means run over the anchors within `window` of the
 // query's most attended anchor.
+// With votes (ModelConfig::anchor_votes), each anchor proposes its position plus
+// offset_scale tanh(vote_out(gelu(vote_anchor(anchor) + vote_query(h)))) and the position is the
+// weighted mean of the proposals; `offset` is then unused.
 struct AnchorReadoutImpl : torch::nn::Module {
-  AnchorReadoutImpl(int width, double offset_scale, bool read_features = false, double window = 0.0);
+  AnchorReadoutImpl(int width, double offset_scale, bool read_features = false, double window = 0.0,
+                    int votes = 0);
   struct Out {
     torch::Tensor position;  // [B, M, 3]
     torch::Tensor h;         // [B, M, W]: the query the other heads read
@@ -82,6 +86,7 @@ struct AnchorReadoutImpl : torch::nn::Module {
   // h [B, M, W]; the attention logits over the anchors [B, M, A] into `logits` if given
   Out forward(const torch::Tensor& h, const Encoded& e, torch::Tensor* logits = nullptr);
   torch::nn::Linear wq{nullptr}, wk{nullptr}, pos1{nullptr}, pos2{nullptr}, offset{nullptr}, read{nullptr};
+  torch::nn::Linear vote_anchor{nullptr}, vote_query{nullptr}, vote_out{nullptr};
   double scale;
   double window;  // ModelConfig::anchor_window; 0 = the mean over every anchor
 };

@@ -283,6 +283,7 @@ json checkpoint_config(const json& meta) {
   default_to("model", "history_anchors", true);
   default_to("model", "anchor_features", false);
   default_to("model", "anchor_window", 0.0);
+  default_to("model", "anchor_votes", 0);
   default_to("model", "anchors_in_workspace", false);
   default_to("tudp", "position_weight", 1.0);
   default_to("tudp", "target_loss", 0.0);
