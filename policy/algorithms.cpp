@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sim/angles.h"
+
 namespace tudp::policy::alg {
 
 torch::Tensor noisy_actions(const torch::Tensor& y_hat, int m, const TudpConfig& c, at::Generator& gen) {
@@ -82,7 +84,7 @@ torch::Tensor alpha_bar_table(int T, int dims, int position_dims) {
       torch::pow(torch::linspace(std::sqrt(1e-4), std::sqrt(0.02), T, torch::kFloat64), 2);
   const torch::Tensor ab_lin = torch::cumprod(1.0 - b_lin, 0);
   // squared cosine (Nichol & Dhariwal), betas capped at 0.999
-  auto f = [](double t) { return std::pow(std::cos((t + 0.008) / 1.008 * M_PI / 2), 2); };
+  auto f = [](double t) { return std::pow(std::cos((t + 0.008) / 1.008 * sim::kPi / 2), 2); };
   std::vector<double> b_cos(static_cast<size_t>(T));
   for (int i = 0; i < T; ++i)
     b_cos[static_cast<size_t>(i)] = std::min(1.0 - f((i + 1.0) / T) / f(static_cast<double>(i) / T), 0.999);

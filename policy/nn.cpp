@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "sim/angles.h"
+
 namespace tudp::policy::nn {
 
 namespace F = torch::nn::functional;
@@ -49,7 +51,7 @@ Rotary rotary_tables(const torch::Tensor& pos, int64_t D, const std::vector<doub
   // frequency 2 pi / wavelength, the wavelengths geometric from the first to the last
   const double first = wavelengths.at(0), last = wavelengths.at(1);
   const torch::Tensor freq =
-      (2 * M_PI / first) *
+      (2 * sim::kPi / first) *
       torch::pow(first / last, torch::arange(half, opts) / std::max<int64_t>(1, half - 1));
   const torch::Tensor a = pos.unsqueeze(-1) * freq;  // [B, L, 3, half]
   const torch::Tensor c = torch::cos(a), s = torch::sin(a);

@@ -9,6 +9,7 @@
 #include "policy/predict.h"
 #include "policy/torch_runtime.h"
 #include "policy/trainer.h"
+#include "sim/angles.h"
 #include "sim/error.h"
 
 namespace tudp::policy {
@@ -117,7 +118,7 @@ std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,
     const sim::Action& t = samples[i].target;
     const double pos = 100.0 * (a.position - t.position).norm();
     const sim::Mat3 R = a.pose().linear().transpose() * t.pose().linear();
-    const double rot = std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI;
+    const double rot = sim::rad_to_deg(std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)));
     for (Acc* acc : {&by_task[samples[i].observation.task], &all}) {
       acc->pos.push_back(pos);
       acc->rot.push_back(rot);

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "policy/algorithms.h"
+#include "sim/angles.h"
 #include "sim/error.h"
 
 namespace tudp::policy {
@@ -57,7 +58,7 @@ double Trainer::lr_at(int step) const {
   if (k < t.warmup_steps) return t.lr * (k + 1.0) / t.warmup_steps;
   if (t.schedule == "constant") return t.lr;
   const double progress = static_cast<double>(k - t.warmup_steps) / std::max(1, length - t.warmup_steps);
-  return t.lr * (t.lr_floor + (1.0 - t.lr_floor) * 0.5 * (1.0 + std::cos(M_PI * progress)));
+  return t.lr * (t.lr_floor + (1.0 - t.lr_floor) * 0.5 * (1.0 + std::cos(sim::kPi * progress)));
 }
 
 void augment_batch(nn::Batch& b, const PolicyConfig& c, at::Generator& gen) {
@@ -66,7 +67,7 @@ void augment_batch(nn::Batch& b, const PolicyConfig& c, at::Generator& gen) {
   const int64_t B = b.image.size(0);
   const auto opts = torch::TensorOptions().dtype(torch::kFloat32);
   const torch::Tensor shift = (torch::rand({B, 2}, gen, opts) * 2 - 1) * t.shift_m;
-  const torch::Tensor yaw = (torch::rand({B}, gen, opts) * 2 - 1) * (t.yaw_deg * M_PI / 180.0);
+  const torch::Tensor yaw = (torch::rand({B}, gen, opts) * 2 - 1) * sim::deg_to_rad(t.yaw_deg);
   const sim::Vec3 lo = c.model.workspace_lo, hi = c.model.workspace_hi;
   const sim::Vec3 centre = (lo + hi) / 2, half = (hi - lo) / 2;
   // the robot's base: turning about it keeps the scene one the arm could see from another joint 1

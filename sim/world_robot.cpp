@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <numbers>
 
+#include "sim/angles.h"
 #include "sim/error.h"
 #include "sim/world_impl.h"
 
@@ -38,7 +39,6 @@ MassProperties group_mass(const Group& g) {
 }  // namespace
 
 VecX panda_ready_pose() {
-  constexpr double kPi = std::numbers::pi;
   VecX q(7);
   q << 0, -kPi / 4, 0, -3 * kPi / 4, 0, kPi / 2, kPi / 4;
   return q;

@@ -28,8 +28,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 struct CloseJarParams {
   // the jar (its frame at the centre of its mid-height)
   double jar_radius = 0.03, jar_height = 0.09, jar_wall = 0.004, jar_bottom = 0.006;
@@ -68,13 +66,6 @@ struct CloseJarScene : TaskScene {
   sim::BodyId lid;
   int other_color = 0;
 };
-
-// an angle wrapped into (lo, lo + pi]: the knob and the gripper look the same after a half turn
-double wrap_half_turn(double a, double lo) {
-  while (a <= lo) a += kPi;
-  while (a > lo + kPi) a -= kPi;
-  return a;
-}
 
 // a hollow jar: a bottom disc and a ring of wall staves, its frame at the centre of its mid-height
 sim::BodySpec jar_spec(const CloseJarParams& p, int i) {
@@ -170,7 +161,7 @@ class CloseJar : public Task {
     // of F); the yaw lies in (turn/2 - pi/2, turn/2 + pi/2] so that it ends in (-turn/2 - pi/2,
     // -turn/2 + pi/2] after the clockwise turn
     auto grasp_yaw = [lo = p.turn / 2 - kPi / 2, lid](const sim::World& w) {
-      return wrap_half_turn(yaw_of(w.body_pose(lid)), lo);
+      return sim::wrap_angle(yaw_of(w.body_pose(lid)), lo, kPi);
     };
     auto over_lid = [lid, grasp_yaw](double dz) {
       return [lid, grasp_yaw, dz](const sim::World& w) {

@@ -33,8 +33,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 struct SquarePegParams {
   // the ring (its frame at its centre, at the bars' mid-height): four bars around a square hole. The
   // hole's half size exceeds the spoke's by `hole_half - spoke_half` (8 mm), the clearance that lets
@@ -73,21 +71,6 @@ struct SquarePegScene : TaskScene {
   int target = 0;                     // the spoke coloured colors[v]
   std::array<int, 2> other_colors{};  // of the other two spokes, in spoke order
 };
-
-// an angle wrapped to (-pi/4, pi/4]: a square ring looks the same every quarter turn
-double wrap_quarter(double a) {
-  const double q = kPi / 2;
-  a = std::fmod(a + q / 2, q);
-  if (a <= 0) a += q;
-  return a - q / 2;
-}
-
-// an angle wrapped to (-pi/2, pi/2]: a two-finger hand looks the same after a half turn
-double wrap_half(double a) {
-  a = std::fmod(a + kPi / 2, kPi);
-  if (a <= 0) a += kPi;
-  return a - kPi / 2;
-}
 
 // A frustum of a square pyramid (bottom half size `lo`, top half size `hi`, `height`), its bottom
 // centre at the origin: one convex piece, faces wound counter-clockwise seen from outside.
@@ -228,7 +211,7 @@ class InsertOntoSquarePeg : public Task {
                               ? Pose(X_WR.inverse() * w.tcp_pose())
                               : Pose(X_WR.inverse() * grasp_pose(w, ring, base, 0.0));
         const Pose X_WS = w.body_pose(spoke);
-        const double yaw = yaw_of(X_WR) + wrap_quarter(yaw_of(X_WS) - yaw_of(X_WR));
+        const double yaw = yaw_of(X_WR) + sim::wrap_quarter_turn(yaw_of(X_WS) - yaw_of(X_WR));
         const Vec3 centre = X_WS.translation() + Vec3(0, 0, q.spoke_height + gap + q.bar_height / 2);
         return Pose(sim::yaw_pose(centre, yaw) * X_RT);
       };
@@ -283,7 +266,7 @@ class InsertOntoSquarePeg : public Task {
       }
     }
     // the fingers close along (-sin yaw, cos yaw): along the bar's normal (angle best_a)
-    const double yaw = wrap_half(best_a - kPi / 2);
+    const double yaw = sim::wrap_half_turn(best_a - kPi / 2);
     return sim::make_pose(best + Vec3(0, 0, p.grasp_dz + dz), sim::Quat(tcp_down(yaw)));
   }
 

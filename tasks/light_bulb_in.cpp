@@ -32,8 +32,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 struct LightBulbParams {
   // the bulb (its frame at the bottom centre of its screw base, the glass up)
   double screw_r = 0.013, screw_len = 0.028;
@@ -87,13 +85,6 @@ struct LightBulbScene : TaskScene {
   int other_color = 0;
   Placement placed[2];  // the holders in F
 };
-
-// an angle wrapped into (lo, lo + pi]: the gripper looks the same after a half turn
-double wrap_half_turn(double a, double lo) {
-  while (a <= lo) a += kPi;
-  while (a > lo + kPi) a -= kPi;
-  return a;
-}
 
 // the staves of a cup whose floor's top is at `floor_z` in the part frame
 void add_cup_wall(const LightBulbParams& p, double floor_z, const sim::Rgba& color,
@@ -220,7 +211,7 @@ class LightBulbIn : public Task {
         best_yaw = yaw_F;
       }
     }
-    const double grasp_yaw = wrap_half_turn(yaw_of(s.X_WF) + best_yaw, p.turn / 2 - kPi / 2);
+    const double grasp_yaw = sim::wrap_angle(yaw_of(s.X_WF) + best_yaw, p.turn / 2 - kPi / 2, kPi);
     // the TCP `dz` over the glass's centre where it is now (a bulb leaning in its cup: over the
     // glass, not its foot); held, `dz` straight up from where the hand is
     auto over_bulb = [bulb, grasp_yaw, glass = p.glass_at](double dz) {

@@ -23,8 +23,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 struct MeatOffGrillParams {
   // the grill in F (m): legs, the firebox (a bottom and four walls) and the grate on its rim
   double half_x = 0.10, half_y = 0.13;  // the firebox's inner half sizes (the grate)

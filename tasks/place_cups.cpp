@@ -40,8 +40,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 struct PlaceCupsParams {
   // a mug (its frame at its bottom centre, z up, the handle along +x): outer radius, height, the
   // wall's thickness, the bottom's thickness; 12 wall staves, one centred at +x (the handle's) and
@@ -124,13 +122,6 @@ struct PlaceCupsScene : TaskScene {
   sim::BodyId tree;
   int count = 1;  // N
 };
-
-// an angle wrapped into (-pi, pi]
-double wrap(double a) {
-  a = std::fmod(a + kPi, 2 * kPi);
-  if (a <= 0) a += 2 * kPi;
-  return a - kPi;
-}
 
 // the distance from point p to the segment a-b (in the plane)
 double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
@@ -472,10 +463,10 @@ class PlaceCups : public Task {
     const double rim_mid = p.radius - p.wall / 2;
     const Vec3 at = X_WM.translation() - rim_mid * u + Vec3(0, 0, p.height - p.grasp_below + dz);
     // tcp_down(a) closes the fingers along angle a + pi/2; along u: a = yaw - pi/2 (or + pi/2)
-    const double turn = wrap(yaw_of(hung_pose(w, tree, k, p.hang_at)) - yaw);
+    const double turn = sim::wrap_pi(yaw_of(hung_pose(w, tree, k, p.hang_at)) - yaw);
     double best = 0, best_cost = 1e9;
-    for (const double a : {wrap(yaw - kPi / 2), wrap(yaw + kPi / 2)}) {
-      const double cost = std::max(std::abs(a), std::abs(wrap(a + turn)));
+    for (const double a : {sim::wrap_pi(yaw - kPi / 2), sim::wrap_pi(yaw + kPi / 2)}) {
+      const double cost = std::max(std::abs(a), std::abs(sim::wrap_pi(a + turn)));
       if (cost < best_cost) best_cost = cost, best = a;
     }
     return sim::make_pose(at, sim::Quat(tcp_down(best)));

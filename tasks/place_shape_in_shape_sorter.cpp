@@ -35,7 +35,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 using Vec2 = Eigen::Vector2d;
 using Poly = std::vector<Vec2>;  // a polygon, counter-clockwise seen from above
 
@@ -222,13 +221,6 @@ sim::ShapeInstance piece(const Poly& poly, double z0, double z1, const sim::Rgba
                          const std::string& src) {
   return sim::ShapeInstance{sim::Mesh{prism_mesh(poly, z0, z1, src), sim::MeshCollision::kConvexHull},
                             Pose::Identity(), color};
-}
-
-// an angle wrapped to (-pi, pi]
-double wrap_pi(double a) {
-  a = std::fmod(a + kPi, 2 * kPi);
-  if (a <= 0) a += 2 * kPi;
-  return a - kPi;
 }
 
 // the signed distance from a point to a rectangle of half size h centred at the origin
@@ -560,12 +552,12 @@ class PlaceShapeInShapeSorter : public Task {
     const double hole = yaw_of(s.X_WF) + params_.hole_yaw[static_cast<size_t>(k)];
     const Vec2 hc = hole_centre(k);
     const double neutral = neutral_yaw(w, w.body_pose(s.sorter) * Vec3(hc.x(), hc.y(), 0));
-    const double base = wrap_pi(hole - shape_yaw);
+    const double base = sim::wrap_pi(hole - shape_yaw);
     double best = base, best_cost = 1e9;
     const int copies = static_cast<int>(std::lround(2 * kPi / sym));
     for (int j = 0; j < copies; ++j) {
-      const double turn = wrap_pi(base + j * sym);
-      const double cost = std::abs(wrap_pi(hand + turn - neutral));
+      const double turn = sim::wrap_pi(base + j * sym);
+      const double cost = std::abs(sim::wrap_pi(hand + turn - neutral));
       if (cost < best_cost - 1e-9) {
         best_cost = cost;
         best = turn;
@@ -613,12 +605,12 @@ class PlaceShapeInShapeSorter : public Task {
         clear = std::min(clear, d - radius_[o]);
       }
       for (double flip : {0.0, kPi}) {
-        const double hand = wrap_pi(hand_yaw_for(a) + flip);
+        const double hand = sim::wrap_pi(hand_yaw_for(a) + flip);
         const double turn = turn_to_hole(w, s, shape_yaw, hand);
         const Vec2 hc = hole_centre(k);
         const double wrist =
-            std::max(std::abs(wrap_pi(hand - neutral_yaw(w, c))),
-                     std::abs(wrap_pi(hand + turn - neutral_yaw(w, X_WF * Vec3(hc.x(), hc.y(), 0)))));
+            std::max(std::abs(sim::wrap_pi(hand - neutral_yaw(w, c))),
+                     std::abs(sim::wrap_pi(hand + turn - neutral_yaw(w, X_WF * Vec3(hc.x(), hc.y(), 0)))));
         const double score = std::min(clear, p.wanted_clearance) * 1000 - wrist;
         if (score > best_score + 1e-9) {
           best_score = score;

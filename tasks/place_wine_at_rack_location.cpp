@@ -28,8 +28,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 struct PlaceWineParams {
   // the bottle (its frame at its bottom centre, the neck along +z): body, label, shoulder, neck, foil
   double body_r = 0.032, body_len = 0.22;
@@ -152,13 +150,6 @@ Pose bottle_in_slot(const PlaceWineParams& p, double y, double dz) {
                         sim::Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY())));
 }
 
-// an angle wrapped into (-pi/2, pi/2]: the hand looks the same after a half turn
-double wrap_half_turn(double a) {
-  while (a <= -kPi / 2) a += kPi;
-  while (a > kPi / 2) a -= kPi;
-  return a;
-}
-
 class PlaceWineAtRackLocation : public Task {
  public:
   std::string name() const override { return "place_wine_at_rack_location"; }
@@ -206,7 +197,7 @@ class PlaceWineAtRackLocation : public Task {
         const Pose X_WB = w.body_pose(bottle);
         const Vec3 axis = X_WB.linear().col(2);
         return sim::make_pose(X_WB * Vec3(0, 0, at) + Vec3(0, 0, dz),
-                              sim::Quat(tcp_down(wrap_half_turn(std::atan2(axis.y(), axis.x())))));
+                              sim::Quat(tcp_down(sim::wrap_half_turn(std::atan2(axis.y(), axis.x())))));
       };
     };
     // the TCP that lays the held bottle level in the chosen slot, its axis `dz` over its resting
@@ -222,7 +213,7 @@ class PlaceWineAtRackLocation : public Task {
         const Vec3 d = X_WS.linear().col(2);
         if (!w.is_attached(w.body_part(bottle))) {
           return sim::make_pose(X_WS * Vec3(0, 0, q.grasp_at),
-                                sim::Quat(tcp_down(wrap_half_turn(std::atan2(d.y(), d.x())))));
+                                sim::Quat(tcp_down(sim::wrap_half_turn(std::atan2(d.y(), d.x())))));
         }
         const Pose X_WT = w.tcp_pose();
         const Pose X_WB = w.body_pose(bottle);

@@ -26,8 +26,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 struct PushButtonsParams {
   double base_half = 0.035, base_h = 0.02;  // each button's coloured base
   double cap_r = 0.02, cap_h = 0.012;       // the cap, sitting on the base

@@ -38,8 +38,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 // one grocery item: a box (long x, thin y, tall z) or an upright cylinder, its frame at the centre of
 // its main body; an optional cap (a small cylinder on top: the mustard's nozzle)
 struct Grocery {
@@ -129,13 +127,6 @@ struct PutGroceriesInCupboardScene : TaskScene {
   sim::BodyId cupboard;
   std::vector<sim::BodyId> items;
 };
-
-// an angle wrapped into (-pi/2, pi/2]: the hand looks the same after a half turn
-double wrap_half(double a) {
-  while (a <= -kPi / 2) a += kPi;
-  while (a > kPi / 2) a -= kPi;
-  return a;
-}
 
 // the radius of an item's footprint disc
 double footprint(const Grocery& g) {
@@ -322,7 +313,7 @@ class PutGroceriesInCupboard : public Task {
       const double bearing = std::atan2(p_I.y(), p_I.x());
       const double place = yaw_of(w.body_pose(cupboard));
       const double ref = g.can ? can_yaw : yaw_of(w.body_pose(item));
-      return std::pair<double, double>(bearing + wrap_half(ref - bearing), place);
+      return std::pair<double, double>(bearing + sim::wrap_half_turn(ref - bearing), place);
     };
     // the TCP `dz` over the grasp point of the item where it is now
     auto over_item = [item, grip, yaws](double dz) {

@@ -23,13 +23,14 @@
 #include <numbers>
 #include <string>
 
+#include "sim/angles.h"
 #include "sim/collision.h"
 #include "tasks/chest.h"
 
 namespace tudp::tasks {
-namespace {
 
-constexpr double kPi = std::numbers::pi;
+using sim::kPi;
+namespace {
 
 struct PutItemInDrawerParams {
   ChestParams chest;  // open_drawer's chest of drawers, its frame F

@@ -34,8 +34,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 struct PutMoneyInSafeParams {
   // the safe, in S (x into the safe, y across, z up from the table)
   // Low and with close shelves: the wrist (link 6, 0.16-0.26 m over the TCP, reaching 0.14 m along

@@ -25,8 +25,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 struct ReachAndDragParams {
   // the stick: a flat bar, its frame S at its centre, x_S along it from the tip to the raised end,
   // y_S across (the fingers close on its sides), z_S through its flat faces; flat so that it pushes
@@ -71,13 +69,6 @@ struct ReachAndDragScene : TaskScene {
   sim::BodyId stick, rest, cube, target;
   std::array<sim::BodyId, 3> distractors;
 };
-
-// an angle wrapped into (-pi, pi]
-double wrap(double a) {
-  while (a <= -kPi) a += 2 * kPi;
-  while (a > kPi) a -= 2 * kPi;
-  return a;
-}
 
 // the cube in its frame at its centre: a box above the rounded edges, a box inset between them, and
 // a cylinder along each bottom edge
@@ -192,9 +183,9 @@ class ReachAndDrag : public Task {
     auto X_ST_grasp = [this, drag_heading](const sim::World& w, sim::BodyId st) {
       const Pose X_WS = w.body_pose(st);
       const Vec3 h = drag_heading(w);
-      const double yaw_change = wrap(std::atan2(h.y(), h.x()) - yaw_of(X_WS));
-      const double flip_yaw = wrap(yaw_of(X_WS) + kPi + yaw_change / 2 - kWristYaw);
-      const double keep_yaw = wrap(yaw_of(X_WS) + yaw_change / 2 - kWristYaw);
+      const double yaw_change = sim::wrap_pi(std::atan2(h.y(), h.x()) - yaw_of(X_WS));
+      const double flip_yaw = sim::wrap_pi(yaw_of(X_WS) + kPi + yaw_change / 2 - kWristYaw);
+      const double keep_yaw = sim::wrap_pi(yaw_of(X_WS) + yaw_change / 2 - kWristYaw);
       const bool flip = std::abs(flip_yaw) < std::abs(keep_yaw);
       Pose X = sim::make_pose(Vec3(grasp_along() - params_.stick_length / 2, 0, 0));
       X.linear() = flip ? sim::Mat3(Eigen::AngleAxisd(kPi, Vec3::UnitY()))

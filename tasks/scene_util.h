@@ -5,11 +5,14 @@
 #include <memory>
 #include <string>
 
+#include "sim/angles.h"
 #include "sim/shape.h"
 #include "sim/world.h"
 #include "tasks/task.h"
 
 namespace tudp::tasks {
+
+using sim::kPi;
 
 inline sim::ShapeInstance box(const Vec3& half, const Vec3& centre, const sim::Rgba& color) {
   return sim::ShapeInstance{sim::Box{half}, sim::make_pose(centre), color};
@@ -21,7 +24,7 @@ inline sim::ShapeInstance cylinder(double radius, double length, const Pose& X_P
 // the TCP pointing straight down (tool z = -z_W) with the fingers closing along the world direction
 // of angle `yaw` about z (yaw 0: fingers along y_W, as in PANDA.md's ready pose)
 inline sim::Mat3 tcp_down(double yaw) {
-  return (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(M_PI, Vec3::UnitX())).toRotationMatrix();
+  return (Eigen::AngleAxisd(yaw, Vec3::UnitZ()) * Eigen::AngleAxisd(kPi, Vec3::UnitX())).toRotationMatrix();
 }
 
 // the TCP pointing horizontally along `approach` (unit, horizontal), fingers closing vertically
@@ -87,7 +90,7 @@ inline std::shared_ptr<const sim::TriMesh> prism(double r, double z0, double z1,
   const auto n = static_cast<std::uint32_t>(sides);
   for (const double z : {z0, z1}) {
     for (std::uint32_t k = 0; k < n; ++k) {
-      const double a = a0 + 2 * M_PI * k / sides;
+      const double a = a0 + 2 * kPi * k / sides;
       m->vertices.emplace_back(static_cast<float>(r * std::cos(a)), static_cast<float>(r * std::sin(a)),
                                static_cast<float>(z));
     }

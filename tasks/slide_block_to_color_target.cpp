@@ -19,8 +19,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 struct SlideBlockParams {
   double block_half = 0.025, block_mass = 0.15, block_friction = 0.5;
   double target_half = 0.05, target_thickness = 0.002, target_distance = 0.15;

@@ -28,8 +28,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 struct StackBlocksParams {
   int targets = 4, distractors = 4;
   double block_half = 0.025;  // a 5 cm cube
@@ -65,14 +63,6 @@ struct StackBlocksScene : TaskScene {
   int distractor_color = 0;
 };
 
-// an angle wrapped to (-pi/4, pi/4]: a square block looks the same every quarter turn
-double wrap_quarter(double a) {
-  const double q = kPi / 2;
-  a = std::fmod(a + q / 2, q);
-  if (a <= 0) a += q;
-  return a - q / 2;
-}
-
 // Of two hand yaws, the one whose fingers close (along (-sin yaw, cos yaw)) most nearly at right
 // angles to the horizontal direction d; the first on a tie
 double across(double a, double b, const Vec3& d) {
@@ -85,7 +75,7 @@ double across(double a, double b, const Vec3& d) {
 // the stack, in (-pi/2, pi/2]
 double grasp_yaw(const sim::World& w, sim::BodyId block, sim::BodyId platform) {
   const Pose X_WB = w.body_pose(block);
-  const double a = wrap_quarter(yaw_of(X_WB));
+  const double a = sim::wrap_quarter_turn(yaw_of(X_WB));
   return across(a, a > 0 ? a - kPi / 2 : a + kPi / 2,
                 w.body_pose(platform).translation() - X_WB.translation());
 }
@@ -247,9 +237,9 @@ class StackBlocks : public Task {
           // the placement check at reset)
           const double hand_yaw = held ? yaw_of(X_WT) : grasp_yaw(w, block, platform);
           const Vec3 offset = held ? Vec3(X_WB.translation() - X_WT.translation()) : Vec3(0, 0, -q.grasp_dz);
-          double turn = wrap_quarter(yaw_of(top) - yaw_of(X_WB));  // square with the stack
+          double turn = sim::wrap_quarter_turn(yaw_of(top) - yaw_of(X_WB));  // square with the stack
           if (choose_yaw) {
-            const double h = wrap_quarter(hand_yaw + turn);
+            const double h = sim::wrap_quarter_turn(hand_yaw + turn);
             double yaw = h;
             if (next.value >= 0) {
               const Vec3 d = w.body_pose(next).translation() - X_WP.translation();

@@ -34,8 +34,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 struct StackCupsParams {
   // a cup (its frame at its bottom centre, z up): outer radius at the bottom and at the rim, height,
   // the wall's horizontal thickness, the bottom disc's thickness, the wall pieces around
@@ -80,13 +78,6 @@ struct StackCupsScene : TaskScene {
   sim::BodyId cups[3];  // cup 1, the base cup (cup 2), cup 3
   int colors[3] = {0, 0, 0};
 };
-
-// an angle wrapped into (-pi/2, pi/2]: the gripper looks the same after a half turn
-double wrap_half_turn(double a) {
-  while (a <= -kPi / 2) a += kPi;
-  while (a > kPi / 2) a -= kPi;
-  return a;
-}
 
 // a tapered cup: the bottom disc and the ring of wall pieces, its frame at the bottom centre
 sim::BodySpec cup_spec(const StackCupsParams& p, int i) {
@@ -201,7 +192,7 @@ class StackCups : public Task {
           const double phi =
               grasp_angle(c, yaw_of(X_WC), w.robot_config().X_WB.translation(), others, rim_mid);
           const Vec3 p_WT = c + Vec3(rim_mid * std::cos(phi), rim_mid * std::sin(phi), grip + dz);
-          return sim::make_pose(p_WT, sim::Quat(tcp_down(wrap_half_turn(phi + kPi / 2))));
+          return sim::make_pose(p_WT, sim::Quat(tcp_down(sim::wrap_half_turn(phi + kPi / 2))));
         };
       };
       // the TCP that puts the held cup's bottom `dz` above where it would rest in `below` (its frame

@@ -25,8 +25,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 // a dustpan in its frame P: the origin at the middle of its mouth on the table, x_P into the pan
 struct DustpanParams {
   double inner_width, depth;  // between the side walls; from the mouth to the back wall (m)

@@ -17,8 +17,6 @@
 namespace tudp::tasks {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 struct TurnTapParams {
   double base_half = 0.05, base_h = 0.03;  // the tap's foot
   double post_r = 0.018, post_h = 0.10;    // the column

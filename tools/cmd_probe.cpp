@@ -8,6 +8,7 @@
 #include "eval/observations.h"
 #include "policy/probe.h"
 #include "policy/train.h"
+#include "sim/angles.h"
 #include "sim/error.h"
 #include "tasks/registry.h"
 #include "tools/commands.h"
@@ -49,7 +50,7 @@ int run_probe(const ProbeArgs& a) {
       const auto& t = samples[i].target;
       const auto& p = predicted[i].action;
       const sim::Mat3 R = p.pose().linear().transpose() * t.pose().linear();
-      const double rot = std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)) * 180.0 / M_PI;
+      const double rot = sim::rad_to_deg(std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)));
       std::printf("%-24s %7d %9d %2d/%-2d (%6.3f %6.3f %6.3f) (%6.3f %6.3f %6.3f) %8.2f %8.1f %5d\n",
                   samples[i].observation.task.c_str(), samples[i].episode, samples[i].observation.variation,
                   t.open() ? 1 : 0, p.open() ? 1 : 0, t.position.x(), t.position.y(), t.position.z(),
