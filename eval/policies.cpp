@@ -146,6 +146,11 @@ std::vector<PolicyInfo> registered_policies() {
   return out;
 }
 
+bool is_checkpoint_method(const std::string& name) {
+  const PolicyInfo* p = find_policy(name);
+  return p && p->checkpoint;
+}
+
 std::vector<std::string> named_policies() {
   std::vector<std::string> out;
   for (const PolicyInfo& p : registered_policies())

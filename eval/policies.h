@@ -91,6 +91,8 @@ void register_policy(const PolicyInfo& info, PolicyFactory make = {});
 // the registered policy of this name, or null
 const PolicyInfo* find_policy(const std::string& name);
 std::vector<PolicyInfo> registered_policies();
+// whether a name is a registered checkpoint method (tudp, ddpm): trained by a plan, not made by name
+bool is_checkpoint_method(const std::string& name);
 // the names --policy accepts besides a checkpoint file
 std::vector<std::string> named_policies();
 

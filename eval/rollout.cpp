@@ -218,53 +218,49 @@ json merged_config(const fs::path& file, json mine) {
   return mine;
 }
 
-}  // namespace
-
-std::vector<std::string> setting_cameras(const std::string& setting) {
-  if (setting == "single") return {"front"};
-  return sim::default_camera_names();
-}
-
-EvalSummary run_evaluation(const EvalOptions& o) {
+// the options and the policy checked before any work; the policy's method. A checkpoint is loaded
+// here and let go: workers make their own
+std::string checked_method(const EvalOptions& o) {
   if (!is_setting(o.setting))
     throw InputError("--setting must be " + names_of(kSettings) + ", not '" + o.setting + "'");
   if (o.episodes < 1 || o.repeats < 1 || o.max_steps < 1 || o.workers < 1) {
     throw InputError("--episodes, --repeats, --max-steps and --workers must be at least 1");
   }
   for (const auto& t : o.tasks) tasks::find_task(t);
-  // the policy (a checkpoint is loaded and checked) before any work, then let go: workers make their own
-  std::string method;
-  {
-    const std::unique_ptr<EvalPolicy> chosen = make_policy(policy_spec(o));
-    method = chosen->method();
-    const std::vector<std::string> want = setting_cameras(o.setting);
-    if (!chosen->cameras().empty() && chosen->cameras() != want) {
-      throw InputError("policy '" + o.policy + "' observes " + std::to_string(chosen->cameras().size()) +
-                       " camera(s); the " + o.setting + " setting gives " + std::to_string(want.size()));
-    }
+  const std::unique_ptr<EvalPolicy> chosen = make_policy(policy_spec(o));
+  const std::vector<std::string> want = setting_cameras(o.setting);
+  if (!chosen->cameras().empty() && chosen->cameras() != want) {
+    throw InputError("policy '" + o.policy + "' observes " + std::to_string(chosen->cameras().size()) +
+                     " camera(s); the " + o.setting + " setting gives " + std::to_string(want.size()));
   }
-  json cfg = {{"policy", o.policy},
-              {"method", method},
-              {"tasks", o.tasks},
-              {"setting", o.setting},
-              {"episodes", o.episodes},
-              {"repeats", o.repeats},
-              {"max_steps", o.max_steps},
-              {"iterations", o.iterations},
-              {"early_termination", o.early_termination},
-              {"base_seed", o.base_seed.value},
-              {"split", tasks::to_string(o.split)},
-              {"label", o.label},
-              {"group", o.group},
-              {"params", o.params},
-              // PROTOCOL.md: an unreachable target or a failed plan ends the episode (PerAct)
-              {"failed_step", "ends the episode"}};
-  cfg = merged_config(o.out / "config.json", cfg);
-  create_output_directory(o.out, "run directory (--out)");
-  const fs::path records = o.out / "episodes.jsonl";
-  // resume: every recorded episode is skipped; a corrupt line is reported and its episode rerun
+  return chosen->method();
+}
+
+// what RUN/config.json says of this evaluation
+json run_config(const EvalOptions& o, const std::string& method) {
+  return {{"policy", o.policy},
+          {"method", method},
+          {"tasks", o.tasks},
+          {"setting", o.setting},
+          {"episodes", o.episodes},
+          {"repeats", o.repeats},
+          {"max_steps", o.max_steps},
+          {"iterations", o.iterations},
+          {"early_termination", o.early_termination},
+          {"base_seed", o.base_seed.value},
+          {"split", tasks::to_string(o.split)},
+          {"label", o.label},
+          {"group", o.group},
+          {"params", o.params},
+          // PROTOCOL.md: an unreachable target or a failed plan ends the episode (PerAct)
+          {"failed_step", "ends the episode"}};
+}
+
+// the jobs not yet recorded (resume: a corrupt line is reported and its episode rerun); the number
+// recorded before into `recorded_before`
+std::vector<Job> pending_jobs(const EvalOptions& o, const std::string& method, const fs::path& records,
+                              int& recorded_before) {
   std::set<RecordKey> done;
-  EvalSummary s;
   if (fs::exists(records)) {
     const RecordFile f = read_records(records);
     for (const auto& p : f.problems)
@@ -275,20 +271,21 @@ EvalSummary run_evaluation(const EvalOptions& o) {
   for (const auto& t : o.tasks) {
     for (int k = 0; k < o.episodes; ++k) {
       for (int rep = 0; rep < o.repeats; ++rep) {
-        Job j{t, k, rep};
-        EpisodeRecord probe = blank_record(o, method, j);
-        if (done.count(record_key(probe))) {
-          ++s.recorded_before;
+        const Job j{t, k, rep};
+        if (done.count(record_key(blank_record(o, method, j)))) {
+          ++recorded_before;
         } else {
           jobs.push_back(j);
         }
       }
     }
   }
-  write_file_atomic(o.out / "config.json", cfg.dump(2) + "\n");
-  const auto t0 = Clock::now();
-  const int total = static_cast<int>(jobs.size()) + s.recorded_before;
-  Progress progress("eval", "episodes", total, s.recorded_before, progress_options(o.progress));
+  return jobs;
+}
+
+// the jobs through the worker pool, each record appended as its episode ends
+void run_pool(const EvalOptions& o, const std::string& method, const std::vector<Job>& jobs,
+              const fs::path& records, Progress& progress) {
   std::unique_ptr<WorkerState> state;  // made in each worker process on its first episode
   WorkerPool pool;
   pool.workers = o.workers;
@@ -317,6 +314,27 @@ EvalSummary run_evaluation(const EvalOptions& o) {
     if (progress.due()) progress.update(count_lines(records));
   };
   run_jobs(pool, jobs.size());
+}
+
+}  // namespace
+
+std::vector<std::string> setting_cameras(const std::string& setting) {
+  if (setting == "single") return {"front"};
+  return sim::default_camera_names();
+}
+
+EvalSummary run_evaluation(const EvalOptions& o) {
+  const std::string method = checked_method(o);
+  const json cfg = merged_config(o.out / "config.json", run_config(o, method));
+  create_output_directory(o.out, "run directory (--out)");
+  const fs::path records = o.out / "episodes.jsonl";
+  EvalSummary s;
+  const std::vector<Job> jobs = pending_jobs(o, method, records, s.recorded_before);
+  write_file_atomic(o.out / "config.json", cfg.dump(2) + "\n");
+  const auto t0 = Clock::now();
+  const int total = static_cast<int>(jobs.size()) + s.recorded_before;
+  Progress progress("eval", "episodes", total, s.recorded_before, progress_options(o.progress));
+  run_pool(o, method, jobs, records, progress);
   progress.update(count_lines(records));
   progress.finish();
   for (const auto& r : read_records(records).records) {

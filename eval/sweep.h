@@ -103,6 +103,9 @@ Jobs expand(const Plan& plan);
 void run_job(const Plan& plan, const Jobs& jobs, const std::filesystem::path& out,
              const std::filesystem::path& urdf, Stage stage, int index);
 
+// a label as a folder name: lower case letters, digits and '_'
+std::string slug(const std::string& label);
+
 std::filesystem::path data_dir(const std::filesystem::path& out);
 std::filesystem::path val_data_dir(const std::filesystem::path& out);  // the val split's demos
 std::filesystem::path checkpoint_path(const std::filesystem::path& out, const TrainJob& job);

@@ -85,6 +85,172 @@ std::vector<VecX> cartesian_line(const Chain& chain, const Pose& X_WB, const Vec
   return path;
 }
 
+// What execute_action's stages share: the world, the target and where the arm starts.
+struct Motion {
+  World& world;
+  const Action& action;
+  const MotionConfig& config;
+  const MoveOptions& move;
+  const Chain& chain;
+  Pose X_WB, X_WT;
+  VecX q0;
+  double opening = 0;
+};
+
+// Stage 1, inverse kinematics: every solution found, the nearest to the arm first. A best attempt
+// within the reach tolerances counts when config.accept_within_reach; nothing when the target has no
+// solution (r says why).
+std::optional<IkResult> solve_target(const Motion& m, IkOptions& ik, ActionResult& r) {
+  const auto t0 = Clock::now();
+  ik = m.config.ik;
+  ik.pick_nearest = true;
+  if (ik.rest.size() != m.chain.dof()) {
+    const VecX& start = m.world.robot_config().start_q;
+    ik.rest = start.size() == m.chain.dof() ? start : panda_ready_pose();
+  }
+  IkResult solution = solve_ik(m.chain, m.X_WB.inverse() * m.X_WT, m.q0, ik);
+  r.ik_ms = ms_since(t0);
+  if (!solution.success && m.config.accept_within_reach && solution.q.size() == m.chain.dof() &&
+      solution.position_error <= m.config.reach_position_m &&
+      solution.rotation_error <= m.config.reach_rotation_rad) {
+    solution.success = true;
+    solution.solutions = {solution.q};
+  }
+  if (!solution.success) {
+    r.failure = MotionFailure::kUnreachable;
+    r.detail = "no IK solution (best: " + std::to_string(solution.position_error * 1000) + " mm, " +
+               std::to_string(solution.rotation_error * 180 / std::numbers::pi) + " deg off)";
+    return std::nullopt;
+  }
+  return solution;
+}
+
+// Stage 2, planning: the straight Cartesian line when asked for, else a collision-free path to the
+// first IK solution out of collision (the touched and held parts left out of the scene), else, as
+// PerAct retries, a path without collision checks. Nothing when no path is allowed (r says why);
+// `goal` is the configuration the path ends at.
+std::optional<PlanResult> plan_motion(const Motion& m, const IkResult& solution, const IkOptions& ik,
+                                      VecX& goal, ActionResult& r) {
+  const auto t0 = Clock::now();
+  std::optional<CollisionChecker> checker;
+  if (!m.action.ignores_collisions()) {
+    checker.emplace(m.world, m.world.parts_touching_robot(m.config.touch_tolerance_m), m.config.collision);
+  }
+  PlanResult plan;
+  goal = solution.solutions.front();
+  if (m.move.linear) {
+    std::vector<VecX> line = cartesian_line(m.chain, m.X_WB, m.q0, m.X_WT, m.move, ik);
+    bool free = !line.empty();
+    for (size_t i = 1; free && checker && i < line.size(); ++i) {
+      free = checker->segment_free(line[i - 1], line[i], m.opening, m.config.planner.resolution_rad);
+    }
+    if (free) {
+      plan.ok = true;
+      plan.path = std::move(line);
+      goal = plan.path.back();
+      r.linear = true;
+      r.collision_checked = checker.has_value();
+    }
+  }
+  if (!plan.ok && checker) {
+    bool free_goal = false;
+    for (const VecX& s : solution.solutions) {
+      if (!checker->in_collision(s, m.opening)) {
+        goal = s;
+        free_goal = true;
+        break;
+      }
+    }
+    if (free_goal) {
+      plan = plan_path(&*checker, m.chain, m.q0, goal, m.opening, m.config.planner);
+    } else {
+      plan.detail =
+          "every IK solution is in collision: " + checker->first_collision(goal, m.opening).value_or("?");
+    }
+    r.collision_checked = plan.ok;
+  }
+  if (!plan.ok) {
+    if (checker && !m.config.retry_without_collisions) {
+      r.failure = MotionFailure::kNoPath;
+      r.detail = plan.detail;
+      r.plan_ms = ms_since(t0);
+      return std::nullopt;
+    }
+    r.fell_back = checker.has_value();
+    goal = solution.solutions.front();
+    plan = plan_path(nullptr, m.chain, m.q0, goal, m.opening, m.config.planner);
+  }
+  r.plan_ms = ms_since(t0);
+  r.straight = plan.straight && !r.linear;
+  r.path_waypoints = static_cast<int>(plan.path.size());
+  return plan;
+}
+
+// Stage 3, tracking: the timed path, then the goal held until the arm settles. False when the
+// stepper stopped (a fault or a stop request); `settled` says whether the arm came to rest in time.
+bool track_path(const Motion& m, const PlanResult& plan, bool linear, const VecX& goal, Stepper& stepper,
+                bool& settled) {
+  const VecX accel = VecX::Constant(m.chain.dof(), m.config.acceleration_limit);
+  const JointTrajectory trajectory =
+      (linear || plan.dense)
+          ? JointTrajectory::continuous(plan.path, m.chain.velocity_limits(), accel, m.config.velocity_scale)
+          : JointTrajectory(plan.path, m.chain.velocity_limits(), accel, m.config.velocity_scale);
+  const double dt = m.world.physics_config().time_step_s;
+  const int n = static_cast<int>(std::ceil(trajectory.duration() / dt));
+  VecX q, qd;
+  for (int k = 1; k <= n; ++k) {
+    trajectory.sample(k * dt, &q, &qd);
+    m.world.command_arm(q, qd);
+    if (!stepper.step(true)) return false;
+  }
+  m.world.command_arm(goal);
+  settled = false;
+  const int settle_steps = static_cast<int>(std::ceil(m.config.settle_timeout_s / dt));
+  for (int k = 0; k < settle_steps && !settled; ++k) {
+    const RobotState s = m.world.robot_state();
+    settled = (s.q - goal).cwiseAbs().maxCoeff() <= m.config.settle_tolerance_rad &&
+              s.qd.cwiseAbs().maxCoeff() <= m.config.settle_speed;
+    if (!settled && !stepper.step()) return false;
+  }
+  return true;
+}
+
+// Stage 4, the gripper when its state changes: closing until the fingers stop, then RLBench's grasp
+// (graspable parts touching both fingers are fixed to the hand); opening releases what is held and
+// waits for the fingers to open. False when the stepper stopped.
+bool actuate_gripper(const Motion& m, Stepper& stepper) {
+  World& world = m.world;
+  const double dt = world.physics_config().time_step_s;
+  const bool was_open = world.commanded_opening() > 0.04;
+  const int gripper_steps = static_cast<int>(std::ceil(m.config.gripper_timeout_s / dt));
+  if (was_open && !m.action.open()) {
+    world.command_gripper(0.0);
+    int still = 0;
+    for (int k = 0; k < gripper_steps && still < 6; ++k) {
+      if (!stepper.step()) return false;
+      const RobotState s = world.robot_state();
+      still = (std::abs(s.finger_qd[0]) < 1e-3 && std::abs(s.finger_qd[1]) < 1e-3) ? still + 1 : 0;
+    }
+    const auto left = world.parts_touching_finger(0, m.config.touch_tolerance_m);
+    const auto right = world.parts_touching_finger(1, m.config.touch_tolerance_m);
+    for (PartId p : left) {
+      if (world.part(p).graspable && std::find(right.begin(), right.end(), p) != right.end())
+        world.attach_to_hand(p);
+    }
+  } else if (!was_open && m.action.open()) {
+    world.detach_all();
+    world.command_gripper(0.08);
+    for (int k = 0; k < gripper_steps && world.gripper_opening() < 0.079; ++k) {
+      if (!stepper.step()) return false;
+    }
+    const int release_steps = static_cast<int>(std::ceil(m.config.release_time_s / dt));
+    for (int k = 0; k < release_steps; ++k) {
+      if (!stepper.step()) return false;
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 const char* to_string(MotionFailure f) {
@@ -114,97 +280,29 @@ ActionResult execute_action(World& world, const Action& action, const MotionConf
     return r;
   }
   const WorldState before = world.save_state();
-  const Chain& chain = world.tcp_chain();
-  const Pose X_WB = world.robot_config().X_WB;
-  const Pose X_WT = action.pose();
-  const VecX q0 = world.robot_state().q;
-  const double opening = world.gripper_opening();
+  const Motion m{world,
+                 action,
+                 config,
+                 move,
+                 world.tcp_chain(),
+                 world.robot_config().X_WB,
+                 action.pose(),
+                 world.robot_state().q,
+                 world.gripper_opening()};
+  IkOptions ik;
+  const std::optional<IkResult> solution = solve_target(m, ik, r);
+  if (!solution) return r;
+  VecX goal;
+  const std::optional<PlanResult> plan = plan_motion(m, *solution, ik, goal, r);
+  if (!plan) return r;
 
-  // inverse kinematics: every solution found, the nearest to the arm first
-  auto t0 = Clock::now();
-  IkOptions ik = config.ik;
-  ik.pick_nearest = true;
-  if (ik.rest.size() != chain.dof()) {
-    const VecX& start = world.robot_config().start_q;
-    ik.rest = start.size() == chain.dof() ? start : panda_ready_pose();
-  }
-  IkResult solution = solve_ik(chain, X_WB.inverse() * X_WT, q0, ik);
-  r.ik_ms = ms_since(t0);
-  if (!solution.success && config.accept_within_reach && solution.q.size() == chain.dof() &&
-      solution.position_error <= config.reach_position_m &&
-      solution.rotation_error <= config.reach_rotation_rad) {
-    solution.success = true;
-    solution.solutions = {solution.q};
-  }
-  if (!solution.success) {
-    r.failure = MotionFailure::kUnreachable;
-    r.detail = "no IK solution (best: " + std::to_string(solution.position_error * 1000) + " mm, " +
-               std::to_string(solution.rotation_error * 180 / std::numbers::pi) + " deg off)";
-    return r;
-  }
-
-  // planning: collision-aware unless ignored; the touched and held parts are left out of the scene
-  t0 = Clock::now();
-  std::optional<CollisionChecker> checker;
-  if (!action.ignores_collisions()) {
-    checker.emplace(world, world.parts_touching_robot(config.touch_tolerance_m), config.collision);
-  }
-  PlanResult plan;
-  VecX goal = solution.solutions.front();
-  if (move.linear) {
-    std::vector<VecX> line = cartesian_line(chain, X_WB, q0, X_WT, move, ik);
-    bool free = !line.empty();
-    for (size_t i = 1; free && checker && i < line.size(); ++i) {
-      free = checker->segment_free(line[i - 1], line[i], opening, config.planner.resolution_rad);
-    }
-    if (free) {
-      plan.ok = true;
-      plan.path = std::move(line);
-      goal = plan.path.back();
-      r.linear = true;
-      r.collision_checked = checker.has_value();
-    }
-  }
-  if (!plan.ok && checker) {
-    bool free_goal = false;
-    for (const VecX& s : solution.solutions) {
-      if (!checker->in_collision(s, opening)) {
-        goal = s;
-        free_goal = true;
-        break;
-      }
-    }
-    if (free_goal) {
-      plan = plan_path(&*checker, chain, q0, goal, opening, config.planner);
-    } else {
-      plan.detail =
-          "every IK solution is in collision: " + checker->first_collision(goal, opening).value_or("?");
-    }
-    r.collision_checked = plan.ok;
-  }
-  if (!plan.ok) {
-    if (checker && !config.retry_without_collisions) {
-      r.failure = MotionFailure::kNoPath;
-      r.detail = plan.detail;
-      r.plan_ms = ms_since(t0);
-      return r;
-    }
-    r.fell_back = checker.has_value();
-    goal = solution.solutions.front();
-    plan = plan_path(nullptr, chain, q0, goal, opening, config.planner);
-  }
-  r.plan_ms = ms_since(t0);
-  r.straight = plan.straight && !r.linear;
-  r.path_waypoints = static_cast<int>(plan.path.size());
-
-  // execution: track the timed path, then hold the goal until the arm settles
-  t0 = Clock::now();
+  const auto t0 = Clock::now();
   Stepper stepper(world, config, hooks, r);
   auto end = [&](MotionFailure f, const std::string& detail) {
     if (f == MotionFailure::kPhysicsFault) world.restore_state(before);
     r.failure = f;
     r.detail = detail;
-    measure_error(world, X_WT, config, r);
+    measure_error(world, m.X_WT, config, r);
     r.grasped.clear();
     for (const Attachment& a : world.attachments()) r.grasped.push_back(a.part);
     if (hooks.on_control_step) hooks.on_control_step(world);
@@ -215,59 +313,10 @@ ActionResult execute_action(World& world, const Action& action, const MotionConf
     return stepper.fault().empty() ? end(MotionFailure::kNone, "")
                                    : end(MotionFailure::kPhysicsFault, stepper.fault());
   };
-  const VecX accel = VecX::Constant(chain.dof(), config.acceleration_limit);
-  const JointTrajectory trajectory =
-      (r.linear || plan.dense)
-          ? JointTrajectory::continuous(plan.path, chain.velocity_limits(), accel, config.velocity_scale)
-          : JointTrajectory(plan.path, chain.velocity_limits(), accel, config.velocity_scale);
-  const double dt = world.physics_config().time_step_s;
-  const int n = static_cast<int>(std::ceil(trajectory.duration() / dt));
-  VecX q, qd;
-  for (int k = 1; k <= n; ++k) {
-    trajectory.sample(k * dt, &q, &qd);
-    world.command_arm(q, qd);
-    if (!stepper.step(true)) return interrupted();
-  }
-  world.command_arm(goal);
   bool settled = false;
-  const int settle_steps = static_cast<int>(std::ceil(config.settle_timeout_s / dt));
-  for (int k = 0; k < settle_steps && !settled; ++k) {
-    const RobotState s = world.robot_state();
-    settled = (s.q - goal).cwiseAbs().maxCoeff() <= config.settle_tolerance_rad &&
-              s.qd.cwiseAbs().maxCoeff() <= config.settle_speed;
-    if (!settled && !stepper.step()) return interrupted();
-  }
-
-  // the gripper, when its state changes
-  const bool was_open = world.commanded_opening() > 0.04;
-  const int gripper_steps = static_cast<int>(std::ceil(config.gripper_timeout_s / dt));
-  if (was_open && !action.open()) {
-    world.command_gripper(0.0);
-    int still = 0;
-    for (int k = 0; k < gripper_steps && still < 6; ++k) {
-      if (!stepper.step()) return interrupted();
-      const RobotState s = world.robot_state();
-      still = (std::abs(s.finger_qd[0]) < 1e-3 && std::abs(s.finger_qd[1]) < 1e-3) ? still + 1 : 0;
-    }
-    // RLBench's grasp: graspable parts touching both fingers are fixed to the hand
-    const auto left = world.parts_touching_finger(0, config.touch_tolerance_m);
-    const auto right = world.parts_touching_finger(1, config.touch_tolerance_m);
-    for (PartId p : left) {
-      if (world.part(p).graspable && std::find(right.begin(), right.end(), p) != right.end())
-        world.attach_to_hand(p);
-    }
-  } else if (!was_open && action.open()) {
-    world.detach_all();
-    world.command_gripper(0.08);
-    for (int k = 0; k < gripper_steps && world.gripper_opening() < 0.079; ++k) {
-      if (!stepper.step()) return interrupted();
-    }
-    const int release_steps = static_cast<int>(std::ceil(config.release_time_s / dt));
-    for (int k = 0; k < release_steps; ++k) {
-      if (!stepper.step()) return interrupted();
-    }
-  }
-  measure_error(world, X_WT, config, r);
+  if (!track_path(m, *plan, r.linear, goal, stepper, settled)) return interrupted();
+  if (!actuate_gripper(m, stepper)) return interrupted();
+  measure_error(world, m.X_WT, config, r);
   if (!settled && !r.reached) {
     return end(MotionFailure::kTimeout, "the arm did not settle at the target within " +
                                             std::to_string(config.settle_timeout_s) + " s");
