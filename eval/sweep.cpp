@@ -199,13 +199,14 @@ fs::path eval_dir(const fs::path& out, const EvalJob& job) {
 }
 
 void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::path& urdf, Stage stage,
-             int index) {
+             int index, bool progress) {
   if (index < 0 || index >= jobs.count(stage))
     throw InputError(std::string("job ") + std::to_string(index) + " of stage " + stage_name(stage) +
                      " does not exist (the plan has " + std::to_string(jobs.count(stage)) + ")");
   if (stage == Stage::kData) {
     tasks::GenerateOptions g;
     g.out = data_dir(out);
+    g.progress = progress;
     g.urdf = urdf;
     g.tasks = plan.tasks;
     g.episodes = plan.data_episodes;
@@ -239,6 +240,7 @@ void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::
     const auto samples = load_training_samples(data_dir(out), so);
     policy::TrainOptions to;
     to.out = out / "train" / job.id;
+    to.progress = progress;
     to.resume = true;
     if (plan.data_val_episodes > 0) to.validation = load_training_samples(val_data_dir(out), so);
     const policy::TrainReport r = policy::train_policy(samples, task_vocabulary(), c, to);
@@ -284,6 +286,7 @@ void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::
   o.workers = plan.workers;
   o.base_seed = Seed{plan.seed};
   o.out = eval_dir(out, job);
+  o.progress = progress;
   o.urdf = urdf;
   o.label = job.label;
   o.group = job.group == "main" ? "" : job.group;

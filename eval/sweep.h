@@ -100,8 +100,9 @@ Jobs expand(const Plan& plan);
 // One job of a stage; a rerun continues a killed job (demos, training and records are all resumable).
 // The data job generates OUT/data; a training job needs it, an evaluation job its training job's
 // checkpoint. Throws InputError when what a job needs is missing.
+// `progress`: the job's progress lines on stderr (sim/progress.h); false is --quiet.
 void run_job(const Plan& plan, const Jobs& jobs, const std::filesystem::path& out,
-             const std::filesystem::path& urdf, Stage stage, int index);
+             const std::filesystem::path& urdf, Stage stage, int index, bool progress = true);
 
 // a label as a folder name: lower case letters, digits and '_'
 std::string slug(const std::string& label);

@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -22,6 +23,7 @@
 #include "presets.h"
 #include "sim/error.h"
 #include "sim/files.h"
+#include "sim/progress.h"
 #include "tools/commands.h"
 
 namespace tudp::tools {
@@ -66,7 +68,7 @@ fs::path claim_run_dir(const eval::Plan& plan, const fs::path& out) {
 }
 
 // runs `this-binary sweep PLAN --out OUT --stage S --job I` and returns its exit status
-int run_child(const fs::path& plan_file, const fs::path& out, eval::Stage stage, int index) {
+int run_child(const fs::path& plan_file, const fs::path& out, eval::Stage stage, int index, bool quiet) {
   const std::string self = fs::read_symlink("/proc/self/exe").string();
   const std::string plan = plan_file.string(), dir = out.string(), st = eval::stage_name(stage);
   const std::string job = std::to_string(index);
@@ -76,7 +78,8 @@ int run_child(const fs::path& plan_file, const fs::path& out, eval::Stage stage,
   if (pid == 0) {
     prctl(PR_SET_PDEATHSIG, SIGTERM);  // a killed sweep takes its job with it
     const char* argv[] = {self.c_str(), "sweep",    plan.c_str(), "--out",     dir.c_str(),
-                          "--stage",    st.c_str(), "--job",      job.c_str(), nullptr};
+                          "--stage",    st.c_str(), "--job",      job.c_str(), quiet ? "--quiet" : nullptr,
+                          nullptr};
     // through the kernel's link to the running file, not its path: a binary rebuilt (replaced) while a
     // run goes on still runs every job, the same code from the first job to the last
     execv("/proc/self/exe", const_cast<char* const*>(argv));
@@ -96,7 +99,26 @@ std::string job_name(const eval::Jobs& jobs, eval::Stage s, int i) {
   return jobs.eval[i].id;
 }
 
-int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& report_out) {
+// The time the jobs not yet run will take, from the mean of each stage's finished jobs: "about 12m
+// left", or what is not known yet ("the rest after the first train job")
+std::string eta_text(const eval::Jobs& jobs, eval::Stage stage, int next,
+                     const std::map<eval::Stage, std::pair<double, int>>& spent) {
+  double left = 0;
+  bool any = false;
+  for (eval::Stage s : {eval::Stage::kData, eval::Stage::kTrain, eval::Stage::kEval}) {
+    if (s < stage) continue;
+    const int remaining = jobs.count(s) - (s == stage ? next : 0);
+    if (remaining <= 0) continue;
+    const auto it = spent.find(s);
+    if (it == spent.end() || it->second.second == 0)
+      return std::string("the rest known after the first ") + eval::stage_name(s) + " job";
+    left += remaining * it->second.first / it->second.second;
+    any = true;
+  }
+  return any ? "about " + human_duration(left) + " left" : "the last job";
+}
+
+int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& report_out, bool quiet) {
   const auto t0 = Clock::now();
   const fs::path plan_file = claim_run_dir(plan, out);
   const eval::Jobs jobs = eval::expand(plan);
@@ -107,6 +129,7 @@ int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& re
   std::vector<bool> train_ok(jobs.train.size(), true);
   int step = 0;
   const int total = 1 + static_cast<int>(jobs.train.size() + jobs.eval.size());
+  std::map<eval::Stage, std::pair<double, int>> spent;  // per stage: seconds and jobs finished
   for (eval::Stage s : {eval::Stage::kData, eval::Stage::kTrain, eval::Stage::kEval}) {
     const auto ts = Clock::now();
     json per_job = json::object();
@@ -118,11 +141,20 @@ int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& re
         failed.push_back(name);
         continue;
       }
-      std::cout << "[" << step << "/" << total << "] " << eval::stage_name(s) << " " << name << "\n"
-                << std::flush;
+      if (!quiet)
+        std::cout << "[" << step << "/" << total << "] " << eval::stage_name(s) << " " << name << "\n"
+                  << std::flush;
       const auto tj = Clock::now();
-      const int rc = run_child(plan_file, out, s, i);
+      const int rc = run_child(plan_file, out, s, i, quiet);
       per_job[name] = seconds_since(tj);
+      spent[s].first += seconds_since(tj);
+      spent[s].second += 1;
+      if (!quiet) {
+        std::cout << "[" << step << "/" << total << "] " << name << ": " << (rc == 0 ? "done" : "failed")
+                  << " in " << human_duration(seconds_since(tj)) << "; " << human_duration(seconds_since(t0))
+                  << " so far, " << eta_text(jobs, s, i + 1, spent) << "\n"
+                  << std::flush;
+      }
       if (rc == 0) continue;
       std::cerr << "job " << name << " failed (exit " << rc << ")\n";
       failed.push_back(name);
@@ -134,7 +166,7 @@ int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& re
     stages[std::string(eval::stage_name(s)) + "_s"] = seconds_since(ts);
     stages[std::string(eval::stage_name(s)) + "_jobs_s"] = per_job;
   }
-  std::cout << "report\n";
+  if (!quiet) std::cout << "report\n";
   const std::vector<fs::path> runs = eval::eval_runs(out, jobs);
   eval::Report report = eval::build_report(runs);
   for (const auto& w : report.warnings) std::cerr << "report: " << w << "\n";
@@ -176,7 +208,7 @@ void print_jobs(const eval::Plan& plan, const eval::Jobs& jobs) {
 struct SweepArgs {
   std::string plan, out, stage;
   int job = -1;
-  bool emit_slurm = false, list = false;
+  bool emit_slurm = false, list = false, quiet = false;
 };
 
 int sweep_main(const SweepArgs& a) {
@@ -190,7 +222,7 @@ int sweep_main(const SweepArgs& a) {
   const fs::path out = a.out;
   if (!a.stage.empty()) {  // one job, in this process (a local child or a Slurm array task)
     if (a.job < 0) throw InputError("--stage needs --job I");
-    eval::run_job(plan, jobs, out, urdf_path(), eval::stage_from_name(a.stage), a.job);
+    eval::run_job(plan, jobs, out, urdf_path(), eval::stage_from_name(a.stage), a.job, !a.quiet);
     return 0;
   }
   if (a.job >= 0) throw InputError("--job needs --stage data|train|eval");
@@ -201,7 +233,7 @@ int sweep_main(const SweepArgs& a) {
     std::cout << "submit with: bash " << (out / "slurm" / "submit.sh").string() << "\n";
     return 0;
   }
-  return execute_plan(plan, out, out / "report");
+  return execute_plan(plan, out, out / "report", a.quiet);
 }
 
 }  // namespace
@@ -212,20 +244,22 @@ void add_run_command(CLI::App& app, Action& action) {
   auto preset = std::make_shared<std::string>("quick");
   auto out = std::make_shared<std::string>();
   auto report = std::make_shared<std::string>();
+  auto quiet = std::make_shared<bool>(false);
   cmd->add_option("--preset", *preset,
                   "quick (minutes on this machine), paper (the paper's protocol) or a plan file");
   cmd->add_option("--out", *out, "run directory (default runs/PRESET)");
   cmd->add_option("--report", *report,
                   "where the report goes (default results/PRESET for quick and paper, else OUT/report)");
-  cmd->callback([&action, preset, out, report] {
-    action = [preset, out, report] {
+  cmd->add_flag("--quiet", *quiet, "no per-job lines and no progress from the jobs (errors still print)");
+  cmd->callback([&action, preset, out, report, quiet] {
+    action = [preset, out, report, quiet] {
       const eval::Plan plan = load_named_plan(*preset);
       const bool named = *preset == "quick" || *preset == "paper";
       const fs::path dir = out->empty() ? fs::path("runs") / plan.name : fs::path(*out);
       const fs::path rep = !report->empty() ? fs::path(*report)
                            : named          ? fs::path("results") / plan.name
                                             : dir / "report";
-      return execute_plan(plan, dir, rep);
+      return execute_plan(plan, dir, rep, *quiet);
     };
   });
 
@@ -236,6 +270,7 @@ void add_run_command(CLI::App& app, Action& action) {
   sweep->add_option("--out", a->out, "run directory (shared by every job)");
   sweep->add_flag("--emit-slurm", a->emit_slurm, "write OUT/slurm/*.sbatch and submit.sh instead of running");
   sweep->add_flag("--list", a->list, "print the jobs and exit");
+  sweep->add_flag("--quiet", a->quiet, "no per-job lines and no progress from the jobs (errors still print)");
   sweep->add_option("--stage", a->stage, "run one job of this stage only (data, train, eval)");
   sweep->add_option("--job", a->job, "the job's index within its stage (with --stage)")
       ->check(CLI::NonNegativeNumber);
