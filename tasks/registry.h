@@ -1,6 +1,8 @@
 // The one explicit list of tasks (self-registering statics get dropped by the linker from static
-// libraries). Adding a task: write tasks/<name>.cpp with a make_<name>() factory and add one line to
-// registry.cpp.
+// libraries). Adding a task: write tasks/<name>.cpp with a make_<name>() factory, add the file to
+// tasks/CMakeLists.txt, and declare and push the factory in registry.cpp (two lines); the task tests
+// (tests/tasks) then run every variation of it. The fidelity test (tests/tasks/fidelity_test.cpp)
+// holds the 18 tasks of PerAct and their variation counts, so a task beyond them is added there too.
 #pragma once
 
 #include <string>
