@@ -1,7 +1,6 @@
 #include "eval/policies.h"
 
 #include <algorithm>
-#include <map>
 #include <mutex>
 
 #include "sim/error.h"
@@ -120,8 +119,7 @@ bool valid_method_name(const std::string& name) {
 
 void register_policy(const PolicyInfo& info, PolicyFactory make) {
   if (!valid_method_name(info.name)) {
-    throw InputError("policy name '" + info.name +
-                     "': expected lower case letters, digits and '_', starting with a letter");
+    throw InputError("policy name '" + info.name + "': expected " + kMethodNameRule);
   }
   if (!info.checkpoint && !make)
     throw InputError("policy '" + info.name + "' is registered without a factory");

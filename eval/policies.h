@@ -104,7 +104,8 @@ std::unique_ptr<EvalPolicy> make_policy(const PolicySpec& spec);
 std::string display_name(const std::string& method);
 // whether a method is a reference row (oracle, random, or one registered as such)
 bool is_reference_method(const std::string& method);
-// whether a name can be a method in a record: lower case letters, digits and '_', starting with a letter
+// whether a name can be a method in a record: kMethodNameRule
 bool valid_method_name(const std::string& name);
+inline constexpr const char* kMethodNameRule = "lower case letters, digits and '_', starting with a letter";
 
 }  // namespace tudp::eval

@@ -23,13 +23,6 @@ constexpr std::array<const char*, 6> kFailureNames = {"none",    "planning",    
                                                       "timeout", "physics_fault", "max_steps"};
 
 template <std::size_t N>
-std::string one_of(const std::array<const char*, N>& names) {
-  std::string s;
-  for (const char* n : names) s += (s.empty() ? "" : ", ") + std::string(n);
-  return s;
-}
-
-template <std::size_t N>
 bool contains(const std::array<const char*, N>& names, const std::string& s) {
   return std::any_of(names.begin(), names.end(), [&](const char* n) { return s == n; });
 }
@@ -143,9 +136,7 @@ void from_json(const json& j, EpisodeRecord& r) {
   r.run = need_string(j, "run");
   r.method = need_string(j, "method");
   if (!valid_method_name(r.method)) {
-    throw InputError(
-        "method '" + r.method +
-        "': expected a policy's name (lower case letters, digits and '_', starting with a letter)");
+    throw InputError("method '" + r.method + "': expected a policy's name (" + kMethodNameRule + ")");
   }
   r.label = need_string(j, "label");
   if (r.label.empty()) throw InputError("'label': expected a non-empty display name");

@@ -68,12 +68,12 @@ bool is_setting(const std::string& setting);
 inline constexpr std::array<const char*, 5> kGroups = {"main", "components", "radius", "variance",
                                                        "iterations"};
 bool is_known_group(const std::string& group);
-// "a, b or c", for messages
+// "a, b, c", for messages ("expected one of ...")
 template <std::size_t N>
-std::string names_of(const std::array<const char*, N>& names) {
-  std::string out;
-  for (std::size_t i = 0; i < N; ++i) out += std::string(i == 0 ? "" : i + 1 == N ? " or " : ", ") + names[i];
-  return out;
+std::string one_of(const std::array<const char*, N>& names) {
+  std::string s;
+  for (const char* n : names) s += (s.empty() ? "" : ", ") + std::string(n);
+  return s;
 }
 
 struct ConditionRecord {

@@ -222,7 +222,7 @@ json merged_config(const fs::path& file, json mine) {
 // here and let go: workers make their own
 std::string checked_method(const EvalOptions& o) {
   if (!is_setting(o.setting))
-    throw InputError("--setting must be " + names_of(kSettings) + ", not '" + o.setting + "'");
+    throw InputError("--setting must be one of " + one_of(kSettings) + ", not '" + o.setting + "'");
   if (o.episodes < 1 || o.repeats < 1 || o.max_steps < 1 || o.workers < 1) {
     throw InputError("--episodes, --repeats, --max-steps and --workers must be at least 1");
   }

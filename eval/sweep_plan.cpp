@@ -65,10 +65,10 @@ PlanRow parse_row(const json& r, const std::string& where, const Plan& plan) {
   row.group = r.value("group", std::string("main"));
   if (!is_known_group(row.group))
     throw InputError(where + " (" + row.label + "): group '" + row.group + "' is not one of " +
-                     names_of(kGroups));
+                     one_of(kGroups));
   row.settings = r.contains("settings") ? string_list(r["settings"], where + ".settings") : plan.settings;
   for (const auto& s : row.settings)
-    if (!is_setting(s)) throw InputError(where + ".settings: '" + s + "' is not " + names_of(kSettings));
+    if (!is_setting(s)) throw InputError(where + ".settings: '" + s + "' is not one of " + one_of(kSettings));
   const bool trained = is_checkpoint_method(row.policy);
   if (r.contains("config")) {
     if (!trained) throw InputError(where + " (" + row.label + "): only tudp and ddpm rows take a config");

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 #include <optional>
 
+#include "sim/angles.h"
 #include "sim/trajectory.h"
 
 namespace tudp::sim {
@@ -119,7 +119,7 @@ std::optional<IkResult> solve_target(const Motion& m, IkOptions& ik, ActionResul
   if (!solution.success) {
     r.failure = MotionFailure::kUnreachable;
     r.detail = "no IK solution (best: " + std::to_string(solution.position_error * 1000) + " mm, " +
-               std::to_string(solution.rotation_error * 180 / std::numbers::pi) + " deg off)";
+               std::to_string(rad_to_deg(solution.rotation_error)) + " deg off)";
     return std::nullopt;
   }
   return solution;

@@ -100,7 +100,7 @@ std::string job_name(const eval::Jobs& jobs, eval::Stage s, int i) {
 }
 
 // The time the jobs not yet run will take, from the mean of each stage's finished jobs: "about 12m
-// left", or what is not known yet ("the rest after the first train job")
+// left", or what is not known yet ("the rest known after the first train job")
 std::string eta_text(const eval::Jobs& jobs, eval::Stage stage, int next,
                      const std::map<eval::Stage, std::pair<double, int>>& spent) {
   double left = 0;
@@ -146,12 +146,13 @@ int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& re
                   << std::flush;
       const auto tj = Clock::now();
       const int rc = run_child(plan_file, out, s, i, quiet);
-      per_job[name] = seconds_since(tj);
-      spent[s].first += seconds_since(tj);
+      const double took = seconds_since(tj);
+      per_job[name] = took;
+      spent[s].first += took;
       spent[s].second += 1;
       if (!quiet) {
         std::cout << "[" << step << "/" << total << "] " << name << ": " << (rc == 0 ? "done" : "failed")
-                  << " in " << human_duration(seconds_since(tj)) << "; " << human_duration(seconds_since(t0))
+                  << " in " << human_duration(took) << "; " << human_duration(seconds_since(t0))
                   << " so far, " << eta_text(jobs, s, i + 1, spent) << "\n"
                   << std::flush;
       }
