@@ -77,18 +77,32 @@ std::vector<policy::Sample> load_training_samples(const fs::path& data, const Sa
           s.observation.cameras.push_back(
               camera_from_disk(e.observations[oi].cameras[ci], images.cameras[ci], o.image_size));
         }
-        // proprioception: the TCP at the last `history` keyframes up to this frame, oldest first
-        std::vector<int> past;
+        // proprioception: the TCP at the episode's start and at the keyframes up to this frame, the
+        // last `history` of them, oldest first: what a rollout feeds the policy (the start pose, then
+        // the pose after each action). Before, the start was left out past frame 0, so a rollout's
+        // second step saw [start, start, approach] where training had shown [approach x 3]
+        std::vector<int> past = {0};
         for (int k : e.keyframes) {
-          if (k < frame) past.push_back(k);
+          if (k > 0 && k < frame) past.push_back(k);
         }
-        past.push_back(frame);
+        if (frame > 0) past.push_back(frame);
         const size_t first =
             past.size() > static_cast<size_t>(o.history) ? past.size() - static_cast<size_t>(o.history) : 0;
         for (size_t i = first; i < past.size(); ++i) {
           s.observation.gripper_history.push_back(e.frames[static_cast<size_t>(past[i])].X_WT);
         }
         s.observation.gripper_open = e.frames[static_cast<size_t>(frame)].gripper_open;
+        // the point a free-space target prepares for: the first keyframe after the target where the
+        // gripper closes or opens, if the target itself does neither
+        const size_t k0 = static_cast<size_t>(next - e.keyframes.begin());
+        bool open = s.observation.gripper_open;
+        for (size_t k = k0; k < e.actions.size(); ++k) {
+          if (e.actions[k].open() != open) {
+            if (k > k0) s.focus = e.actions[k].pose().translation();
+            break;
+          }
+          open = e.actions[k].open();
+        }
         Rng r(seed_hash(e.meta.seed, "instruction", {static_cast<std::uint64_t>(frame)}));
         s.observation.instruction =
             e.meta.instructions[static_cast<size_t>(r.below(e.meta.instructions.size()))];

@@ -78,10 +78,9 @@ EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& 
     std::optional<policy::Observation> obs;
     if (renderer) {
       renderer->render(world, rig, frames);
-      const std::vector<sim::Pose> last(
-          history.end() - std::min<std::ptrdiff_t>(3, static_cast<std::ptrdiff_t>(history.size())),
-          history.end());
-      obs = observation_from_frames(frames, last, world.gripper_opening() > 0.95 * 0.08, r.instruction);
+      // every pose so far (the policy keeps the last of them its model was trained with), as the
+      // training samples hold them (eval/observations.cpp)
+      obs = observation_from_frames(frames, history, world.gripper_opening() > 0.95 * 0.08, r.instruction);
     }
     const std::optional<PolicyAction> next =
         policy.act({env, obs ? &*obs : nullptr,

@@ -118,6 +118,7 @@ void each_field(S& m, F&& f) {
   f("offset_scale", m.offset_scale);
   f("anchor_loss", m.anchor_loss);
   f("anchor_tau", m.anchor_tau);
+  f("anchor_target", m.anchor_target);
   f("rotary_wavelengths", m.rotary_wavelengths);
   f("anchor_stride", m.anchor_stride);
   f("geometry", m.geometry);
@@ -153,6 +154,7 @@ void each_field(S& t, F&& f) {
   f("field_near_fraction", t.field_near_fraction);
   f("init_normal", t.init_normal);
   f("start_fraction", t.start_fraction);
+  f("clip_sample", t.clip_sample);
 }
 
 template <class S, class F>
@@ -316,6 +318,8 @@ void validate(const PolicyConfig& c, const std::string& source) {
   need(c.model.offset_scale > 0, "model.offset_scale must be > 0");
   need(c.model.anchor_loss >= 0 && c.model.anchor_tau > 0,
        "model.anchor_loss must be >= 0 and anchor_tau > 0");
+  need(c.model.anchor_target == "keyframe" || c.model.anchor_target == "interaction",
+       "model.anchor_target must be keyframe or interaction");
   need(c.model.rotary_wavelengths.size() == 2 && c.model.rotary_wavelengths[0] > 0 &&
            c.model.rotary_wavelengths[1] > 0,
        "model.rotary_wavelengths must be two positive numbers (the first and the last wavelength)");

@@ -52,6 +52,12 @@ struct ModelConfig {
   // demos' mean). 0 = off
   double anchor_loss = 0.0;
   double anchor_tau = 0.1;
+  // Where that supervision points: "keyframe" (default, round 1's), every label's own position, which
+  // for a keyframe in free space (an approach) is air; or "interaction", only on samples whose target
+  // prepares a grasp or release at a later keyframe (an approach), towards that keyframe's position
+  // (Sample::focus, on the handle), so that the readout looks at the handle and the offset carries the
+  // approach's distance from it; other samples are not supervised (our choice)
+  std::string anchor_target = "keyframe";
   // The rotary encoding's wavelengths (normalised units, 2 = the 1 m workspace): each axis' part of a
   // head rotates at frequencies spaced geometrically from the first wavelength to the last. Before
   // this setting the range ran from 2 to 200 (nothing shorter than the workspace, so relative attention
@@ -166,6 +172,12 @@ struct TudpConfig {
   // the sigma samples (about 1.5 away) never reach: the first iterations run where the field was
   // trained (our choice; 0 = the paper's sampling)
   double start_fraction = 0.0;
+  // Inference keeps each iterate in the normalisation box [-1, 1] (the model's workspace, PerAct's
+  // scene bound), as the baseline clips its predicted x0 at every step (and 3D Diffuser Actor its
+  // positions to the keypose bounds). Without it a field that leads past the scene (anchors on the
+  // background lie up to 3 units out) gives a position outside the workspace, which ends the episode
+  // on invalid_action (our choice; the paper is silent)
+  bool clip_sample = false;
 };
 
 struct DdpmConfig {

@@ -103,12 +103,15 @@ nn::Batch make_batch(const std::vector<const Observation*>& obs,
     b.target = torch::empty({B, 9});
     b.open = torch::empty({B});
     b.collide = torch::empty({B});
+    b.focus = torch::empty({B, 3});
+    b.has_focus = torch::zeros({B});
     for (int64_t i = 0; i < B; ++i) {
       const sim::Action& a = *targets[static_cast<size_t>(i)];
       const auto y = normalize_pose(a.pose(), c);
       for (int d = 0; d < 9; ++d) b.target[i][d] = y[static_cast<size_t>(d)];
       b.open[i] = a.open() ? 1.0F : 0.0F;
       b.collide[i] = a.ignores_collisions() ? 1.0F : 0.0F;
+      for (int d = 0; d < 3; ++d) b.focus[i][d] = y[static_cast<size_t>(d)];
     }
   }
   return b;

@@ -16,6 +16,8 @@ Batch Batch::to(const torch::Device& d) const {
   if (target.defined()) b.target = target.to(d);
   if (open.defined()) b.open = open.to(d);
   if (collide.defined()) b.collide = collide.to(d);
+  if (focus.defined()) b.focus = focus.to(d);
+  if (has_focus.defined()) b.has_focus = has_focus.to(d);
   if (paraphrase_words.defined()) b.paraphrase_words = paraphrase_words.to(d);
   if (paraphrase_count.defined()) b.paraphrase_count = paraphrase_count.to(d);
   return b;
@@ -29,6 +31,8 @@ Batch Batch::index(const torch::Tensor& rows) const {
   if (target.defined()) b.target = target.index_select(0, rows);
   if (open.defined()) b.open = open.index_select(0, rows);
   if (collide.defined()) b.collide = collide.index_select(0, rows);
+  if (focus.defined()) b.focus = focus.index_select(0, rows);
+  if (has_focus.defined()) b.has_focus = has_focus.index_select(0, rows);
   if (paraphrase_words.defined()) b.paraphrase_words = paraphrase_words.index_select(0, rows);
   if (paraphrase_count.defined()) b.paraphrase_count = paraphrase_count.index_select(0, rows);
   return b;
@@ -269,10 +273,13 @@ AnchorReadoutImpl::AnchorReadoutImpl(int width, double offset_scale, bool read_f
 }
 
 torch::Tensor anchor_loss(const torch::Tensor& logits, const Encoded& e, const torch::Tensor& target,
-                          double tau) {
+                          double tau, const torch::Tensor& rows) {
   const torch::Tensor d2 = (e.anchor_pos - target.unsqueeze(1)).pow(2).sum(-1);    // [B, A]
   const torch::Tensor label = torch::softmax(-d2 / (tau * tau), -1).unsqueeze(1);  // [B, 1, A]
-  return -(label * torch::log_softmax(logits, -1)).sum(-1).mean();
+  const torch::Tensor ce = -(label * torch::log_softmax(logits, -1)).sum(-1);      // [B, M]
+  if (!rows.defined()) return ce.mean();
+  const torch::Tensor w = rows.view({-1, 1}).expand_as(ce);
+  return (ce * w).sum() / torch::clamp_min(w.sum(), 1.0);
 }
 
 AnchorReadoutImpl::Out AnchorReadoutImpl::forward(const torch::Tensor& h, const Encoded& e,

@@ -21,6 +21,9 @@ struct Batch {
   torch::Tensor target;   // [B, 9] normalised action
   torch::Tensor open;     // [B] 1 = open
   torch::Tensor collide;  // [B] 1 = ignore collisions
+  // with target: [B, 3] the normalised Sample::focus (the target's position where it has none) and
+  // [B] 1 where it has one
+  torch::Tensor focus, has_focus;
   // training only, when the samples carry their episodes' paraphrases: [B, P, L] word ids of each
   // and [B] how many each has (the rest of P is padding)
   torch::Tensor paraphrase_words, paraphrase_count;
@@ -59,9 +62,10 @@ struct Encoded {
 
 // The anchor supervision (ModelConfig::anchor_loss): cross-entropy of the readout's logits [B, M, A]
 // against soft labels softmax(-|anchor - target|^2 / tau^2) over the anchors [B, A, 3] around each
-// row's target position [B, 3] (normalised units), the mean over rows and queries.
+// row's target position [B, 3] (normalised units), the mean over rows and queries; with `rows` [B]
+// (1 = supervised), over those rows only (none: 0).
 torch::Tensor anchor_loss(const torch::Tensor& logits, const Encoded& e, const torch::Tensor& target,
-                          double tau);
+                          double tau, const torch::Tensor& rows = {});
 
 // x [..., D] with its first two components (x and y) zeroed when `on`; else x itself
 torch::Tensor without_xy(const torch::Tensor& x, bool on);

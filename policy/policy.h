@@ -30,7 +30,9 @@ struct CameraObservation {
 
 struct Observation {
   std::vector<CameraObservation> cameras;
-  std::vector<sim::Pose> gripper_history;  // the last keyframe TCP poses, oldest first (up to 3)
+  // the TCP at the episode start and after each keyframe action so far, oldest first (the model uses
+  // the last ModelConfig::history of them)
+  std::vector<sim::Pose> gripper_history;
   bool gripper_open = true;
   std::string instruction;
   std::string task;   // logging only

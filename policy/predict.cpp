@@ -19,7 +19,7 @@ Predicted predict_tudp(nn::TudpNet& net, const TudpConfig& c, const nn::Encoded&
     const torch::Tensor eps = alg::field_from_output(y, out, c);
     const torch::Tensor on = active.view({B, 1, 1});
     // a stopped sample keeps its action and its gripper logits
-    y = torch::where(on, y - eps, y);
+    y = torch::where(on, c.clip_sample ? torch::clamp(y - eps, -1.0, 1.0) : y - eps, y);
     grip = grip.defined() ? torch::where(on, g, grip) : g;
     const torch::Tensor step =
         torch::where(active, eps.norm(2, -1).squeeze(1), torch::zeros({B}, y.options()));

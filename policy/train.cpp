@@ -31,6 +31,14 @@ nn::Batch whole_dataset(const std::vector<Sample>& samples, const Vocabulary& v,
     paraphrases = std::max(paraphrases, s.paraphrases.size());
   }
   nn::Batch b = make_batch(obs, targets, v, c);
+  for (size_t i = 0; i < samples.size(); ++i) {
+    if (!samples[i].focus) continue;
+    sim::Pose X = sim::Pose::Identity();
+    X.translation() = *samples[i].focus;
+    const auto y = normalize_pose(X, c);
+    for (int d = 0; d < 3; ++d) b.focus[static_cast<int64_t>(i)][d] = y[static_cast<size_t>(d)];
+    b.has_focus[static_cast<int64_t>(i)] = 1.0F;
+  }
   if (paraphrases > 0) {
     // every paraphrase's words; a sample without any keeps its own instruction
     const int64_t B = b.words.size(0), P = static_cast<int64_t>(paraphrases);

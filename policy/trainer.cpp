@@ -101,6 +101,7 @@ void augment_batch(nn::Batch& b, const PolicyConfig& c, at::Generator& gen) {
   b.image = torch::cat({b.image.narrow(2, 0, 3), xyz}, 2);
   b.history = turn_pose(b.history);
   b.target = turn_pose(b.target.unsqueeze(1)).squeeze(1);
+  if (b.focus.defined()) b.focus = turn_points(b.focus.unsqueeze(1)).squeeze(1);
 }
 
 StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int step) {
@@ -122,6 +123,13 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
     augment_batch(b, c_, aug);
   }
   b = b.to(device_);
+  // the anchor supervision (ModelConfig::anchor_target): every row towards its label's position, or
+  // the rows with a focus towards it
+  const bool interaction = c_.model.anchor_target == "interaction";
+  auto anchor_loss = [&](const torch::Tensor& logits, const nn::Encoded& e) {
+    return interaction ? nn::anchor_loss(logits, e, b.focus, c_.model.anchor_tau, b.has_focus)
+                       : nn::anchor_loss(logits, e, b.target.narrow(1, 0, 3), c_.model.anchor_tau);
+  };
   const torch::Tensor open = b.open.unsqueeze(1), collide = b.collide.unsqueeze(1);
   StepLosses out;
   torch::Tensor loss;
@@ -168,8 +176,7 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
       torch::Tensor noise =
           alg::noise_loss(eps, lambda.unsqueeze(-1) * alg::conditional_field(y, y_hat, t), t).mean();
       if (logits.defined() && c_.model.anchor_loss > 0) {
-        noise = noise + c_.model.anchor_loss *
-                            nn::anchor_loss(logits, e, b.target.narrow(1, 0, 3), c_.model.anchor_tau);
+        noise = noise + c_.model.anchor_loss * anchor_loss(logits, e);
       }
       if (t.target_loss > 0) {
         // the field's point itself against the label, the position weighted 3 : 1
@@ -204,8 +211,7 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
         torch::binary_cross_entropy_with_logits(grip.select(2, 1), collide.expand_as(grip.select(2, 1)));
     torch::Tensor noise = d.position_weight * pos + d.rotation_weight * rot;
     if (logits.defined() && c_.model.anchor_loss > 0) {
-      noise = noise + c_.model.anchor_loss *
-                          nn::anchor_loss(logits, e, b.target.narrow(1, 0, 3), c_.model.anchor_tau);
+      noise = noise + c_.model.anchor_loss * anchor_loss(logits, e);
     }
     loss = noise + d.w_open * g;
     out.noise = noise.item<double>();
@@ -288,6 +294,8 @@ json checkpoint_config(const json& meta) {
   default_to("model", "anchors_in_workspace", false);
   default_to("tudp", "position_weight", 1.0);
   default_to("tudp", "target_loss", 0.0);
+  default_to("tudp", "clip_sample", false);
+  default_to("model", "anchor_target", "keyframe");
   return c;
 }
 

@@ -24,8 +24,17 @@ Demo run_once(TaskEnv& env, int variation, Seed seed, const DemoOptions& options
   record(world);
   sim::ExecutionHooks hooks;
   hooks.on_control_step = record;
-  for (const Waypoint& w : env.task().waypoints(world, env.scene())) {
-    const Pose X = w.refine ? w.refine(world) : w.X_WT;
+  const std::vector<Waypoint> waypoints = env.task().waypoints(world, env.scene());
+  Rng perturb(seed_hash(seed, "perturb"));
+  bool open = recorder.frames().back().gripper_open;
+  for (size_t i = 0; i < waypoints.size(); ++i) {
+    const Waypoint& w = waypoints[i];
+    Pose X = w.refine ? w.refine(world) : w.X_WT;
+    if (options.perturb_m > 0 && w.gripper_open == open && i + 1 < waypoints.size() &&
+        waypoints[i + 1].gripper_open != w.gripper_open) {
+      for (int k = 0; k < 3; ++k) X.translation()[k] += perturb.uniform(-options.perturb_m, options.perturb_m);
+    }
+    open = w.gripper_open;
     const sim::Action a = sim::Action::from_pose(X, w.gripper_open, w.ignore_collisions);
     sim::MoveOptions move;
     move.linear = w.linear;

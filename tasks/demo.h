@@ -16,6 +16,13 @@ namespace tudp::tasks {
 struct DemoOptions {
   int max_tries = 10;   // a failed demo is retried with a new sub-seed this many times in all
   double tail_s = 1.0;  // physics after the last waypoint when the task is not yet solved
+  // Each pre-interaction waypoint (one that keeps the gripper as it is, followed by one that opens or
+  // closes it: an approach) is moved by an offset uniform in [-perturb_m, perturb_m] on each axis,
+  // drawn from the try's seed, so the next waypoint starts from a pose the script would not take and
+  // the demo shows how to get from there to the grasp. Trained on such demos a policy must place its
+  // grasp from what it sees rather than from its last pose, which in a rollout is its own imperfect
+  // approach (DART's noise injection, Laskey et al. 2017, at keyframes; our choice). 0 = off
+  double perturb_m = 0.0;
 };
 
 struct Demo {

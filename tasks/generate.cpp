@@ -80,7 +80,7 @@ int count_done(const GenerateOptions& o) {
 }  // namespace
 
 json generation_config(const GenerateOptions& o) {
-  return {{"split", to_string(o.split)},
+  json j = {{"split", to_string(o.split)},
           {"base_seed", o.base_seed.value},
           {"image_size", o.write.image_size},
           {"cameras", o.write.cameras},
@@ -89,11 +89,16 @@ json generation_config(const GenerateOptions& o) {
           {"physics_dt_s", o.env.physics.time_step_s},
           {"control_period_steps", o.env.motion.control_period_steps},
           {"generator", kGeneratorVersion}};
+  // only when set, so that the datasets written before the option keep their bytes
+  if (o.demo.perturb_m > 0) j["demo_perturb_m"] = o.demo.perturb_m;
+  return j;
 }
 
 GenerateReport generate_demos(const GenerateOptions& o) {
   if (o.episodes < 1) throw InputError("--episodes must be at least 1");
   if (o.workers < 1) throw InputError("--workers must be at least 1");
+  if (!(o.demo.perturb_m >= 0 && o.demo.perturb_m <= 0.1))
+    throw InputError("--perturb must be in [0, 0.1] m, got " + std::to_string(o.demo.perturb_m));
   for (const auto& t : o.tasks) find_task(t);                 // unknown names fail before any work
   sim::make_camera_rig(o.write.cameras, o.write.image_size);  // bad cameras or size too
   const auto t0 = std::chrono::steady_clock::now();

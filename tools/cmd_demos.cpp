@@ -42,6 +42,7 @@ struct DemosArgs {
   int size = 128;
   std::string cameras = "front,left_shoulder,right_shoulder,wrist";
   int every_nth = 0;
+  double perturb = 0.0;
   bool quiet = false;
 };
 
@@ -56,6 +57,7 @@ tasks::GenerateOptions options_from(const DemosArgs& a) {
   o.write.image_size = a.size;
   o.write.cameras = split_list(a.cameras);
   o.write.every_nth = a.every_nth;
+  o.demo.perturb_m = a.perturb;
   o.urdf = assets_dir() / "panda" / "panda.urdf";
   o.progress = !a.quiet;
   return o;
@@ -167,6 +169,9 @@ void add_demo_options(CLI::App* cmd, DemosArgs& a) {
   cmd->add_option("--cameras", a.cameras, "cameras, comma-separated");
   cmd->add_option("--every-nth", a.every_nth, "also store every n-th frame between keyframes (0 = off)")
       ->check(CLI::Range(0, 1000));
+  cmd->add_option("--perturb", a.perturb,
+                  "move each approach (the waypoint before a grasp or release) by up to this many m per axis")
+      ->check(CLI::Range(0.0, 0.1));
 }
 
 }  // namespace

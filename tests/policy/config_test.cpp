@@ -75,9 +75,11 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   c.model.workspace_lo = sim::Vec3(-0.25, -0.5, 0.75);
   c.model.rotary_wavelengths = {1.0, 0.2};
   c.model.anchor_votes = 8;
+  c.model.anchor_target = "interaction";
   c.tudp.radius = 0.2;
   c.tudp.noise_loss = "l1";
   c.tudp.early_termination = false;
+  c.tudp.clip_sample = true;
   c.ddpm.inference_steps = 10;
   c.train.method = "ddpm";
   c.train.seed = 18446744073709551557ull;  // beyond int64
@@ -85,8 +87,8 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   // the four sections in order, each with its fields, none twice
   ASSERT_EQ(j.size(), 4u);
   EXPECT_EQ(j.begin().key(), "ddpm");  // nlohmann's object keeps its keys sorted
-  EXPECT_EQ(j["model"].size(), 24u);
-  EXPECT_EQ(j["tudp"].size(), 22u);
+  EXPECT_EQ(j["model"].size(), 25u);
+  EXPECT_EQ(j["tudp"].size(), 23u);
   EXPECT_EQ(j["ddpm"].size(), 7u);
   EXPECT_EQ(j["train"].size(), 19u);
   const PolicyConfig back = config_from_json(j, "test");
@@ -94,7 +96,9 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   EXPECT_EQ(back.train.seed, c.train.seed);
   EXPECT_EQ(back.model.workspace_lo, c.model.workspace_lo);
   EXPECT_EQ(back.model.cameras, c.model.cameras);
+  EXPECT_EQ(back.model.anchor_target, "interaction");
   EXPECT_FALSE(back.tudp.early_termination);
+  EXPECT_TRUE(back.tudp.clip_sample);
 }
 
 TEST(ConfigJsonTest, AVectorOfTheWrongLengthIsNamed) {
@@ -111,6 +115,18 @@ TEST(ConfigJsonTest, AVectorOfTheWrongLengthIsNamed) {
 
 namespace tudp::policy {
 namespace {
+
+TEST(ConfigYamlTest, TheAnchorTargetIsOneOfTwo) {
+  PolicyConfig c;
+  c.model.anchor_target = "handle";
+  try {
+    validate(c, "test");
+    FAIL() << "taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("model.anchor_target must be keyframe or interaction"), std::string::npos)
+        << e.what();
+  }
+}
 
 TEST(ConfigYamlTest, ATargetLossNeedsTheTargetOutput) {
   PolicyConfig c;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <map>
 
 #include "eval/observations.h"
 #include "policy/policy.h"
@@ -100,6 +101,48 @@ double median_error(Policy& p, const std::vector<Sample>& data) {
   }
   std::nth_element(errors.begin(), errors.begin() + static_cast<long>(errors.size() / 2), errors.end());
   return errors[errors.size() / 2];
+}
+
+// Sample::focus on open_drawer: the approach's is the grasp that follows it (on the handle, a few cm
+// off the approach); the grasp, which closes the gripper itself, and the pull after it have none
+TEST(TrainTest, AnApproachKnowsWhereItsGraspWillBe) {
+  const auto data = samples();
+  int approaches = 0;
+  for (const Sample& s : data) {
+    if (s.observation.gripper_open && s.target.open()) {
+      ASSERT_TRUE(s.focus.has_value()) << "an approach is followed by its grasp";
+      const double d = (*s.focus - s.target.position).norm();
+      EXPECT_GT(d, 0.01) << "the approach stands off the handle";
+      EXPECT_LT(d, 0.3);
+      ++approaches;
+    } else {
+      EXPECT_FALSE(s.focus.has_value()) << "a grasp or a pull";
+    }
+  }
+  EXPECT_EQ(approaches, 10);
+}
+
+// A sample's past poses are what a rollout gives the policy at the same step (eval/rollout.cpp): the
+// start pose, then the pose after each keyframe action. The approach (step 0) has the start alone,
+// the grasp (step 1) [start, approach], the pull (step 2) [start, approach, grasp]
+TEST(TrainTest, ASamplesPastPosesBeginAtTheEpisodeStartAsInARollout) {
+  const auto data = samples();
+  std::map<int, std::vector<const Sample*>> episodes;
+  for (const Sample& s : data) episodes[s.episode].push_back(&s);
+  ASSERT_EQ(episodes.size(), 10U);
+  for (const auto& [k, list] : episodes) {
+    ASSERT_EQ(list.size(), 3U) << "episode " << k;
+    const sim::Pose start = list[0]->observation.gripper_history.at(0);
+    for (size_t step = 0; step < list.size(); ++step) {
+      const auto& h = list[step]->observation.gripper_history;
+      ASSERT_EQ(h.size(), step + 1) << "episode " << k << ", step " << step;
+      EXPECT_TRUE(h[0].isApprox(start)) << "episode " << k << ", step " << step << " begins at the start";
+      if (step > 0) {
+        // the pose after the previous step's action is that action's target, within the tracking
+        EXPECT_LT((h[step].translation() - list[step - 1]->target.position).norm(), 0.01);
+      }
+    }
+  }
 }
 
 TEST(TrainTest, LearnsTheKeyframePositionsOfTenDemos) {

@@ -195,5 +195,35 @@ std::vector<std::string> task_names() {
 INSTANTIATE_TEST_SUITE_P(AllTasks, TaskTest, ::testing::ValuesIn(task_names()),
                          [](const auto& p) { return p.param; });
 
+// DemoOptions::perturb_m on open_drawer: the approach moves (within the bound, the same way for the
+// same seed), and the demo still grasps the handle where the plain demo does and opens the drawer
+TEST(DemoTest, APerturbedApproachStillEndsOnTheHandle) {
+  TaskEnv env(find_task("open_drawer"), panda());
+  DemoOptions perturbed;
+  perturbed.perturb_m = 0.03;
+  int compared = 0;
+  for (int i = 0; i < 6; ++i) {
+    const int v = i % 3;
+    const Seed seed{static_cast<std::uint64_t>(200 + i)};
+    const auto plain = record_demo(env, v, seed);
+    const auto moved = record_demo(env, v, seed, perturbed);
+    ASSERT_TRUE(plain && moved) << "demo " << i;
+    ASSERT_EQ(plain->tries, 1);
+    if (moved->tries != 1) continue;  // another try is another scene
+    ASSERT_EQ(plain->keyframe_actions.size(), 3U);
+    ASSERT_EQ(moved->keyframe_actions.size(), 3U) << "demo " << i;
+    const sim::Vec3 d = moved->keyframe_actions[0].position - plain->keyframe_actions[0].position;
+    EXPECT_GT(d.norm(), 0.002) << "demo " << i << ": the approach moved";
+    EXPECT_LE(d.cwiseAbs().maxCoeff(), 0.03 + 0.005) << "demo " << i << ": within the bound";
+    EXPECT_LT((moved->keyframe_actions[1].position - plain->keyframe_actions[1].position).norm(), 0.01)
+        << "demo " << i << ": the grasp is where it was";
+    const auto again = record_demo(env, v, seed, perturbed);
+    ASSERT_TRUE(again);
+    EXPECT_EQ(again->keyframe_actions[0].position, moved->keyframe_actions[0].position);
+    ++compared;
+  }
+  EXPECT_GE(compared, 5) << "perturbed demos that succeeded on their first try";
+}
+
 }  // namespace
 }  // namespace tudp::tasks
