@@ -50,8 +50,11 @@ void write_depth_png(const std::filesystem::path& path, int size, const std::vec
   TUDP_DEMAND(depth_m.size() == static_cast<size_t>(size * size), "depth buffer size");
   cv::Mat m(size, size, CV_16UC1);
   for (int i = 0; i < size * size; ++i) {
+    // nothing hit (0): the renderer gives such pixels the far plane less a float's rounding
+    // (4499.99x mm), which would round to the far plane itself
     const double d = depth_m[static_cast<size_t>(i)];
-    const double mm = (d >= far_m || !std::isfinite(d)) ? 0.0 : std::round(d * 1000.0);
+    double mm = std::isfinite(d) ? std::round(d * 1000.0) : 0.0;
+    if (mm >= std::round(far_m * 1000.0)) mm = 0.0;
     m.at<std::uint16_t>(i / size, i % size) = static_cast<std::uint16_t>(std::clamp(mm, 0.0, 65535.0));
   }
   write_png(path, m);

@@ -72,6 +72,15 @@ TEST(DatasetTest, OneAndTwoWorkersWriteTheSameBytes) {
     const ObservationImages im = load_observation(e, 0);
     ASSERT_EQ(im.cameras.size(), 2U);
     EXPECT_EQ(im.cameras[0].rgb.size(), 64U * 64 * 3);
+    // depth 0 where nothing was hit, as README says, and never the far plane itself
+    const double far = e.observations[0].cameras[0].far_m;
+    int nothing = 0, at_far = 0;
+    for (const float d : im.cameras[0].depth) {
+      nothing += d == 0.0F ? 1 : 0;
+      at_far += d >= far - 0.001 ? 1 : 0;
+    }
+    EXPECT_GT(nothing, 0) << task << ": the front camera sees past the table";
+    EXPECT_EQ(at_far, 0) << task << ": pixels at the far plane (" << far << " m)";
   }
   // a rerun finds everything complete and writes nothing
   const GenerateReport again = generate_demos(small(a, 2));
