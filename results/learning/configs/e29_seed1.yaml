@@ -1,5 +1,0 @@
-# E29: E26 (E10's settings, past poses as in a rollout) trained for 2,000 steps, training seed 1
-model: {position_readout: anchored, equivariant: true, rotary_wavelengths: [2.0, 0.1], anchor_stride: 4, geometry: normals, anchor_features: true}
-ddpm: {prediction: sample}
-train: {seed: 1, steps: 2000, batch: 32, lr: 0.001, probe_every: 500, checkpoint_every: 1000, shift_m: 0.1, yaw_deg: 20}
-tudp: {phase1_fraction: 0.2, iterations: 10}
