@@ -123,6 +123,7 @@ void each_field(S& m, F&& f) {
   f("anchor_stride", m.anchor_stride);
   f("geometry", m.geometry);
   f("history_anchors", m.history_anchors);
+  f("history_order", m.history_order);
   f("anchor_features", m.anchor_features);
   f("anchor_window", m.anchor_window);
   f("anchor_votes", m.anchor_votes);
@@ -183,7 +184,9 @@ void each_field(S& t, F&& f) {
   f("per_phase", t.per_phase);
   f("shift_m", t.shift_m);
   f("yaw_deg", t.yaw_deg);
+  f("history_noise_m", t.history_noise_m);
   f("paraphrases", t.paraphrases);
+  f("ema", t.ema);
   f("checkpoint_every", t.checkpoint_every);
   f("log_every", t.log_every);
   f("probe_every", t.probe_every);
@@ -344,6 +347,9 @@ void validate(const PolicyConfig& c, const std::string& source) {
        "train.schedule must be cosine or constant");
   need(c.train.shift_m >= 0 && c.train.yaw_deg >= 0 && c.train.yaw_deg <= 180,
        "train: shift_m >= 0 and yaw_deg in [0, 180]");
+  need(c.train.history_noise_m >= 0 && c.train.history_noise_m <= 0.5,
+       "train.history_noise_m must be in [0, 0.5] (metres)");
+  need(c.train.ema >= 0 && c.train.ema < 1, "train.ema must be in [0, 1) (0 = off)");
   need(c.train.device == "auto" || c.train.device == "cpu" || c.train.device == "cuda",
        "train.device must be auto, cpu or cuda");
 }

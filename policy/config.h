@@ -76,6 +76,11 @@ struct ModelConfig {
   // Whether the past keyframe poses are anchors besides the scene points. The start pose is the same
   // in every episode, so it is a fixed point the readout can add a memorised offset to
   bool history_anchors = true;
+  // Whether each past pose's token carries its place in the window (a learned embedding per slot,
+  // the last = the pose the hand is at now). Without it the past poses are a set of linear
+  // embeddings of their height, rotation and gripper (x and y too when not equivariant), and which of
+  // them is the present, the approach just reached or the grasp just closed, is left to be inferred
+  bool history_order = false;
   // Whether the readout reads what it chose: the attention-weighted mean of the anchors' features is
   // added (through a linear layer) to the query before the offset, rotation and gripper heads, so
   // that the rotation can follow the chosen surface (which way the chest faces) rather than be
@@ -211,9 +216,21 @@ struct TrainConfig {
   // base by up to +-yaw_deg (the images' colours stay; the points move). 0 = off
   double shift_m = 0.0;
   double yaw_deg = 0.0;
+  // augmentation of proprioception: each step moves every past pose's position (the current one
+  // included) by its own offset, uniform in +-history_noise_m on each axis (metres); the images and
+  // the target stay. A policy that places its next action from where the hand is (a fixed offset from
+  // its last pose) is then off by that noise, and one that places it from the scene is not: in a
+  // rollout the hand is where the policy's own last action put it, not where a demo's was (our
+  // choice; 0 = off)
+  double history_noise_m = 0.0;
   // each step draws each sample's instruction among its episode's paraphrases (else the one fixed when
   // the dataset was read)
   bool paraphrases = false;
+  // The exponential moving average of the weights that checkpoints, probes and inference use (0 = off,
+  // the weights of the last step): after each step avg = d avg + (1 - d) w, with d = min(ema,
+  // (1 + k) / (10 + k)) at step k, so that the first steps do not keep the initial weights. Diffusion
+  // Policy and DDPM evaluate such an average; the training weights are kept beside it for a resume
+  double ema = 0.0;
   int checkpoint_every = 500;
   int log_every = 10;
   // every this many steps (and at the end) training predicts its validation samples and up to

@@ -6,13 +6,19 @@
 
 namespace tudp::policy {
 
-std::array<float, 9> normalize_pose(const sim::Pose& X, const ModelConfig& c) {
-  std::array<float, 9> y{};
-  const sim::Vec3 p = X.translation();
+std::array<float, 3> normalize_position(const sim::Vec3& p, const ModelConfig& c) {
+  std::array<float, 3> y{};
   for (int i = 0; i < 3; ++i) {
     y[static_cast<size_t>(i)] =
         static_cast<float>(2.0 * (p[i] - c.workspace_lo[i]) / (c.workspace_hi[i] - c.workspace_lo[i]) - 1.0);
   }
+  return y;
+}
+
+std::array<float, 9> normalize_pose(const sim::Pose& X, const ModelConfig& c) {
+  std::array<float, 9> y{};
+  const auto p = normalize_position(X.translation(), c);
+  std::copy(p.begin(), p.end(), y.begin());
   const sim::Mat3 R = X.linear();
   for (int i = 0; i < 3; ++i) {
     y[static_cast<size_t>(3 + i)] = static_cast<float>(R(i, 0));

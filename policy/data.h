@@ -15,6 +15,8 @@
 
 namespace tudp::policy {
 
+// a world position (m) in the workspace's [-1, 1] units
+std::array<float, 3> normalize_position(const sim::Vec3& p_W, const ModelConfig& c);
 std::array<float, 9> normalize_pose(const sim::Pose& X_WT, const ModelConfig& c);
 sim::Pose denormalize_pose(const float* y, const ModelConfig& c);
 // the action from a normalised pose and the gripper logits (open, ignore collisions)

@@ -183,6 +183,8 @@ EncoderImpl::EncoderImpl(const ModelConfig& c, int vocabulary_size)
   proprio = register_module("proprio", torch::nn::Linear(10, w));
   if (anchor_stride == 4)
     fine = register_module("fine", torch::nn::Conv2d(torch::nn::Conv2dOptions(32, w, 1)));
+  // last, so that without it every other parameter starts as before
+  if (c.history_order) history_slot = register_parameter("history_slot", torch::randn({c.history, w}) * 0.02);
 }
 
 Encoded EncoderImpl::forward(const Batch& b) {
@@ -221,7 +223,8 @@ Encoded EncoderImpl::forward(const Batch& b) {
   e.scene_pos = points(8);
   e.scene_rotary = rotary_tables(e.scene_pos, head_width, wavelengths);
   const torch::Tensor lang = words(b.words) + word_pos.unsqueeze(0);
-  const torch::Tensor hist = proprio(without_xy(b.history, equivariant));
+  torch::Tensor hist = proprio(without_xy(b.history, equivariant));
+  if (history_slot.defined()) hist = hist + history_slot.narrow(0, 0, b.history.size(1)).unsqueeze(0);
   e.context = torch::cat({lang, hist}, 1);
   e.context_pad = torch::cat(
       {b.words.eq(0), torch::zeros({B, b.history.size(1)}, b.words.options().dtype(torch::kBool))}, 1);

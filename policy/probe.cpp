@@ -90,6 +90,7 @@ std::vector<PolicyOutput> predict_samples(const std::filesystem::path& checkpoin
   prepare_cpu_runtime(c.train.threads);
   Trainer trainer(c, vocabulary.size(), choose_device(c.train.device));
   trainer.load(checkpoint);
+  trainer.swap_average();  // the weights inference uses (train.ema)
   std::vector<const Observation*> obs;
   for (const Sample& s : samples) {
     check_observation(s.observation, c.model.cameras, c.model.image_size);

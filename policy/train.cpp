@@ -33,9 +33,7 @@ nn::Batch whole_dataset(const std::vector<Sample>& samples, const Vocabulary& v,
   nn::Batch b = make_batch(obs, targets, v, c);
   for (size_t i = 0; i < samples.size(); ++i) {
     if (!samples[i].focus) continue;
-    sim::Pose X = sim::Pose::Identity();
-    X.translation() = *samples[i].focus;
-    const auto y = normalize_pose(X, c);
+    const auto y = normalize_position(*samples[i].focus, c);
     for (int d = 0; d < 3; ++d) b.focus[static_cast<int64_t>(i)][d] = y[static_cast<size_t>(d)];
     b.has_focus[static_cast<int64_t>(i)] = 1.0F;
   }
@@ -177,6 +175,7 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   TrainReport report;
   auto run_probe = [&](int done) {
     const LoadOptions load;
+    const AveragedWeights averaged(trainer);  // what a checkpoint of this step would predict
     auto one = [&](const std::vector<Sample>& set, const nn::Batch& batch, const char* split) {
       const auto predicted = predict_rows(trainer, config, batch, load, config.train.seed, 64);
       const auto errors = keyframe_errors(set, predicted);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 
 #include "policy/algorithms.h"
@@ -41,6 +42,29 @@ Trainer::Trainer(const PolicyConfig& config, int vocabulary_size, torch::Device 
   }
   opt_ = std::make_unique<torch::optim::AdamW>(
       params, torch::optim::AdamWOptions(config.train.lr).weight_decay(config.train.weight_decay));
+  params_ = params;
+  if (config.train.ema > 0) {
+    torch::NoGradGuard g;
+    for (const auto& p : params_) average_.push_back(p.detach().clone());
+  }
+}
+
+namespace {
+// the key of the average's i-th tensor in a checkpoint
+std::string average_key(size_t i) {
+  char key[32];
+  std::snprintf(key, sizeof key, "p%zu", i);
+  return key;
+}
+}  // namespace
+
+void Trainer::swap_average() {
+  torch::NoGradGuard g;
+  for (size_t i = 0; i < average_.size(); ++i) {
+    const torch::Tensor w = params_[i].detach().clone();
+    params_[i].detach().copy_(average_[i]);
+    average_[i].copy_(w);
+  }
 }
 
 double Trainer::lr_at(int step) const {
@@ -63,9 +87,19 @@ double Trainer::lr_at(int step) const {
 
 void augment_batch(nn::Batch& b, const PolicyConfig& c, at::Generator& gen) {
   const TrainConfig& t = c.train;
+  const auto opts = torch::TensorOptions().dtype(torch::kFloat32);
+  if (t.history_noise_m > 0) {
+    // every past pose's position by its own offset, in normalised units per axis
+    const sim::Vec3 half = (c.model.workspace_hi - c.model.workspace_lo) / 2;
+    const torch::Tensor scale =
+        torch::tensor({t.history_noise_m / half.x(), t.history_noise_m / half.y(), t.history_noise_m / half.z()},
+                      opts);
+    const torch::Tensor u = torch::rand({b.history.size(0), b.history.size(1), 3}, gen, opts) * 2 - 1;
+    b.history = b.history.clone();
+    b.history.narrow(-1, 0, 3).add_(u * scale);
+  }
   if (t.shift_m <= 0 && t.yaw_deg <= 0) return;
   const int64_t B = b.image.size(0);
-  const auto opts = torch::TensorOptions().dtype(torch::kFloat32);
   const torch::Tensor shift = (torch::rand({B, 2}, gen, opts) * 2 - 1) * t.shift_m;
   const torch::Tensor yaw = (torch::rand({B}, gen, opts) * 2 - 1) * sim::deg_to_rad(t.yaw_deg);
   const sim::Vec3 lo = c.model.workspace_lo, hi = c.model.workspace_hi;
@@ -104,6 +138,105 @@ void augment_batch(nn::Batch& b, const PolicyConfig& c, at::Generator& gen) {
   if (b.focus.defined()) b.focus = turn_points(b.focus.unsqueeze(1)).squeeze(1);
 }
 
+namespace {
+// the gripper's two BCE terms (open, ignore collisions) of every noisy action of a row
+torch::Tensor gripper_loss(const torch::Tensor& grip, const nn::Batch& b) {
+  const torch::Tensor open = b.open.unsqueeze(1).expand_as(grip.select(2, 0));
+  const torch::Tensor collide = b.collide.unsqueeze(1).expand_as(grip.select(2, 1));
+  return torch::binary_cross_entropy_with_logits(grip.select(2, 0), open) +
+         torch::binary_cross_entropy_with_logits(grip.select(2, 1), collide);
+}
+}  // namespace
+
+torch::Tensor Trainer::anchor_term(const torch::Tensor& logits, const nn::Encoded& e, const nn::Batch& b) const {
+  if (!logits.defined() || c_.model.anchor_loss <= 0) return {};
+  // ModelConfig::anchor_target: every row towards its label's position, or the rows with a focus
+  // towards it
+  const torch::Tensor ce = c_.model.anchor_target == "interaction"
+                               ? nn::anchor_loss(logits, e, b.focus, c_.model.anchor_tau, b.has_focus)
+                               : nn::anchor_loss(logits, e, b.target.narrow(1, 0, 3), c_.model.anchor_tau);
+  return c_.model.anchor_loss * ce;
+}
+
+torch::Tensor Trainer::tudp_loss(const nn::Batch& b, int step, at::Generator& gen, StepLosses& out) {
+  tudp_net->train();
+  const TudpConfig& t = c_.tudp;
+  const int M = t.noisy_per_observation;
+  const bool phase1 = step < phase1_;
+  out.phase = phase1 ? 1 : 2;
+  nn::Encoded e;
+  if (!phase1 && !t.finetune_encoder && t.action_wise) {
+    torch::NoGradGuard g;
+    e = tudp_net->encoder(b);
+  } else {
+    e = tudp_net->encoder(b);
+  }
+  if (phase1) {
+    const torch::Tensor y = alg::noisy_actions(b.target.cpu(), M, t, gen).to(device_);
+    const torch::Tensor y_hat = b.target.unsqueeze(1).expand_as(y);
+    const torch::Tensor loss = alg::score_loss(tudp_net->score_logits(e, y), alg::score_label(y, y_hat, t), t).mean();
+    out.score = loss.item<double>();
+    return loss;
+  }
+  TudpConfig plain = t;  // phase 2's share of near samples
+  plain.near_fraction = t.field_near_fraction;
+  torch::Tensor y = alg::noisy_actions(b.target.cpu(), M, plain, gen);
+  const int starts = static_cast<int>(std::lround(t.start_fraction * M));
+  if (starts > 0) {
+    // the last of each row from the inference start distribution
+    const int64_t B = y.size(0);
+    const torch::Tensor y0 = t.init_normal ? torch::randn({B, starts, nn::kActionDim}, gen)
+                                           : torch::rand({B, starts, nn::kActionDim}, gen) * 2 - 1;
+    y.narrow(1, M - starts, starts).copy_(y0);
+  }
+  y = y.to(device_);
+  const torch::Tensor y_hat = b.target.unsqueeze(1).expand_as(y);
+  torch::Tensor lambda = torch::ones(y.sizes().slice(0, 2), y.options());
+  if (t.action_wise) {
+    torch::NoGradGuard g;
+    lambda = alg::action_weight(torch::sigmoid(tudp_net->score_logits(e, y)), y, y_hat, t);
+  }
+  torch::Tensor logits;
+  const auto [raw, grip] = tudp_net->field(e, y, &logits);
+  const torch::Tensor eps = alg::field_from_output(y, raw, t);
+  torch::Tensor noise =
+      alg::noise_loss(eps, lambda.unsqueeze(-1) * alg::conditional_field(y, y_hat, t), t).mean();
+  if (const torch::Tensor a = anchor_term(logits, e, b); a.defined()) noise = noise + a;
+  if (t.target_loss > 0) {
+    // the field's point itself against the label, the position weighted 3 : 1
+    noise = noise + t.target_loss * alg::position_weighted(raw - y_hat, 3.0).abs().sum(-1).mean();
+  }
+  const torch::Tensor g = gripper_loss(grip, b);
+  out.noise = noise.item<double>();
+  out.gripper = g.item<double>();
+  return noise + t.w_open * g;
+}
+
+torch::Tensor Trainer::ddpm_loss(const nn::Batch& b, at::Generator& gen, StepLosses& out) {
+  ddpm_net->train();
+  const DdpmConfig& d = c_.ddpm;
+  const int M = d.noisy_per_observation;
+  const int64_t B = b.target.size(0);
+  out.phase = 0;
+  const nn::Encoded e = ddpm_net->encoder(b);
+  const torch::Tensor ts = torch::randint(0, d.train_timesteps, {B, M}, gen, torch::kLong).to(device_);
+  const torch::Tensor n = torch::randn({B, M, nn::kActionDim}, gen).to(device_);
+  const torch::Tensor x0 = b.target.unsqueeze(1).expand({B, M, nn::kActionDim});
+  const torch::Tensor xt = alg::q_sample(x0, ts, n, table);
+  torch::Tensor logits;
+  const auto [pred, grip] = ddpm_net->forward(e, xt, ts, &logits);
+  // the L1 loss on what the network predicts: the noise, or the sample x0
+  const torch::Tensor truth = d.prediction == "sample" ? x0 : n;
+  const torch::Tensor pos = (pred.narrow(2, 0, 3) - truth.narrow(2, 0, 3)).abs().mean();
+  const torch::Tensor rot = (pred.narrow(2, 3, 6) - truth.narrow(2, 3, 6)).abs().mean();
+  torch::Tensor noise = d.position_weight * pos + d.rotation_weight * rot;
+  if (const torch::Tensor a = anchor_term(logits, e, b); a.defined()) noise = noise + a;
+  const torch::Tensor g = gripper_loss(grip, b);
+  out.noise = noise.item<double>();
+  out.gripper = g.item<double>();
+  return noise + d.w_open * g;
+}
+
 StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int step) {
   const double lr = lr_at(step);
   for (auto& group : opt_->param_groups()) static_cast<torch::optim::AdamWOptions&>(group.options()).lr(lr);
@@ -123,100 +256,8 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
     augment_batch(b, c_, aug);
   }
   b = b.to(device_);
-  // the anchor supervision (ModelConfig::anchor_target): every row towards its label's position, or
-  // the rows with a focus towards it
-  const bool interaction = c_.model.anchor_target == "interaction";
-  auto anchor_loss = [&](const torch::Tensor& logits, const nn::Encoded& e) {
-    return interaction ? nn::anchor_loss(logits, e, b.focus, c_.model.anchor_tau, b.has_focus)
-                       : nn::anchor_loss(logits, e, b.target.narrow(1, 0, 3), c_.model.anchor_tau);
-  };
-  const torch::Tensor open = b.open.unsqueeze(1), collide = b.collide.unsqueeze(1);
   StepLosses out;
-  torch::Tensor loss;
-  if (tudp_net) {
-    tudp_net->train();
-    const TudpConfig& t = c_.tudp;
-    const int M = t.noisy_per_observation;
-    const bool phase1 = step < phase1_;
-    out.phase = phase1 ? 1 : 2;
-    nn::Encoded e;
-    if (!phase1 && !t.finetune_encoder && t.action_wise) {
-      torch::NoGradGuard g;
-      e = tudp_net->encoder(b);
-    } else {
-      e = tudp_net->encoder(b);
-    }
-    if (phase1) {
-      const torch::Tensor y = alg::noisy_actions(b.target.cpu(), M, t, gen).to(device_);
-      const torch::Tensor y_hat = b.target.unsqueeze(1).expand_as(y);
-      loss = alg::score_loss(tudp_net->score_logits(e, y), alg::score_label(y, y_hat, t), t).mean();
-      out.score = loss.item<double>();
-    } else {
-      TudpConfig plain = t;  // phase 2's share of near samples
-      plain.near_fraction = t.field_near_fraction;
-      torch::Tensor y = alg::noisy_actions(b.target.cpu(), M, plain, gen);
-      const int starts = static_cast<int>(std::lround(t.start_fraction * M));
-      if (starts > 0) {
-        // the last of each row from the inference start distribution
-        const int64_t B = y.size(0);
-        const torch::Tensor y0 = t.init_normal ? torch::randn({B, starts, nn::kActionDim}, gen)
-                                               : torch::rand({B, starts, nn::kActionDim}, gen) * 2 - 1;
-        y.narrow(1, M - starts, starts).copy_(y0);
-      }
-      y = y.to(device_);
-      const torch::Tensor y_hat = b.target.unsqueeze(1).expand_as(y);
-      torch::Tensor lambda = torch::ones(y.sizes().slice(0, 2), y.options());
-      if (t.action_wise) {
-        torch::NoGradGuard g;
-        lambda = alg::action_weight(torch::sigmoid(tudp_net->score_logits(e, y)), y, y_hat, t);
-      }
-      torch::Tensor logits;
-      const auto [raw, grip] = tudp_net->field(e, y, &logits);
-      const torch::Tensor eps = alg::field_from_output(y, raw, t);
-      torch::Tensor noise =
-          alg::noise_loss(eps, lambda.unsqueeze(-1) * alg::conditional_field(y, y_hat, t), t).mean();
-      if (logits.defined() && c_.model.anchor_loss > 0) {
-        noise = noise + c_.model.anchor_loss * anchor_loss(logits, e);
-      }
-      if (t.target_loss > 0) {
-        // the field's point itself against the label, the position weighted 3 : 1
-        noise = noise + t.target_loss * alg::position_weighted(raw - y_hat, 3.0).abs().sum(-1).mean();
-      }
-      const torch::Tensor g =
-          torch::binary_cross_entropy_with_logits(grip.select(2, 0), open.expand_as(grip.select(2, 0))) +
-          torch::binary_cross_entropy_with_logits(grip.select(2, 1), collide.expand_as(grip.select(2, 1)));
-      loss = noise + t.w_open * g;
-      out.noise = noise.item<double>();
-      out.gripper = g.item<double>();
-    }
-  } else {
-    ddpm_net->train();
-    const DdpmConfig& d = c_.ddpm;
-    const int M = d.noisy_per_observation;
-    const int64_t B = b.target.size(0);
-    out.phase = 0;
-    const nn::Encoded e = ddpm_net->encoder(b);
-    const torch::Tensor ts = torch::randint(0, d.train_timesteps, {B, M}, gen, torch::kLong).to(device_);
-    const torch::Tensor n = torch::randn({B, M, nn::kActionDim}, gen).to(device_);
-    const torch::Tensor x0 = b.target.unsqueeze(1).expand({B, M, nn::kActionDim});
-    const torch::Tensor xt = alg::q_sample(x0, ts, n, table);
-    torch::Tensor logits;
-    const auto [pred, grip] = ddpm_net->forward(e, xt, ts, &logits);
-    // the L1 loss on what the network predicts: the noise, or the sample x0
-    const torch::Tensor truth = d.prediction == "sample" ? x0 : n;
-    const torch::Tensor pos = (pred.narrow(2, 0, 3) - truth.narrow(2, 0, 3)).abs().mean();
-    const torch::Tensor rot = (pred.narrow(2, 3, 6) - truth.narrow(2, 3, 6)).abs().mean();
-    const torch::Tensor g =
-        torch::binary_cross_entropy_with_logits(grip.select(2, 0), open.expand_as(grip.select(2, 0))) +
-        torch::binary_cross_entropy_with_logits(grip.select(2, 1), collide.expand_as(grip.select(2, 1)));
-    torch::Tensor noise = d.position_weight * pos + d.rotation_weight * rot;
-    if (logits.defined() && c_.model.anchor_loss > 0) {
-      noise = noise + c_.model.anchor_loss * anchor_loss(logits, e);
-    }
-    loss = noise + d.w_open * g;
-    out.noise = noise.item<double>();
-    out.gripper = g.item<double>();
-  }
+  const torch::Tensor loss = tudp_net ? tudp_loss(b, step, gen, out) : ddpm_loss(b, gen, out);
   // gradients are dropped, not zeroed: a frozen branch (the score branch in phase 2) must not move by
   // the optimiser's momentum or weight decay, and a resumed run must see the same as an unbroken one
   for (auto& group : opt_->param_groups()) {
@@ -224,16 +265,27 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
   }
   loss.backward();
   opt_->step();
+  if (!average_.empty()) {
+    torch::NoGradGuard g;
+    const double d = std::min(c_.train.ema, (1.0 + step) / (10.0 + step));
+    for (size_t i = 0; i < average_.size(); ++i) average_[i].mul_(d).add_(params_[i].detach(), 1.0 - d);
+  }
   out.total = loss.item<double>();
   return out;
 }
 
-void Trainer::save(const fs::path& path, int step, const Vocabulary& vocabulary) const {
-  torch::serialize::OutputArchive archive, model, optim;
+void Trainer::save(const fs::path& path, int step, const Vocabulary& vocabulary) {
+  torch::serialize::OutputArchive archive, model, average, optim;
   if (tudp_net) {
     tudp_net->save(model);
   } else {
     ddpm_net->save(model);
+  }
+  if (!average_.empty()) {
+    // an archive keeps the tensors it is given, not their values, so the average goes in as its own
+    // tensors, in the order of the network's parameters
+    for (size_t i = 0; i < average_.size(); ++i) average.write(average_key(i), average_[i]);
+    archive.write("average", average);
   }
   opt_->save(optim);
   archive.write("model", model);
@@ -296,6 +348,7 @@ json checkpoint_config(const json& meta) {
   default_to("tudp", "target_loss", 0.0);
   default_to("tudp", "clip_sample", false);
   default_to("model", "anchor_target", "keyframe");
+  default_to("model", "history_order", false);
   return c;
 }
 
@@ -320,7 +373,7 @@ json Trainer::load(const fs::path& path) {
                        "', expected '" + ours + "'");
     }
   }
-  torch::serialize::InputArchive archive, model, optim;
+  torch::serialize::InputArchive archive, model, average, optim;
   archive.load_from(path.string(), device_);
   archive.read("model", model);
   archive.read("optimizer", optim);
@@ -329,6 +382,20 @@ json Trainer::load(const fs::path& path) {
       tudp_net->load(model);
     } else {
       ddpm_net->load(model);
+    }
+    if (!average_.empty()) {
+      // a checkpoint of a run without the average has none: then it starts from the weights
+      torch::NoGradGuard g;
+      const bool kept = archive.try_read("average", average);
+      for (size_t i = 0; i < average_.size(); ++i) {
+        if (kept) {
+          torch::Tensor t;
+          average.read(average_key(i), t);
+          average_[i].copy_(t);
+        } else {
+          average_[i].copy_(params_[i].detach());
+        }
+      }
     }
     opt_->load(optim);
   } catch (const c10::Error& e) {

@@ -35,9 +35,15 @@ class Trainer {
   // the learning rate of step `step` (TrainConfig's schedule)
   double lr_at(int step) const;
 
-  void save(const std::filesystem::path& path, int step, const Vocabulary& vocabulary) const;
-  // restores model and optimizer; returns the meta JSON (throws InputError naming the file)
+  // "model" holds the training weights and, with train.ema, "average" their average (p0, p1, ... in
+  // the order of the network's parameters), which inference and probes use
+  void save(const std::filesystem::path& path, int step, const Vocabulary& vocabulary);
+  // restores the training state (the network's weights, their average and the optimizer); returns
+  // the meta JSON (throws InputError naming the file)
   nlohmann::json load(const std::filesystem::path& path);
+  // With train.ema, exchanges the network's weights with their average in place (a second call
+  // undoes it); without it, nothing
+  void swap_average();
 
   nn::TudpNet tudp_net{nullptr};
   nn::DdpmNet ddpm_net{nullptr};
@@ -48,6 +54,25 @@ class Trainer {
   torch::Device device_;
   std::unique_ptr<torch::optim::AdamW> opt_;
   int phase1_ = 0;
+  // each method's loss of a step (filling `out`'s parts)
+  torch::Tensor tudp_loss(const nn::Batch& b, int step, at::Generator& gen, StepLosses& out);
+  torch::Tensor ddpm_loss(const nn::Batch& b, at::Generator& gen, StepLosses& out);
+  // the anchor supervision's term (model.anchor_loss), undefined when off
+  torch::Tensor anchor_term(const torch::Tensor& logits, const nn::Encoded& e, const nn::Batch& b) const;
+  std::vector<torch::Tensor> params_;   // the network's
+  std::vector<torch::Tensor> average_;  // their moving average (train.ema), else empty
+};
+
+// The averaged weights in the trainer's network for this object's lifetime (train.ema)
+class AveragedWeights {
+ public:
+  explicit AveragedWeights(Trainer& t) : t_(t) { t_.swap_average(); }
+  ~AveragedWeights() { t_.swap_average(); }
+  AveragedWeights(const AveragedWeights&) = delete;
+  AveragedWeights& operator=(const AveragedWeights&) = delete;
+
+ private:
+  Trainer& t_;
 };
 
 // Reads a checkpoint's meta without building the model; InputError naming the file when it is

@@ -11,7 +11,9 @@ target_compile_definitions(tudp-bench PRIVATE TUDP_ASSETS_DIR="${PROJECT_SOURCE_
 set_target_properties(tudp-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # the presets, embedded so that `run` needs no file beside the binary
 file(READ ${PROJECT_SOURCE_DIR}/eval/presets/quick.yaml TUDP_PRESET_QUICK)
+file(READ ${PROJECT_SOURCE_DIR}/eval/presets/standard.yaml TUDP_PRESET_STANDARD)
 file(READ ${PROJECT_SOURCE_DIR}/eval/presets/paper.yaml TUDP_PRESET_PAPER)
 configure_file(${PROJECT_SOURCE_DIR}/tools/presets.h.in ${PROJECT_BINARY_DIR}/generated/presets.h @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
-             ${PROJECT_SOURCE_DIR}/eval/presets/quick.yaml ${PROJECT_SOURCE_DIR}/eval/presets/paper.yaml)
+             ${PROJECT_SOURCE_DIR}/eval/presets/quick.yaml ${PROJECT_SOURCE_DIR}/eval/presets/standard.yaml
+             ${PROJECT_SOURCE_DIR}/eval/presets/paper.yaml)

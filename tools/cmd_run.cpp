@@ -40,9 +40,10 @@ double seconds_since(Clock::time_point t) {
 // a preset by name (the embedded copies of eval/presets/) or a plan file
 eval::Plan load_named_plan(const std::string& name) {
   if (name == "quick") return eval::parse_plan(presets::kQuick, "'quick'");
+  if (name == "standard") return eval::parse_plan(presets::kStandard, "'standard'");
   if (name == "paper") return eval::parse_plan(presets::kPaper, "'paper'");
   if (!fs::exists(name))
-    throw InputError("preset '" + name + "' is neither quick, paper nor an existing YAML plan file");
+    throw InputError("preset '" + name + "' is neither quick, standard, paper nor an existing YAML plan file");
   return eval::load_plan_file(name);
 }
 
@@ -247,7 +248,8 @@ void add_run_command(CLI::App& app, Action& action) {
   auto report = std::make_shared<std::string>();
   auto quiet = std::make_shared<bool>(false);
   cmd->add_option("--preset", *preset,
-                  "quick (minutes on this machine), paper (the paper's protocol) or a plan file");
+                  "quick (30 minutes on 2 cores), standard (about 2 hours on 2 cores, resumable), paper (the "
+                  "paper's protocol) or a plan file");
   cmd->add_option("--out", *out, "run directory (default runs/PRESET)");
   cmd->add_option("--report", *report,
                   "where the report goes (default results/PRESET for quick and paper, else OUT/report)");
@@ -255,7 +257,7 @@ void add_run_command(CLI::App& app, Action& action) {
   cmd->callback([&action, preset, out, report, quiet] {
     action = [preset, out, report, quiet] {
       const eval::Plan plan = load_named_plan(*preset);
-      const bool named = *preset == "quick" || *preset == "paper";
+      const bool named = *preset == "quick" || *preset == "standard" || *preset == "paper";
       const fs::path dir = out->empty() ? fs::path("runs") / plan.name : fs::path(*out);
       const fs::path rep = !report->empty() ? fs::path(*report)
                            : named          ? fs::path("results") / plan.name

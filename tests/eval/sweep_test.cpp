@@ -7,9 +7,11 @@
 
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 
 #include "sim/error.h"
+#include "tasks/registry.h"
 
 namespace tudp::eval {
 namespace {
@@ -103,6 +105,27 @@ TEST(SweepTest, TheQuickPresetCoversEveryRegisteredTaskAndBothMethods) {
     EXPECT_EQ(e.tasks, p.tasks);
   }
   EXPECT_EQ(policies, (std::set<std::string>{"oracle", "random", "tudp", "ddpm"}));
+}
+
+TEST(SweepTest, TheStandardPresetHasBothMethodsTheComponentsAndTheIterationSweepOnEveryTask) {
+  const Plan p = load_plan_file(kSource / "eval" / "presets" / "standard.yaml");
+  EXPECT_EQ(p.tasks.size(), tasks::all_tasks().size());
+  EXPECT_EQ(p.eval_episodes, 25);
+  const Jobs jobs = expand(p);
+  // TUDP, the baseline, and TUDP without action-wise training and without the velocity limit
+  EXPECT_EQ(jobs.train.size(), 4u);
+  std::set<std::string> groups, policies;
+  std::map<std::string, std::set<int>> iterations;
+  for (const auto& e : jobs.eval) {
+    EXPECT_EQ(e.tasks, p.tasks);
+    groups.insert(e.group);
+    policies.insert(e.policy);
+    if (e.group == "iterations") iterations[e.policy].insert(e.iterations);
+  }
+  EXPECT_EQ(policies, (std::set<std::string>{"oracle", "random", "tudp", "ddpm"}));
+  EXPECT_TRUE(groups.count("components") && groups.count("iterations"));
+  EXPECT_EQ(iterations["tudp"], (std::set<int>{1, 2, 5, 10}));
+  EXPECT_EQ(iterations["ddpm"], (std::set<int>{1, 2, 5, 100}));
 }
 
 TEST(SweepTest, BadPlansAreRefusedNamingThePlanAndTheKey) {

@@ -87,10 +87,10 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   // the four sections in order, each with its fields, none twice
   ASSERT_EQ(j.size(), 4u);
   EXPECT_EQ(j.begin().key(), "ddpm");  // nlohmann's object keeps its keys sorted
-  EXPECT_EQ(j["model"].size(), 25u);
+  EXPECT_EQ(j["model"].size(), 26u);
   EXPECT_EQ(j["tudp"].size(), 23u);
   EXPECT_EQ(j["ddpm"].size(), 7u);
-  EXPECT_EQ(j["train"].size(), 19u);
+  EXPECT_EQ(j["train"].size(), 21u);
   const PolicyConfig back = config_from_json(j, "test");
   EXPECT_EQ(to_json(back), j);
   EXPECT_EQ(back.train.seed, c.train.seed);
@@ -116,16 +116,20 @@ TEST(ConfigJsonTest, AVectorOfTheWrongLengthIsNamed) {
 namespace tudp::policy {
 namespace {
 
+// validate refuses `c` with a message that contains `expected`
+void expect_refused(const PolicyConfig& c, const std::string& expected) {
+  try {
+    validate(c, "test");
+    ADD_FAILURE() << "taken, expected a refusal naming: " << expected;
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+  }
+}
+
 TEST(ConfigYamlTest, TheAnchorTargetIsOneOfTwo) {
   PolicyConfig c;
   c.model.anchor_target = "handle";
-  try {
-    validate(c, "test");
-    FAIL() << "taken";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("model.anchor_target must be keyframe or interaction"), std::string::npos)
-        << e.what();
-  }
+  expect_refused(c, "model.anchor_target must be keyframe or interaction");
 }
 
 TEST(ConfigYamlTest, ATargetLossNeedsTheTargetOutput) {
@@ -133,16 +137,22 @@ TEST(ConfigYamlTest, ATargetLossNeedsTheTargetOutput) {
   c.tudp.target_loss = 0.1;
   EXPECT_NO_THROW(validate(c, "test"));
   c.tudp.field_output = "direct";
-  try {
-    validate(c, "test");
-    FAIL() << "taken";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("tudp.target_loss needs tudp.field_output target"), std::string::npos)
-        << e.what();
-  }
+  expect_refused(c, "tudp.target_loss needs tudp.field_output target");
   c.tudp.target_loss = -1;
   c.tudp.field_output = "target";
   EXPECT_THROW(validate(c, "test"), InputError);
+}
+
+TEST(ConfigYamlTest, TheAverageAndTheProprioceptionNoiseAreBounded) {
+  PolicyConfig c;
+  c.train.ema = 0.999;
+  c.train.history_noise_m = 0.05;
+  EXPECT_NO_THROW(validate(c, "test"));
+  c.train.ema = 1.0;
+  expect_refused(c, "train.ema must be in [0, 1)");
+  c.train.ema = 0;
+  c.train.history_noise_m = -0.01;
+  expect_refused(c, "train.history_noise_m must be in [0, 0.5]");
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <map>
 
 #include "eval/observations.h"
+#include "policy/data.h"
 #include "policy/policy.h"
 #include "policy/probe.h"
 #include "policy/trainer.h"
@@ -268,6 +269,94 @@ TEST(TrainTest, SaveLoadGivesIdenticalOutputsAndResumeEqualsOneRun) {
     EXPECT_EQ(x, z) << method << ": the resumed run equals the uninterrupted one";
     EXPECT_NE(x, pa->act(o, Seed{43}).action.to_array()) << method << ": another seed, another draw";
   }
+}
+
+// the training samples as one batch, as train_policy holds them
+nn::Batch sample_batch(const std::vector<Sample>& data, const ModelConfig& c) {
+  std::vector<const Observation*> obs;
+  std::vector<const sim::Action*> targets;
+  for (const Sample& s : data) {
+    obs.push_back(&s.observation);
+    targets.push_back(&s.target);
+  }
+  return make_batch(obs, targets, eval::task_vocabulary(), c);
+}
+
+TEST(TrainTest, AugmentationMovesWhatItSaysAndNothingElse) {
+  const auto data = samples();
+  const PolicyConfig base = small_config("tudp", 1);
+  const nn::Batch b = sample_batch(data, base.model);
+  at::Generator gen = at::detail::createCPUGenerator(7);
+  {
+    // proprioception noise: every past position by at most history_noise_m per axis, nothing else
+    PolicyConfig c = base;
+    c.train.history_noise_m = 0.02;
+    nn::Batch a = b.index(torch::arange(b.image.size(0)));
+    augment_batch(a, c, gen);
+    const torch::Tensor moved = (a.history - b.history).abs();
+    const double bound = 0.02 / 0.5;  // normalised: the workspace is 1 m on each axis
+    EXPECT_LE(moved.narrow(-1, 0, 3).max().item<double>(), bound + 1e-6);
+    EXPECT_GT(moved.narrow(-1, 0, 3).mean().item<double>(), bound / 4) << "the noise is drawn, not zero";
+    EXPECT_EQ(moved.narrow(-1, 3, moved.size(-1) - 3).max().item<double>(), 0.0) << "rotations and gripper";
+    EXPECT_TRUE(torch::equal(a.target, b.target));
+    EXPECT_TRUE(torch::equal(a.image, b.image));
+  }
+  {
+    // a shift moves the scene's points, the past poses and the target of a row by one offset
+    PolicyConfig c = base;
+    c.train.shift_m = 0.1;
+    nn::Batch a = b.index(torch::arange(b.image.size(0)));
+    augment_batch(a, c, gen);
+    const torch::Tensor d = a.target.narrow(1, 0, 2) - b.target.narrow(1, 0, 2);  // [B, 2]
+    EXPECT_GT(d.abs().max().item<double>(), 0.01);
+    EXPECT_LE(d.abs().max().item<double>(), 0.1 / 0.5 + 1e-6);
+    const torch::Tensor dh = a.history.narrow(-1, 0, 2) - b.history.narrow(-1, 0, 2);  // [B, H, 2]
+    EXPECT_LT((dh - d.unsqueeze(1)).abs().max().item<double>(), 1e-5);
+    const torch::Tensor di = a.image.narrow(2, 3, 2) - b.image.narrow(2, 3, 2);  // [B, C, 2, S, S]
+    EXPECT_LT((di - d.view({d.size(0), 1, 2, 1, 1})).abs().max().item<double>(), 1e-5);
+    EXPECT_TRUE(torch::equal(a.history.narrow(-1, 2, 1), b.history.narrow(-1, 2, 1))) << "heights stay";
+  }
+}
+
+TEST(TrainTest, TheWeightsAverageIsWhatCheckpointsPredictAndAResumeKeepsIt) {
+  const auto data = samples();
+  const auto vocab = eval::task_vocabulary();
+  TrainOptions o;
+  o.progress = false;
+  o.out = scratch("ema_off");
+  const TrainReport plain = train_policy(data, vocab, small_config("tudp", 12), o);
+  PolicyConfig c = small_config("tudp", 12);
+  c.train.ema = 0.8;
+  o.out = scratch("ema_on");
+  const TrainReport averaged = train_policy(data, vocab, c, o);
+  // the average does not change training: its run's training weights are the plain run's
+  Trainer a(small_config("tudp", 12), vocab.size(), torch::kCPU), b(c, vocab.size(), torch::kCPU);
+  a.load(plain.checkpoint);
+  b.load(averaged.checkpoint);
+  const auto pa = a.tudp_net->parameters(), pb = b.tudp_net->parameters();
+  ASSERT_EQ(pa.size(), pb.size());
+  bool all_equal = true;
+  for (size_t i = 0; i < pa.size(); ++i) all_equal = all_equal && torch::equal(pa[i], pb[i]);
+  EXPECT_TRUE(all_equal) << "the training weights of both runs";
+  b.swap_average();
+  bool any_differs = false;
+  for (size_t i = 0; i < pa.size(); ++i) any_differs = any_differs || !torch::equal(pa[i], pb[i]);
+  EXPECT_TRUE(any_differs) << "the average is not the last weights";
+  // inference reads the average
+  const Observation& obs = data[3].observation;
+  const auto x = load_policy(plain.checkpoint)->act(obs, Seed{42}).action.to_array();
+  const auto y = load_policy(averaged.checkpoint)->act(obs, Seed{42}).action.to_array();
+  EXPECT_NE(x, y);
+  // a run stopped and resumed keeps the average it had
+  PolicyConfig parts = c;
+  parts.train.checkpoint_every = 3;
+  o.out = scratch("ema_parts");
+  o.stop_after = 7;
+  train_policy(data, vocab, parts, o);
+  o.stop_after = -1;
+  o.resume = true;
+  const TrainReport resumed = train_policy(data, vocab, parts, o);
+  EXPECT_EQ(load_policy(resumed.checkpoint)->act(obs, Seed{42}).action.to_array(), y);
 }
 
 TEST(TrainTest, BadInputIsRefusedWithTheShapes) {
