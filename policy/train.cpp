@@ -102,6 +102,72 @@ std::string losses_text(const StepLosses& l, double samples_per_s) {
   return buf;
 }
 
+// probe.csv's lines of one probe: a line per task of the split
+void append_probe_rows(std::ostream& csv, int step, const char* split, const std::vector<KeyframeErrors>& errors) {
+  for (const KeyframeErrors& e : errors) {
+    csv << step << "," << split << "," << e.task << "," << e.samples << "," << e.position_median_cm << ","
+        << e.position_p90_cm << "," << e.rotation_median_deg << "," << e.open_accuracy << "," << e.collide_accuracy
+        << "," << e.iterations_mean << "\n";
+  }
+  csv.flush();
+}
+
+// a logged step of the curve: its phase, loss and time
+struct Logged {
+  int phase;
+  double loss, ms;
+};
+
+// keeps the lines of curve.csv a checkpoint of step `start` has seen (steps logged after it will be
+// logged again) and returns them
+std::vector<Logged> keep_curve_until(const fs::path& curve_path, int start) {
+  std::vector<Logged> logged;
+  std::ifstream in(curve_path);
+  std::string line, kept;
+  for (bool header = true; std::getline(in, line); header = false) {
+    if (header) {
+      kept += line + "\n";
+      continue;
+    }
+    // step,phase,loss,score,noise,gripper,ms[,train_pos_cm,val_pos_cm]; the last two may be empty
+    std::vector<double> v;
+    std::stringstream fields(line);
+    try {
+      int k = 0;
+      for (std::string f; std::getline(fields, f, ','); ++k)
+        v.push_back(k >= 7 && f.empty() ? -1 : std::stod(f));
+      if (!line.empty() && line.back() == ',') v.push_back(-1);
+    } catch (const std::exception&) {
+      v.clear();
+    }
+    if (v.size() != 7 && v.size() != 9) {
+      throw InputError("'" + curve_path.string() + "' has a line that is not step,phase,loss,score,noise," +
+                       "gripper,ms[,train_pos_cm,val_pos_cm]: '" + line + "'");
+    }
+    if (v[0] > start) continue;
+    kept += line + "\n";
+    logged.push_back({static_cast<int>(v[1]), v[2], v[6]});
+  }
+  write_file_atomic(curve_path, kept);
+  return logged;
+}
+
+// the report's first and last loss: the means over the first and the last tenth of the logged
+// steps of the last phase
+void summarise_losses(const std::vector<Logged>& logged, TrainReport& report) {
+  std::vector<double> last_phase;
+  for (const Logged& l : logged) {
+    if (l.phase == logged.back().phase) last_phase.push_back(l.loss);
+  }
+  if (!last_phase.empty()) {
+    const size_t k = std::max<size_t>(1, last_phase.size() / 10);
+    for (size_t i = 0; i < k; ++i) {
+      report.first_loss += last_phase[i] / static_cast<double>(k);
+      report.last_loss += last_phase[last_phase.size() - 1 - i] / static_cast<double>(k);
+    }
+  }
+}
+
 }  // namespace
 
 TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& vocabulary,
@@ -115,44 +181,13 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
 
   Trainer trainer(config, vocabulary.size(), device);
   int start = 0;
-  struct Logged {
-    int phase;
-    double loss, ms;
-  };
   std::vector<Logged> logged;
   const fs::path last = options.out / "last.ckpt";
   const fs::path curve_path = options.out / "curve.csv";
   const fs::path probe_path = options.out / "probe.csv";
   if (options.resume && fs::exists(last)) {
     start = trainer.load(last).value("step", 0);
-    // the curve keeps what the checkpoint has seen; steps logged after it will be logged again
-    std::ifstream in(curve_path);
-    std::string line, kept;
-    for (bool header = true; std::getline(in, line); header = false) {
-      if (header) {
-        kept += line + "\n";
-        continue;
-      }
-      // step,phase,loss,score,noise,gripper,ms[,train_pos_cm,val_pos_cm]; the last two may be empty
-      std::vector<double> v;
-      std::stringstream fields(line);
-      try {
-        int k = 0;
-        for (std::string f; std::getline(fields, f, ','); ++k)
-          v.push_back(k >= 7 && f.empty() ? -1 : std::stod(f));
-        if (!line.empty() && line.back() == ',') v.push_back(-1);
-      } catch (const std::exception&) {
-        v.clear();
-      }
-      if (v.size() != 7 && v.size() != 9) {
-        throw InputError("'" + curve_path.string() + "' has a line that is not step,phase,loss,score,noise," +
-                         "gripper,ms[,train_pos_cm,val_pos_cm]: '" + line + "'");
-      }
-      if (v[0] > start) continue;
-      kept += line + "\n";
-      logged.push_back({static_cast<int>(v[1]), v[2], v[6]});
-    }
-    write_file_atomic(curve_path, kept);
+    logged = keep_curve_until(curve_path, start);
     truncate_csv(probe_path, start);
   } else {
     write_file_atomic(curve_path, "step,phase,loss,score,noise,gripper,ms,train_pos_cm,val_pos_cm\n");
@@ -179,12 +214,7 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
     auto one = [&](const std::vector<Sample>& set, const nn::Batch& batch, const char* split) {
       const auto predicted = predict_rows(trainer, config, batch, load, config.train.seed, 64);
       const auto errors = keyframe_errors(set, predicted);
-      for (const KeyframeErrors& e : errors) {
-        probe_csv << done << "," << split << "," << e.task << "," << e.samples << "," << e.position_median_cm
-                  << "," << e.position_p90_cm << "," << e.rotation_median_deg << "," << e.open_accuracy << ","
-                  << e.collide_accuracy << "," << e.iterations_mean << "\n";
-      }
-      probe_csv.flush();
+      append_probe_rows(probe_csv, done, split, errors);
       return errors;
     };
     report.train_errors = one(
@@ -235,17 +265,7 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   } else if (!logged.empty()) {
     for (const Logged& l : logged) report.ms_per_step += l.ms / static_cast<double>(logged.size());
   }
-  std::vector<double> last_phase;
-  for (const Logged& l : logged) {
-    if (l.phase == logged.back().phase) last_phase.push_back(l.loss);
-  }
-  if (!last_phase.empty()) {
-    const size_t k = std::max<size_t>(1, last_phase.size() / 10);
-    for (size_t i = 0; i < k; ++i) {
-      report.first_loss += last_phase[i] / static_cast<double>(k);
-      report.last_loss += last_phase[last_phase.size() - 1 - i] / static_cast<double>(k);
-    }
-  }
+  summarise_losses(logged, report);
   report.checkpoint = last;
   return report;
 }

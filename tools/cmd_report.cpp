@@ -1,11 +1,13 @@
 // `tudp-bench report RUN... --out DIR`: tables, plots, summary.json and index.html from episode records;
 // `tudp-bench compare BASE NEW`: per-task success differences with significance, exit code 3 on a
-// regression (eval/compare.h).
+// regression (eval/compare.h); `tudp-bench versus-expert RUN --expert RUN`: each step's action against
+// the scripted expert's (eval/versus_expert.h).
 #include <iostream>
 #include <memory>
 
 #include "eval/compare.h"
 #include "eval/report.h"
+#include "eval/versus_expert.h"
 #include "sim/error.h"
 #include "tools/commands.h"
 
@@ -49,6 +51,23 @@ int run_compare(const CompareArgs& a) {
   return r.regression() ? eval::kRegressionExitCode : 0;
 }
 
+struct VersusArgs {
+  std::string run, expert;
+  int steps = 3;
+  bool json = false;
+};
+
+int run_versus(const VersusArgs& a) {
+  const eval::VersusExpert v = eval::versus_expert(a.run, a.expert, a.steps);
+  for (const auto& w : v.warnings) std::cerr << "warning: " << w << "\n";
+  if (a.json) {
+    std::cout << eval::versus_expert_json(v).dump(2) << "\n";
+  } else {
+    std::cout << eval::versus_expert_text(v);
+  }
+  return 0;
+}
+
 }  // namespace
 
 void add_report_command(CLI::App& app, Action& action) {
@@ -72,6 +91,16 @@ void add_report_command(CLI::App& app, Action& action) {
   compare->add_option("--label", ca->options.label, "compare only the rows of this label");
   compare->add_flag("--json", ca->json, "print the comparison as JSON");
   compare->callback([&action, ca] { action = [ca] { return run_compare(*ca); }; });
+
+  auto* versus = app.add_subcommand(
+      "versus-expert", "each step's action of a run against the scripted expert's on the same episodes");
+  auto va = std::make_shared<VersusArgs>();
+  versus->add_option("run", va->run, "the run directory of a policy (tudp-bench eval --out)")->required();
+  versus->add_option("--expert", va->expert, "the expert's run on the same episodes (eval --policy oracle)")
+      ->required();
+  versus->add_option("--steps", va->steps, "the first steps compared (default 3)")->check(CLI::Range(1, 100));
+  versus->add_flag("--json", va->json, "print the figures as JSON");
+  versus->callback([&action, va] { action = [va] { return run_versus(*va); }; });
 }
 
 }  // namespace tudp::tools

@@ -60,6 +60,8 @@ tudp_cli_test(cli_compare_passes_two_runs_of_the_same_seeds
   "rm -rf cp2 && ${TUDP_FIXTURES} base cp2/base && ${TUDP_FIXTURES} same cp2/new && ${TUDP_BIN} compare cp2/base cp2/new --margin 5 --alpha 0.05 >cp2.txt && grep -q 'no regression beyond the margin' cp2.txt")
 tudp_cli_test(cli_compare_json_has_the_exit_code
   "rm -rf cp3 && ${TUDP_FIXTURES} base cp3/base && ${TUDP_FIXTURES} drop20 cp3/new && ${TUDP_BIN} compare cp3/base cp3/new --json >cp3.json; test $? -eq 3 && grep -q '\"exit_code\": 3' cp3.json && grep -q '\"verdict\": \"REGRESSION\"' cp3.json")
+tudp_cli_test(cli_versus_expert_of_the_expert_itself_is_zero_and_a_missing_run_exits_1
+  "rm -rf vx && ${TUDP_BIN} eval --policy oracle --tasks open_drawer --episodes 2 --workers 1 --out vx/a --quiet && ${TUDP_BIN} eval --policy oracle --tasks open_drawer --episodes 2 --workers 1 --out vx/b --quiet && ${TUDP_BIN} versus-expert vx/a --expert vx/b >vx.txt && grep -Eq 'open_drawer +1 +succeeded +2 +0.00 +0.00' vx.txt && ${TUDP_BIN} versus-expert vx/a --expert vx/none 2>err_vx.txt; test $? -eq 1 && grep -q vx/none err_vx.txt")
 tudp_cli_test(cli_compare_bad_input_exits_1_naming_it
   "rm -rf cp4 && ${TUDP_FIXTURES} base cp4/base && ${TUDP_BIN} compare cp4/base cp4/nowhere 2>err_cp4.txt; test $? -eq 1 && grep -q \"run 'cp4/nowhere'\" err_cp4.txt && ${TUDP_BIN} compare cp4/base cp4/base --margin 200 2>err_cp4m.txt; test $? -eq 1 && grep -q -- '--margin 200.00: expected percentage points from 0 to 100' err_cp4m.txt")
 
