@@ -8,26 +8,22 @@
 #include <tuple>
 
 #include "eval/records.h"
+#include "sim/angles.h"
 #include "sim/error.h"
+#include "sim/pose.h"
+#include "sim/quantile.h"
 
 namespace tudp::eval {
 namespace fs = std::filesystem;
 
 namespace {
 
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  const double at = q * static_cast<double>(v.size() - 1);
-  const size_t i = static_cast<size_t>(at);
-  const double f = at - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
+using sim::quantile;
 
-// the angle (degrees) between two unit quaternions [x y z w] of an action
+// the angle (degrees) between the rotations of two actions [x y z qx qy qz qw ...]
 double rotation_deg(const std::array<double, 9>& a, const std::array<double, 9>& b) {
-  double dot = 0;
-  for (int i = 3; i < 7; ++i) dot += a[static_cast<size_t>(i)] * b[static_cast<size_t>(i)];
-  return 2.0 * std::acos(std::min(1.0, std::abs(dot))) * 180.0 / 3.14159265358979323846;
+  const sim::Quat qa(a[6], a[3], a[4], a[5]), qb(b[6], b[3], b[4], b[5]);
+  return sim::rad_to_deg(qa.normalized().angularDistance(qb.normalized()));
 }
 
 struct Sample {

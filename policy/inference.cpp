@@ -109,8 +109,7 @@ std::unique_ptr<Policy> load_policy(const std::filesystem::path& checkpoint, con
   prepare_cpu_runtime(config.train.threads);
   // the trainer builds the same network and reads the archive into it
   Trainer trainer(config, vocabulary.size(), choose_device(config.train.device));
-  trainer.load(checkpoint);
-  trainer.swap_average();  // inference uses the average (train.ema), which "model" holds
+  trainer.load_for_inference(checkpoint);
   if (method == "tudp") return std::make_unique<TudpPolicy>(config, vocabulary, options, trainer.tudp_net);
   return std::make_unique<DdpmPolicy>(config, vocabulary, options, trainer.ddpm_net);
 }

@@ -11,21 +11,11 @@
 #include "policy/trainer.h"
 #include "sim/angles.h"
 #include "sim/error.h"
+#include "sim/quantile.h"
 
 namespace tudp::policy {
 
-namespace {
-
-double quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const size_t i = static_cast<size_t>(pos);
-  const double f = pos - static_cast<double>(i);
-  return i + 1 < v.size() ? v[i] * (1 - f) + v[i + 1] * f : v[i];
-}
-
-}  // namespace
+using sim::quantile;
 
 std::vector<PolicyOutput> predict_rows(Trainer& trainer, const PolicyConfig& c, const nn::Batch& data,
                                        const LoadOptions& load, std::uint64_t seed, int batch) {
@@ -89,8 +79,7 @@ std::vector<PolicyOutput> predict_samples(const std::filesystem::path& checkpoin
   const Vocabulary vocabulary = Vocabulary::from_words(meta.at("vocabulary").get<std::vector<std::string>>());
   prepare_cpu_runtime(c.train.threads);
   Trainer trainer(c, vocabulary.size(), choose_device(c.train.device));
-  trainer.load(checkpoint);
-  trainer.swap_average();  // the weights inference uses (train.ema)
+  trainer.load_for_inference(checkpoint);
   std::vector<const Observation*> obs;
   for (const Sample& s : samples) {
     check_observation(s.observation, c.model.cameras, c.model.image_size);

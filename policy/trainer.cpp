@@ -274,7 +274,7 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
   return out;
 }
 
-void Trainer::save(const fs::path& path, int step, const Vocabulary& vocabulary) {
+void Trainer::save(const fs::path& path, int step, const Vocabulary& vocabulary) const {
   torch::serialize::OutputArchive archive, model, average, optim;
   if (tudp_net) {
     tudp_net->save(model);
@@ -350,6 +350,12 @@ json checkpoint_config(const json& meta) {
   default_to("model", "anchor_target", "keyframe");
   default_to("model", "history_order", false);
   return c;
+}
+
+json Trainer::load_for_inference(const fs::path& path) {
+  json meta = load(path);
+  swap_average();
+  return meta;
 }
 
 json Trainer::load(const fs::path& path) {

@@ -1,9 +1,9 @@
 // Internal to policy/ (torch): one training step of either method, shared by train_policy and the
 // benchmark, and the checkpoint format.
 //
-// A checkpoint is one LibTorch archive holding "model" (the parameters), "optimizer" (AdamW's state)
-// and "meta" (JSON: format tag, method, step, the resolved config, the vocabulary, cameras and
-// image size).
+// A checkpoint is one LibTorch archive holding "model" (the parameters), "optimizer" (AdamW's state),
+// with train.ema "average" (the parameters' moving average), and "meta" (JSON: format tag, method,
+// step, the resolved config, the vocabulary, cameras and image size).
 #pragma once
 
 #include <torch/torch.h>
@@ -37,10 +37,12 @@ class Trainer {
 
   // "model" holds the training weights and, with train.ema, "average" their average (p0, p1, ... in
   // the order of the network's parameters), which inference and probes use
-  void save(const std::filesystem::path& path, int step, const Vocabulary& vocabulary);
+  void save(const std::filesystem::path& path, int step, const Vocabulary& vocabulary) const;
   // restores the training state (the network's weights, their average and the optimizer); returns
   // the meta JSON (throws InputError naming the file)
   nlohmann::json load(const std::filesystem::path& path);
+  // load, then the weights inference uses in the network: their average with train.ema
+  nlohmann::json load_for_inference(const std::filesystem::path& path);
   // With train.ema, exchanges the network's weights with their average in place (a second call
   // undoes it); without it, nothing
   void swap_average();
