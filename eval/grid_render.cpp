@@ -1,5 +1,6 @@
 // The report's grids rendered: Markdown (padded columns), LaTeX (booktabs) and HTML tables.
 #include <algorithm>
+#include <cctype>
 #include <string>
 
 #include "eval/tables.h"
@@ -86,6 +87,12 @@ std::string html_cell(const GridCell& c) {
 }
 
 }  // namespace
+
+std::string file_part(const std::string& s) {
+  std::string out;
+  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
+  return out;
+}
 
 std::string escape_html(const std::string& s) {
   std::string out;

@@ -1,6 +1,11 @@
 #include "eval/html.h"
 
+#include <algorithm>
+#include <map>
+#include <vector>
+
 #include "eval/tables.h"
+#include "eval/video.h"
 
 namespace tudp::eval {
 namespace {
@@ -16,10 +21,50 @@ th{border-bottom:2px solid #333;border-top:2px solid #333}
 tr.reference td{color:#666;font-style:italic}tr:not(.reference)+tr.reference td{border-top:1px solid #333}
 .warn{color:#a40}.plots{display:flex;flex-wrap:wrap;gap:1em}.plots svg{max-width:100%;height:auto}
 pre{background:#f6f6f6;padding:.6em;overflow:auto;font-size:.8em}
+.videos td{vertical-align:middle}.videos a{text-decoration:none;margin-right:.5em}a.ok{color:#2a7}a.no{color:#c33}
 )";
 
 std::string view_of(const std::string& setting) {
   return setting == "single" ? "single-view" : setting == "multi" ? "multi-view" : setting;
+}
+
+// the filmed episodes of a setting: per task the still of its first filmed episode and, per row
+// with videos, a link to its first successful and its first unsuccessful one
+std::string videos_html(const Report& report, const std::string& setting) {
+  std::vector<std::string> rows, tasks;
+  std::map<std::pair<std::string, std::string>, std::string> cell;  // (task, row) -> links
+  std::map<std::string, std::string> still;
+  for (const Video& v : report.videos) {
+    if (v.setting != setting) continue;
+    const std::string row = v.group == "main" ? v.label : v.label + " (" + v.group + ")";
+    if (std::find(rows.begin(), rows.end(), row) == rows.end()) rows.push_back(row);
+    if (std::find(tasks.begin(), tasks.end(), v.task) == tasks.end()) tasks.push_back(v.task);
+    still.emplace(v.task, video_still_path(v.path).string());
+    std::string& c = cell[{v.task, row}];
+    c += std::string(c.empty() ? "" : " ") + "<a class=\"" + (v.success ? "ok" : "no") + "\" href=\"" +
+         escape_html(v.path.string()) + "\" title=\"episode " + std::to_string(v.episode) + ": " +
+         escape_html(v.outcome) + "\">" + (v.success ? "&#10003; " : "&#10007; ") + std::to_string(v.episode) +
+         (v.success ? "" : " " + escape_html(v.outcome)) + "</a>";
+  }
+  if (rows.empty()) return "";
+  std::sort(tasks.begin(), tasks.end());
+  std::string h = "<h2>" + escape_html(view_of(setting)) +
+                  ": videos</h2>\n<p>Of each row and task the first filmed episode that succeeded (&#10003;) and "
+                  "the first that did not (&#10007;, with its failure), from <code>eval --video</code>; the still is "
+                  "the task's first filmed observation.</p>\n<table class=\"videos\">\n<thead><tr><th "
+                  "class=\"l\">task</th><th class=\"l\">first observation</th>";
+  for (const auto& r : rows) h += "<th class=\"l\">" + escape_html(r) + "</th>";
+  h += "</tr></thead>\n<tbody>\n";
+  for (const auto& t : tasks) {
+    h += "<tr><td class=\"l\">" + escape_html(t) + "</td><td class=\"l\"><img src=\"" + escape_html(still[t]) +
+         "\" alt=\"" + escape_html(t) + "\" width=\"96\" loading=\"lazy\"></td>";
+    for (const auto& r : rows) {
+      const auto it = cell.find({t, r});
+      h += "<td class=\"l\">" + (it == cell.end() ? std::string("—") : it->second) + "</td>";
+    }
+    h += "</tr>\n";
+  }
+  return h + "</tbody>\n</table>\n";
 }
 
 }  // namespace
@@ -54,6 +99,7 @@ std::string index_html(const Report& report) {
     h += to_html(success_grid(t));
     if (t.group == "main") h += to_html(failures_grid(t));
   }
+  for (const char* setting : {"multi", "single"}) h += videos_html(report, setting);
   if (!report.training.empty()) h += "<h2>Training</h2>\n" + to_html(training_grid(report));
   h += "<h2>Runs</h2>\n";
   for (const RunSummary& r : report.runs) {

@@ -5,6 +5,8 @@
 #include <fstream>
 #include <set>
 
+#include "eval/tables.h"
+#include "eval/video.h"
 #include "sim/error.h"
 
 namespace tudp::eval {
@@ -216,6 +218,21 @@ void read_training(const nlohmann::json& config, Report& report) {
   report.training.push_back(std::move(t));
 }
 
+// a record's video, when its run has one, as the first of its row, task and outcome if it is
+void add_video(const fs::path& dir, const EpisodeRecord& r, std::size_t row,
+               std::map<std::tuple<std::size_t, std::string, bool>, Video>& videos) {
+  const fs::path file = episode_video_path(dir, r.task, r.episode);
+  if (!fs::exists(file)) return;
+  const auto key = std::make_tuple(row, r.task, !r.success);  // success sorts first
+  const auto it = videos.find(key);
+  if (it != videos.end() && it->second.episode <= r.episode) return;
+  Video v{r.setting, r.group_or_main(), r.label, r.task, r.episode, r.success,
+          r.success ? "success" : to_string(r.failure), file, {}};
+  v.path = fs::path("videos") / (file_part(r.setting) + "_" + file_part(r.group_or_main()) + "_" + file_part(r.label)) /
+           (r.task + "_episode" + std::to_string(r.episode) + ".mp4");
+  videos[key] = std::move(v);
+}
+
 }  // namespace
 
 Report build_report(const std::vector<fs::path>& dirs) {
@@ -225,6 +242,8 @@ Report build_report(const std::vector<fs::path>& dirs) {
   std::vector<RowBuilder> builders;
   std::map<std::tuple<std::string, std::string, std::string>, std::size_t> row_index;
   std::map<RecordKey, std::string> seen;  // key -> where it was first
+  // (row, task, success) -> the first filmed episode
+  std::map<std::tuple<std::size_t, std::string, bool>, Video> videos;
   for (const fs::path& dir : dirs) {
     const Run run = read_run(dir);
     RunSummary summary{dir, 0, run.config};
@@ -250,11 +269,13 @@ Report build_report(const std::vector<fs::path>& dirs) {
       auto [at, added] = row_index.emplace(key, builders.size());
       if (added) builders.emplace_back();
       add_record(builders[at->second], r);
+      if (r.repeat == 0) add_video(dir, r, at->second, videos);
       ++summary.records;
       ++report.records;
     }
     report.runs.push_back(std::move(summary));
   }
+  for (auto& [key, v] : videos) report.videos.push_back(std::move(v));
   if (report.records == 0)
     throw InputError("report: no valid episode record in the runs given (" +
                      std::to_string(report.skipped_lines) + " corrupt lines skipped)");

@@ -99,8 +99,20 @@ struct TrainingSummary {
   std::map<std::string, policy::KeyframeErrors> train, validation;  // per task, as policy/probe.h gives them
 };
 
+// A filmed episode (eval --video, RUN/videos): of each row and task, the first successful and the
+// first unsuccessful filmed episode are copied into the report (`path`, relative to it) with their stills
+struct Video {
+  std::string setting, group, label, task;
+  int episode = 0;
+  bool success = false;
+  std::string outcome;         // "success" or the failure's name
+  std::filesystem::path file;  // the run's RUN/videos/<task>/episode<k>.mp4
+  std::filesystem::path path;  // in the report: videos/<setting>_<group>_<label>/<task>_episode<k>.mp4
+};
+
 struct Report {
   std::vector<RunSummary> runs;
+  std::vector<Video> videos;  // in the order of the rows' first appearance, then task, success first
   std::vector<TrainingSummary> training;  // in order of first appearance over the runs
   int records = 0;                        // records used, over all runs
   int skipped_lines = 0;                  // corrupt record lines, skipped
@@ -127,7 +139,8 @@ nlohmann::json summary_json(const Report& report);
 // per setting and ablation components_/radius_/variance_<s>.{md,tex}, training.md (the keyframe
 // errors of the trainings the runs evaluated, when their done.json is found), iterations_<s>.md with
 // iterations_{success,time}_<s>.{svg,png}, failures_<s>.md, ablations.csv, failures.csv,
-// summary.json and index.html. InputError when `out` cannot be written.
+// summary.json and index.html, and the runs' chosen videos under videos/ (Report::videos). InputError
+// when `out` cannot be written.
 void write_report(const Report& report, const std::filesystem::path& out);
 
 }  // namespace tudp::eval

@@ -1,12 +1,12 @@
 // summary.json and the files of a report, written into a temporary directory renamed into place.
 #include <unistd.h>
 
-#include <cctype>
 #include <fstream>
 
 #include "eval/html.h"
 #include "eval/report.h"
 #include "eval/tables.h"
+#include "eval/video.h"
 #include "sim/error.h"
 #include "sim/files.h"
 
@@ -60,13 +60,6 @@ void write_file(const fs::path& file, const std::string& text) {
   write_file_atomic(file, text);
 }
 
-// a group name as it may appear in a file name
-std::string file_part(const std::string& s) {
-  std::string out;
-  for (char c : s) out += std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ? c : '_';
-  return out;
-}
-
 std::string markdown_file(const Grid& g) {
   return "**" + g.title + "**\n\n" + to_markdown(g);
 }
@@ -107,6 +100,12 @@ void write_files(const Report& report, const fs::path& dir) {
   write_file(dir / "report.md", all);
   write_file(dir / "summary.json", summary_json(report).dump(2) + "\n");
   write_file(dir / "index.html", index_html(report));
+  for (const Video& v : report.videos) {
+    fs::create_directories((dir / v.path).parent_path());
+    fs::copy_file(v.file, dir / v.path);
+    const fs::path still = video_still_path(v.file);
+    if (fs::exists(still)) fs::copy_file(still, dir / video_still_path(v.path));
+  }
 }
 
 }  // namespace

@@ -12,6 +12,7 @@
 
 #include "eval/observations.h"
 #include "eval/policies.h"
+#include "eval/video.h"
 #include "policy/policy.h"
 #include "sim/error.h"
 #include "sim/files.h"
@@ -34,6 +35,8 @@ struct Job {
   std::string task;
   int episode = 0;
   int repeat = 0;
+  bool video = false;     // filmed (eval --video)
+  std::string expected;  // filming an episode recorded before: its recorded outcome
 };
 
 EpisodeRecord blank_record(const EvalOptions& o, const std::string& method, const Job& j) {
@@ -50,9 +53,12 @@ EpisodeRecord blank_record(const EvalOptions& o, const std::string& method, cons
   return r;
 }
 
-// one episode of one job in a worker's environment
+// what a video's last frame says of an episode: "success" or the failure's name
+std::string outcome(const EpisodeRecord& r) { return r.success ? "success" : to_string(r.failure); }
+
+// one episode of one job in a worker's environment, filmed into `video` when there is one
 EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& env, EvalPolicy& policy,
-                          sim::Renderer* renderer, const sim::CameraRig& rig) {
+                          sim::Renderer* renderer, const sim::CameraRig& rig, EpisodeVideo* video) {
   const auto t0 = Clock::now();
   const tasks::Task& task = env.task();
   EpisodeRecord r = blank_record(o, policy.method(), job);
@@ -67,10 +73,19 @@ EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& 
     if (success) r.failure_detail.clear();
     for (const auto& c : env.evaluate().conditions) r.conditions.push_back({c.name, c.met});
     r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (video) video->finish(outcome(r), success);
     return r;
   };
-  if (!info.placed) return finish(false, Failure::kPlanning);
+  auto caption = [&](int step) {
+    if (video) {
+      video->set_caption(r.instruction, job.task + ", episode " + std::to_string(job.episode) + ", step " +
+                                            std::to_string(step) + " / " + std::to_string(o.max_steps));
+    }
+  };
+  caption(0);
   sim::World& world = env.world();
+  if (video) video->frame(world);
+  if (!info.placed) return finish(false, Failure::kPlanning);
   std::vector<sim::Pose> history = {world.tcp_pose()};
   policy.begin(env, seed, job.repeat);
   std::vector<sim::CameraFrame> frames;
@@ -88,7 +103,9 @@ EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& 
                               {static_cast<std::uint64_t>(job.repeat), static_cast<std::uint64_t>(step)}),
                     step});
     if (!next) break;
-    const sim::ActionResult res = env.step(next->action, {}, next->move, /*stop_on_success=*/true);
+    caption(step + 1);
+    const sim::ActionResult res =
+        env.step(next->action, video ? video->hooks() : sim::ExecutionHooks{}, next->move, /*stop_on_success=*/true);
     r.actions.push_back(next->action.to_array());
     r.iterations_used.push_back(next->iterations);
     r.inference_ms.push_back(next->inference_ms);
@@ -105,9 +122,11 @@ EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& 
   }
   if (policy.settles()) {
     // physics settles what the last action set in motion (the scripted expert's tail)
+    const int period = env.config().motion.control_period_steps;
     for (int k = 0; k < 240 && !env.evaluate().success; ++k) {
       world.step();
       env.task().update(world, env.scene());
+      if (video && (k + 1) % period == 0) video->frame(world);
     }
     if (env.evaluate().success) return finish(true, Failure::kNone);
   }
@@ -133,10 +152,8 @@ struct WorkerState {
   explicit WorkerState(const EvalOptions& o)
       : robot(std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(o.urdf))) {
     policy = make_policy(policy_spec(o));
-    if (!policy->cameras().empty()) {
-      rig = sim::make_camera_rig(policy->cameras(), policy->image_size());
-      renderer = std::make_unique<sim::Renderer>();
-    }
+    if (!policy->cameras().empty()) rig = sim::make_camera_rig(policy->cameras(), policy->image_size());
+    if (!policy->cameras().empty() || o.video.episodes > 0) renderer = std::make_unique<sim::Renderer>();
   }
   std::shared_ptr<const sim::RobotModel> robot;
   std::unique_ptr<EvalPolicy> policy;
@@ -145,11 +162,27 @@ struct WorkerState {
   std::map<std::string, std::unique_ptr<tasks::TaskEnv>> envs;
 };
 
-void run_job(const EvalOptions& o, const Job& job, WorkerState& w) {
+// a job's episode in worker state `w`: its record appended to the run's records, or (`append` false:
+// filming an episode recorded before) checked against the recorded outcome
+void run_job(const EvalOptions& o, const Job& job, WorkerState& w, bool append) {
   auto& env = w.envs[job.task];
   if (!env) env = std::make_unique<tasks::TaskEnv>(tasks::find_task(job.task), w.robot);
   if (w.renderer) w.renderer->load(env->world());
-  append_record(o.out / "episodes.jsonl", run_episode(o, job, *env, *w.policy, w.renderer.get(), w.rig));
+  std::unique_ptr<EpisodeVideo> video;
+  if (job.video) {
+    VideoOptions v = o.video;
+    v.fps = 1.0 / (env->config().physics.time_step_s * env->config().motion.control_period_steps);
+    video = std::make_unique<EpisodeVideo>(episode_video_path(o.out, job.task, job.episode), *w.renderer, v);
+  }
+  // the observation renderer, when the policy has one, has no cameras while filming only
+  sim::Renderer* observer = w.policy->cameras().empty() ? nullptr : w.renderer.get();
+  const EpisodeRecord r = run_episode(o, job, *env, *w.policy, observer, w.rig, video.get());
+  if (append) {
+    append_record(o.out / "episodes.jsonl", r);
+  } else if (outcome(r) != job.expected) {
+    std::fprintf(stderr, "eval: filmed again, %s episode %d ended in %s; its record says %s\n", job.task.c_str(),
+                 job.episode, outcome(r).c_str(), job.expected.c_str());
+  }
 }
 
 int count_lines(const fs::path& file) {
@@ -225,6 +258,7 @@ std::string checked_method(const EvalOptions& o) {
   if (o.episodes < 1 || o.repeats < 1 || o.max_steps < 1 || o.workers < 1) {
     throw InputError("--episodes, --repeats, --max-steps and --workers must be at least 1");
   }
+  check_video_options(o.video);
   for (const auto& t : o.tasks) tasks::find_task(t);
   const std::unique_ptr<EvalPolicy> chosen = make_policy(policy_spec(o));
   const std::vector<std::string> want = setting_cameras(o.setting);
@@ -255,54 +289,111 @@ json run_config(const EvalOptions& o, const std::string& method) {
           {"failed_step", "ends the episode"}};
 }
 
-// the jobs not yet recorded (resume: a corrupt line is reported and its episode rerun); the number
-// recorded before into `recorded_before`
-std::vector<Job> pending_jobs(const EvalOptions& o, const std::string& method, const fs::path& records,
-                              int& recorded_before) {
-  std::set<RecordKey> done;
-  if (fs::exists(records)) {
-    const RecordFile f = read_records(records);
-    for (const auto& p : f.problems)
-      std::fprintf(stderr, "eval: skipping a corrupt record: %s\n", p.str().c_str());
-    for (const auto& r : f.records) done.insert(record_key(r));
+// whether `eval --video` films this job's episode: the first K of each task, repeat 0
+bool filmed(const EvalOptions& o, const Job& j) { return j.episode < o.video.episodes && j.repeat == 0; }
+
+struct Pending {
+  std::vector<Job> record;  // episodes not yet recorded (filmed where filmed())
+  int recorded_before = 0;
+};
+
+std::map<RecordKey, EpisodeRecord> read_done(const fs::path& records, bool report_problems) {
+  std::map<RecordKey, EpisodeRecord> done;
+  if (!fs::exists(records)) return done;
+  RecordFile f = read_records(records);
+  if (report_problems)
+    for (const auto& p : f.problems) std::fprintf(stderr, "eval: skipping a corrupt record: %s\n", p.str().c_str());
+  for (auto& r : f.records) {
+    const RecordKey key = record_key(r);
+    done.emplace(key, std::move(r));
   }
-  std::vector<Job> jobs;
+  return done;
+}
+
+// the jobs not yet recorded (resume: a corrupt line is reported and its episode rerun)
+Pending pending_jobs(const EvalOptions& o, const std::string& method, const fs::path& records) {
+  const std::map<RecordKey, EpisodeRecord> done = read_done(records, true);
+  Pending p;
   for (const auto& t : o.tasks) {
     for (int k = 0; k < o.episodes; ++k) {
       for (int rep = 0; rep < o.repeats; ++rep) {
-        const Job j{t, k, rep};
+        Job j{t, k, rep, false, {}};
+        j.video = filmed(o, j);
         if (done.count(record_key(blank_record(o, method, j)))) {
-          ++recorded_before;
+          ++p.recorded_before;
         } else {
-          jobs.push_back(j);
+          p.record.push_back(j);
         }
       }
     }
   }
-  return jobs;
+  return p;
 }
 
-// the jobs through the worker pool, each record appended as its episode ends
-void run_pool(const EvalOptions& o, const std::string& method, const std::vector<Job>& jobs,
+// Once every episode is recorded, the episodes to film again: of each task, those of the first K
+// without a video (recorded before this --video), and, where the first K hold no success (or no
+// failure) and a later episode does, the first such episode
+std::vector<Job> film_jobs(const EvalOptions& o, const std::string& method, const fs::path& records) {
+  std::vector<Job> film;
+  if (o.video.episodes == 0) return film;
+  const std::map<RecordKey, EpisodeRecord> done = read_done(records, false);
+  for (const auto& t : o.tasks) {
+    bool filmed_success = false, filmed_failure = false;
+    std::optional<Job> first_success, first_failure;
+    for (int k = 0; k < o.episodes; ++k) {
+      Job j{t, k, 0, true, {}};
+      const auto it = done.find(record_key(blank_record(o, method, j)));
+      if (it == done.end()) continue;
+      j.expected = outcome(it->second);
+      const bool success = it->second.success;
+      if (filmed(o, j)) {
+        (success ? filmed_success : filmed_failure) = true;
+        if (!fs::exists(episode_video_path(o.out, t, k))) film.push_back(j);
+      } else if (success && !first_success) {
+        first_success = j;
+      } else if (!success && !first_failure) {
+        first_failure = j;
+      }
+    }
+    if (!filmed_success && first_success && !fs::exists(episode_video_path(o.out, t, first_success->episode)))
+      film.push_back(*first_success);
+    if (!filmed_failure && first_failure && !fs::exists(episode_video_path(o.out, t, first_failure->episode)))
+      film.push_back(*first_failure);
+  }
+  return film;
+}
+
+// the jobs through the worker pool, each record appended as its episode ends (`append`), or each
+// episode filmed again for its missing video
+void run_pool(const EvalOptions& o, const std::string& method, const std::vector<Job>& jobs, bool append,
               const fs::path& records, Progress& progress) {
   std::unique_ptr<WorkerState> state;  // made in each worker process on its first episode
+  auto video_done = [&](const Job& j) { return fs::exists(episode_video_path(o.out, j.task, j.episode)); };
   WorkerPool pool;
   pool.workers = o.workers;
   pool.name = "eval";
   pool.marker = [&](size_t i) { return marker_path(o.out, jobs[i]); };
   pool.run = [&](size_t i) {
     if (!state) state = std::make_unique<WorkerState>(o);
-    run_job(o, jobs[i], *state);
+    run_job(o, jobs[i], *state, append);
   };
   pool.unfinished = [&](const std::vector<size_t>& round) {
     std::set<RecordKey> now;
-    for (const auto& r : read_records(records).records) now.insert(record_key(r));
+    if (append)
+      for (const auto& r : read_records(records).records) now.insert(record_key(r));
     std::vector<size_t> left;
-    for (size_t i : round)
-      if (!now.count(record_key(blank_record(o, method, jobs[i])))) left.push_back(i);
+    for (size_t i : round) {
+      const bool done = append ? now.count(record_key(blank_record(o, method, jobs[i]))) > 0 : video_done(jobs[i]);
+      if (!done) left.push_back(i);
+    }
     return left;
   };
   pool.crashed = [&](size_t i) {
+    if (!append) {  // its record stands; only the video is lost
+      std::fprintf(stderr, "eval: the worker filming %s episode %d crashed; no video\n", jobs[i].task.c_str(),
+                   jobs[i].episode);
+      return;
+    }
     // a crashed worker's episode is a physics fault
     EpisodeRecord r = blank_record(o, method, jobs[i]);
     r.failure = Failure::kPhysicsFault;
@@ -310,7 +401,12 @@ void run_pool(const EvalOptions& o, const std::string& method, const std::vector
     append_record(records, r);
   };
   pool.poll = [&] {
-    if (progress.due()) progress.update(count_lines(records));
+    if (!progress.due()) return;
+    if (append) {
+      progress.update(count_lines(records));
+    } else {
+      progress.update(static_cast<int>(std::count_if(jobs.begin(), jobs.end(), video_done)));
+    }
   };
   run_jobs(pool, jobs.size());
 }
@@ -328,14 +424,23 @@ EvalSummary run_evaluation(const EvalOptions& o) {
   create_output_directory(o.out, "run directory (--out)");
   const fs::path records = o.out / "episodes.jsonl";
   EvalSummary s;
-  const std::vector<Job> jobs = pending_jobs(o, method, records, s.recorded_before);
+  const Pending pending = pending_jobs(o, method, records);
+  const std::vector<Job>& jobs = pending.record;
+  s.recorded_before = pending.recorded_before;
   write_file_atomic(o.out / "config.json", cfg.dump(2) + "\n");
   const auto t0 = Clock::now();
   const int total = static_cast<int>(jobs.size()) + s.recorded_before;
   Progress progress("eval", "episodes", total, s.recorded_before, progress_options(o.progress));
-  run_pool(o, method, jobs, records, progress);
+  run_pool(o, method, jobs, /*append=*/true, records, progress);
   progress.update(count_lines(records));
   progress.finish();
+  const std::vector<Job> film = film_jobs(o, method, records);
+  if (!film.empty()) {
+    Progress filming("eval", "videos", static_cast<int>(film.size()), 0, progress_options(o.progress));
+    run_pool(o, method, film, /*append=*/false, records, filming);
+    filming.update(static_cast<int>(film.size()));
+    filming.finish();
+  }
   for (const auto& r : read_records(records).records) {
     ++s.episodes;
     s.successes += r.success ? 1 : 0;

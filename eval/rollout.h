@@ -5,8 +5,9 @@
 // are rendered only for a policy that names cameras.
 //
 // One record per episode is appended to RUN/episodes.jsonl as the episode ends; a rerun skips what is
-// recorded. Workers are processes; a record's content (all but its timings) does not depend on their
-// number. An episode whose worker crashes is recorded as a physics fault, never the batch.
+// recorded. With `video`, the first episodes of each task are also filmed. Workers are processes; a
+// record's content (all but its timings) does not depend on their number. An episode whose worker
+// crashes is recorded as a physics fault, never the batch.
 #pragma once
 
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "eval/records.h"
+#include "eval/video.h"
 #include "sim/rng.h"
 #include "tasks/dataset.h"
 
@@ -41,6 +43,10 @@ struct EvalOptions {
   std::string group;  // ablation family ("" = main)
   nlohmann::json params = nlohmann::json::object();
   bool progress = true;
+  // videos of the first video.episodes episodes per task (repeat 0) into RUN/videos (eval/video.h),
+  // and of a task's first success and first failure when those are not among them; recorded episodes
+  // are filmed again (their records kept). Not part of config.json: filming changes no record
+  VideoOptions video;
 };
 
 struct EvalSummary {

@@ -291,6 +291,7 @@ void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::
   o.label = job.label;
   o.group = job.group == "main" ? "" : job.group;
   o.params = job.params;
+  if (job.group == "main") o.video.episodes = plan.eval_video;
   run_evaluation(o);
 }
 

@@ -16,6 +16,8 @@
 //                                    # keyframe errors training writes (policy.train.probe_every)
 //   policy: {...}                    # over policy/config.h's defaults, for every trained row
 //   eval: {episodes: 5, repeats: 1, max_steps: 25}
+//                                    # video: K films the first K episodes per task of every main row
+//                                    # (eval --video; the report links them)
 //   rows:
 //     - label: TUDP                  # required: the row's name in the tables
 //       policy: tudp                 # required: tudp, ddpm (trained here), oracle, random or one registered
@@ -61,6 +63,7 @@ struct Plan {
   std::vector<std::string> data_cameras;
   nlohmann::json policy = nlohmann::json::object();
   int eval_episodes = 25, eval_repeats = 1, eval_max_steps = 25;
+  int eval_video = 0;  // episodes filmed per task of each main row
   std::vector<PlanRow> rows;
 };
 

@@ -154,10 +154,11 @@ Plan parse_plan(const std::string& text, const std::string& source) {
     p.policy = j["policy"];
   }
   const json ev = j.value("eval", json::object());
-  check_keys(ev, {"episodes", "repeats", "max_steps"}, where + ".eval");
+  check_keys(ev, {"episodes", "repeats", "max_steps", "video"}, where + ".eval");
   p.eval_episodes = int_field(ev, "episodes", 25, 1, where + ".eval");
   p.eval_repeats = int_field(ev, "repeats", 1, 1, where + ".eval");
   p.eval_max_steps = int_field(ev, "max_steps", 25, 1, where + ".eval");
+  p.eval_video = int_field(ev, "video", 0, 0, where + ".eval");
   if (!j.contains("rows") || !j["rows"].is_array() || j["rows"].empty())
     throw InputError(where + ": rows (a list of the table rows to fill) is required");
   for (size_t i = 0; i < j["rows"].size(); ++i)

@@ -66,6 +66,8 @@ std::string failures_csv(const Report& report);
 // "87.5 ± 17.7", or "87.5" with one repeat; "—" when absent
 std::string format_stat(const std::optional<SuccessStat>& s);
 std::string escape_html(const std::string& s);
+// a name as it may appear in a file name: every character but letters, digits, '-' and '_' as '_'
+std::string file_part(const std::string& s);
 // the display name of a method in plots and tables: "TUDP", "DDPM", "Oracle", "Random"
 std::string method_name(const std::string& method);
 

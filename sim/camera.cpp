@@ -37,7 +37,7 @@ Pose look_along(const Vec3& position, const Vec3& axis, const Vec3& down_W) {
 
 const std::vector<std::string>& rig_camera_names() {
   static const std::vector<std::string> names = {"front", "left_shoulder", "right_shoulder", "wrist",
-                                                 "overhead"};
+                                                 "overhead", "side"};
   return names;
 }
 
@@ -64,6 +64,11 @@ CameraSpec rig_camera(const std::string& name) {
     c.far_m = 3.5;
     c.link = kWristCameraLink;
     c.X_PC = wrist_camera_mount();
+  } else if (name == "side") {
+    // for videos, not observations (our choice): from the robot's right and behind its shoulder,
+    // above the table, so that fronts turned to the robot (drawers, the safe, the cupboard) show
+    c.X_PC = look_along(Vec3(-0.60, -1.45, 1.85), Vec3(0.80, 1.45, -0.85));
+    c.far_m = 4.5;
   } else if (name == "overhead") {
     // straight down over the table's centre, image up = world +x (away from the robot)
     c.X_PC = look_along(Vec3(0.20, 0.0, 2.10), -Vec3::UnitZ(), -Vec3::UnitX());

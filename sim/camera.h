@@ -62,7 +62,8 @@ inline constexpr int kMaxImageSize = 2048;
 Pose wrist_camera_mount();
 inline constexpr const char* kWristCameraLink = "panda_hand";
 
-// PROTOCOL.md's cameras by name: front, left_shoulder, right_shoulder, wrist, overhead.
+// PROTOCOL.md's cameras by name: front, left_shoulder, right_shoulder, wrist, overhead; and side, for
+// videos (not an observation camera of any setting).
 // Throws InputError naming the camera and listing the known names for any other name.
 CameraSpec rig_camera(const std::string& name);
 // the names rig_camera knows, the four of the multi-view setting first.

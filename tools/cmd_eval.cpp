@@ -18,6 +18,7 @@ namespace {
 struct EvalArgs {
   std::string checkpoint, policy, method, tasks = "all", setting = "multi", out, label, group, split = "test";
   int episodes = 25, repeats = 1, iterations = 0, workers = 1, max_steps = 25;
+  eval::VideoOptions video;
   std::uint64_t seed = 0;
   bool no_early_termination = false, quiet = false;
 };
@@ -51,10 +52,12 @@ int run_eval(const EvalArgs& a) {
   o.group = a.group;
   if (a.iterations > 0) o.params["iterations"] = a.iterations;
   o.progress = !a.quiet;
+  o.video = a.video;
   const eval::EvalSummary s = eval::run_evaluation(o);
   std::cout << s.episodes << " episodes recorded (" << s.recorded_before << " were already), success "
             << (s.episodes > 0 ? 100.0 * s.successes / s.episodes : 0.0) << " %, " << s.episodes_per_min
             << " episodes/min, in " << a.out << "/episodes.jsonl\n";
+  if (a.video.episodes > 0) std::cout << "videos in " << (std::filesystem::path(a.out) / "videos").string() << "\n";
   return 0;
 }
 
@@ -167,6 +170,12 @@ void add_eval_command(CLI::App& app, Action& action) {
   cmd->add_option("--label", a->label, "the row's name in reports");
   cmd->add_option("--group", a->group,
                   "ablation family in reports (main, components, radius, variance, iterations)");
+  cmd->add_option("--video", a->video.episodes,
+                  "film the first K episodes of each task into RUN/videos/<task>/episode<k>.mp4 (episodes "
+                  "recorded before are filmed again)")
+      ->check(CLI::Range(0, 100000));
+  cmd->add_option("--video-camera", a->video.camera, "the videos' camera (" + camera_list() + "; default side)");
+  cmd->add_option("--video-size", a->video.size, "the videos' image size in px (even)");
   cmd->add_option("--out", a->out, "run folder")->required();
   cmd->callback([&action, a] { action = [a] { return run_eval(*a); }; });
 }

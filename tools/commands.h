@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <functional>
+#include <string>
 
 namespace tudp::tools {
 
@@ -22,8 +23,12 @@ void add_bench_eval(CLI::App* bench, Action& action);
 void add_bench_policy(CLI::App* bench, Action& action);
 void add_render_command(CLI::App& app, Action& action);
 void add_report_command(CLI::App& app, Action& action);  // also `compare`
+void add_video_command(CLI::App& app, Action& action);
 // `bench render`, registered under `bench` by add_bench_command
 void add_bench_render(CLI::App* bench, Action& action);
+
+// the cameras a --camera option takes, for help texts: "front, left_shoulder, ..."
+std::string camera_list();
 
 // the project's assets: $TUDP_ASSETS if set, else the source tree's assets/ this binary was built from.
 std::filesystem::path assets_dir();
