@@ -228,6 +228,7 @@ void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::
   }
   if (stage == Stage::kTrain) {
     const TrainJob& job = jobs.train[index];
+    if (fs::exists(report_file(out, job))) return;  // finished (the run directory holds one plan)
     const policy::PolicyConfig c = policy::config_from_json(job.config, "training job " + job.id);
     SampleOptions so;
     so.tasks = job.tasks;

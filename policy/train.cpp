@@ -185,10 +185,13 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   const fs::path last = options.out / "last.ckpt";
   const fs::path curve_path = options.out / "curve.csv";
   const fs::path probe_path = options.out / "probe.csv";
+  // a finished run resumed probes its last step again (below), so that its report carries the figures
+  bool finished = false;
   if (options.resume && fs::exists(last)) {
     start = trainer.load(last).value("step", 0);
+    finished = start >= config.train.steps && config.train.probe_every > 0;
     logged = keep_curve_until(curve_path, start);
-    truncate_csv(probe_path, start);
+    truncate_csv(probe_path, finished ? start - 1 : start);
   } else {
     write_file_atomic(curve_path, "step,phase,loss,score,noise,gripper,ms,train_pos_cm,val_pos_cm\n");
     write_file_atomic(probe_path,
@@ -225,6 +228,7 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   };
 
   report.device = device.str();
+  if (finished) run_probe(start);  // the same figures as the first time: the same weights and samples
   const auto t0 = Clock::now();
   Progress progress("train", "steps", config.train.steps, start, progress_options(options.progress));
   for (int step = start; step < config.train.steps; ++step) {

@@ -28,6 +28,7 @@ eval:
   episodes: 10          # test episodes per task
   repeats: 1
   max_steps: 25
+  video: 2              # the first 2 episodes per task of each main row filmed, and a success and a failure
 rows:
   - {label: oracle, policy: oracle}
   - {label: random, policy: random}

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include "eval/observations.h"
 #include "policy/data.h"
@@ -209,6 +210,32 @@ TEST(TrainTest, GeneralisesToValidationDemosItNeverSaw) {
   po.seed = 0;
   const auto again = keyframe_errors(val, predict_samples(anchored.checkpoint, val, po));
   EXPECT_NEAR(again.back().position_median_cm, a, 1e-3) << "probe of the checkpoint = training's probe";
+  // resuming the finished run probes its last step again: the same figures (what a sweep's done.json
+  // carries), probe.csv as it was
+  auto text = [](const fs::path& f) {
+    std::ifstream in(f);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+  };
+  const fs::path dir = anchored.checkpoint.parent_path();
+  const std::string probes = text(dir / "probe.csv");
+  PolicyConfig c = small_config("tudp", 400);
+  c.train.lr = 3e-3;
+  c.tudp.phase1_fraction = 0.1;
+  c.train.probe_every = 400;
+  TrainOptions o;
+  o.out = dir;
+  o.progress = false;
+  o.validation = val;
+  o.resume = true;
+  const TrainReport resumed = train_policy(data, eval::task_vocabulary(), c, o);
+  EXPECT_EQ(resumed.steps, 0);
+  ASSERT_EQ(resumed.validation_errors.size(), anchored.validation_errors.size());
+  EXPECT_EQ(resumed.validation_errors.back().position_median_cm, a);
+  ASSERT_FALSE(resumed.train_errors.empty());
+  EXPECT_EQ(resumed.train_errors.back().position_median_cm, anchored.train_errors.back().position_median_cm);
+  EXPECT_EQ(text(dir / "probe.csv"), probes);
 }
 
 // a checkpoint written before a setting existed loads as what it was trained with, not as today's default
