@@ -52,11 +52,18 @@ if(TUDP_WERROR)
   list(APPEND TUDP_WARNINGS -Werror)
 endif()
 
-# tudp_add_library(name SOURCES ... DEPS ...): one static library of a layer, warnings on
+include(GNUInstallDirs)
+# where `cmake --install` puts the assets, relative to the prefix (the binary finds them from bin/)
+set(TUDP_INSTALL_ASSETS_DIR ${CMAKE_INSTALL_DATADIR}/tudp-bench/assets)
+
+# tudp_add_library(name SOURCES ... DEPS ...): one static library of a layer, warnings on. Installed,
+# its headers are PREFIX/include/tudp/<layer>/*.h, included as in the tree ("sim/world.h").
 function(tudp_add_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;SYSTEM_INCLUDES" ${ARGN})
   add_library(${name} STATIC ${ARG_SOURCES})
-  target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+  target_include_directories(${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                             $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
+                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/tudp>)
   if(ARG_SYSTEM_INCLUDES)
     target_include_directories(${name} SYSTEM PUBLIC ${ARG_SYSTEM_INCLUDES})
   endif()
@@ -87,6 +94,29 @@ add_subdirectory(tasks)
 add_subdirectory(policy)
 add_subdirectory(eval)
 add_subdirectory(tools)
+
+# The installable package: cmake --install BUILD --prefix P puts the four layers' static libraries,
+# their headers, the binary, the assets and tudp-benchConfig.cmake (targets tudp::sim, tudp::tasks,
+# tudp::policy, tudp::eval) under P; another project's find_package(tudp-bench) then links them
+include(CMakePackageConfigHelpers)
+foreach(layer sim tasks policy eval)
+  set_target_properties(tudp_${layer} PROPERTIES EXPORT_NAME ${layer})
+  install(DIRECTORY ${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/tudp/${layer}
+          FILES_MATCHING PATTERN "*.h")
+endforeach()
+install(TARGETS tudp_sim tudp_tasks tudp_policy tudp_eval EXPORT tudp-benchTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS tudp-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY assets/ DESTINATION ${TUDP_INSTALL_ASSETS_DIR})
+set(TUDP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/tudp-bench)
+install(EXPORT tudp-benchTargets NAMESPACE tudp:: DESTINATION ${TUDP_CMAKE_DIR})
+configure_package_config_file(cmake/tudp-benchConfig.cmake.in ${PROJECT_BINARY_DIR}/tudp-benchConfig.cmake
+                              INSTALL_DESTINATION ${TUDP_CMAKE_DIR} PATH_VARS TUDP_INSTALL_ASSETS_DIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/tudp-benchConfigVersion.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/tudp-benchConfig.cmake ${PROJECT_BINARY_DIR}/tudp-benchConfigVersion.cmake
+        DESTINATION ${TUDP_CMAKE_DIR})
+
 if(TUDP_BUILD_TESTS)
   include(GoogleTest)
   enable_testing()

@@ -6,7 +6,8 @@ target_link_libraries(tudp-bench PRIVATE tudp_eval tudp_tasks tudp_policy tudp_s
 target_include_directories(tudp-bench PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_include_directories(tudp-bench SYSTEM PRIVATE ${OMPL_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 target_compile_options(tudp-bench PRIVATE ${TUDP_WARNINGS})
-target_compile_definitions(tudp-bench PRIVATE TUDP_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+target_compile_definitions(tudp-bench PRIVATE TUDP_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+                           TUDP_INSTALL_ASSETS_DIR="${TUDP_INSTALL_ASSETS_DIR}")
 # the binary sits at build/tudp-bench, where the README's commands expect it
 set_target_properties(tudp-bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 # the presets, embedded so that `run` needs no file beside the binary

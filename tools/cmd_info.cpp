@@ -26,7 +26,8 @@ nlohmann::json collect_info() {
   j["tudp_bench"] = {{"version", build_info::kProjectVersion},
                      {"build_type", build_info::kBuildType},
                      {"compiler", build_info::kCompiler},
-                     {"configured", build_info::kConfigureDate}};
+                     {"configured", build_info::kConfigureDate},
+                     {"assets", assets_dir().string()}};
   const eval::Machine m = eval::describe_machine();
   j["machine"] = {
       {"cpu", m.cpu}, {"cores", m.cores}, {"memory_gib", m.memory_gib}, {"os", m.os}, {"kernel", m.kernel}};
@@ -79,6 +80,7 @@ int run_info(bool json) {
   std::cout << "tudp-bench " << j["tudp_bench"]["version"].get<std::string>() << " ("
             << j["tudp_bench"]["build_type"].get<std::string>() << ", "
             << j["tudp_bench"]["compiler"].get<std::string>() << ")\n";
+  std::cout << "assets    " << j["tudp_bench"]["assets"].get<std::string>() << "\n";
   std::cout << "machine   " << eval::machine_summary(eval::describe_machine()) << "\n";
   std::cout << "dependencies\n";
   for (const auto& [name, version] : j["dependencies"].items()) {

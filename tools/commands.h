@@ -30,7 +30,8 @@ void add_bench_render(CLI::App* bench, Action& action);
 // the cameras a --camera option takes, for help texts: "front, left_shoulder, ..."
 std::string camera_list();
 
-// the project's assets: $TUDP_ASSETS if set, else the source tree's assets/ this binary was built from.
+// the project's assets: $TUDP_ASSETS if set; else, for an installed binary (PREFIX/bin), the assets
+// installed beside it (PREFIX/share/tudp-bench/assets); else the source tree's assets/ it was built from.
 std::filesystem::path assets_dir();
 
 }  // namespace tudp::tools
