@@ -4,6 +4,7 @@
 #include <map>
 #include <vector>
 
+#include "eval/charts.h"
 #include "eval/tables.h"
 #include "eval/video.h"
 
@@ -11,7 +12,7 @@ namespace tudp::eval {
 namespace {
 
 constexpr const char* kStyle =
-    R"(body{font-family:Helvetica,Arial,sans-serif;margin:2em auto;max-width:1400px;color:#222;padding:0 1em}
+    R"(body{font-family:Helvetica,Arial,sans-serif;margin:2em auto;max-width:1100px;color:#222;padding:0 1em}
 h1{font-size:1.6em}h2{font-size:1.3em;margin-top:2em;border-bottom:1px solid #ccc}
 table{border-collapse:collapse;margin:1em 0;font-size:.9em}
 caption{text-align:left;font-weight:bold;padding:.3em 0}
@@ -21,6 +22,8 @@ th{border-bottom:2px solid #333;border-top:2px solid #333}
 tr.reference td{color:#666;font-style:italic}tr:not(.reference)+tr.reference td{border-top:1px solid #333}
 .warn{color:#a40}.plots{display:flex;flex-wrap:wrap;gap:1em}.plots svg{max-width:100%;height:auto}
 pre{background:#f6f6f6;padding:.6em;overflow:auto;font-size:.8em}
+.wide{overflow-x:auto;max-width:100%}figure.chart{margin:1em 0}figure.chart svg{max-width:100%;height:auto}
+figcaption{font-size:.85em;color:#555}details>summary{cursor:pointer;margin:.6em 0;font-weight:bold}
 .videos td{vertical-align:middle}.videos a{text-decoration:none;margin-right:.5em}a.ok{color:#2a7}a.no{color:#c33}
 )";
 
@@ -79,16 +82,18 @@ std::string index_html(const Report& report) {
        std::to_string(report.runs.size()) + " run(s); " + std::to_string(report.skipped_lines) +
        " corrupt line(s) and " + std::to_string(report.duplicates) +
        " duplicate(s) skipped. Success rates are in %, mean ± std over "
-       "repeats; bold is the best and underlined the second per column; the oracle and random references are "
-       "shown in grey and excluded from ranks. " +
+       "repeats; bold is the best and underlined the second per column (no success is no place); the oracle "
+       "and random references are shown in grey and excluded from ranks. " +
        kReportVersion + ".</p>\n";
   if (!report.warnings.empty()) {
-    h += "<h2>Warnings</h2>\n<ul class=\"warn\">\n";
+    h += "<details class=\"warn\"" + std::string(report.warnings.size() <= 3 ? " open" : "") + "><summary>" +
+         std::to_string(report.warnings.size()) + " warning(s)</summary>\n<ul>\n";
     for (const auto& w : report.warnings) h += "<li>" + escape_html(w) + "</li>\n";
-    h += "</ul>\n";
+    h += "</ul></details>\n";
   }
   for (const Table& t : report.tables) {
     h += "<h2>" + escape_html(view_of(t.setting)) + ": " + escape_html(t.group) + "</h2>\n";
+    if (t.group == "main") h += averages_chart_svg(t) + tasks_chart_svg(t);
     if (t.group == "components") h += to_html(components_grid(t));
     if (t.group == "radius") h += to_html(param_grid(t, "radius", "l"));
     if (t.group == "variance") h += to_html(param_grid(t, "sigma", "σ"));
@@ -96,8 +101,11 @@ std::string index_html(const Report& report) {
       h += "<div class=\"plots\">\n" + plot_svg(iterations_plot(t, false)) +
            plot_svg(iterations_plot(t, true)) + "</div>\n" + to_html(iterations_grid(t));
     }
-    h += to_html(success_grid(t));
-    if (t.group == "main") h += to_html(failures_grid(t));
+    h += "<div class=\"wide\">" + to_html(success_grid(t)) + "</div>\n";
+    if (t.group == "main") {
+      h += "<details><summary>Failure breakdown</summary>\n<div class=\"wide\">" + to_html(failures_grid(t)) +
+           "</div></details>\n";
+    }
   }
   for (const char* setting : {"multi", "single"}) h += videos_html(report, setting);
   if (!report.training.empty()) h += "<h2>Training</h2>\n" + to_html(training_grid(report));

@@ -146,7 +146,8 @@ void rank_table(Table& table, std::vector<std::string>& warnings) {
     const std::vector<int> places = competition_places(keys);
     for (std::size_t i = 0; i < with.size(); ++i) {
       with[i]->rank[task] = ranks[i];
-      with[i]->place[task] = places[i];
+      // no success is no place: rows tied at 0 % are not the best
+      with[i]->place[task] = with[i]->tasks.at(task).mean > 0 ? places[i] : 0;
     }
   }
   std::vector<Row*> complete;
@@ -163,8 +164,9 @@ void rank_table(Table& table, std::vector<std::string>& warnings) {
   const std::vector<int> average_places = competition_places(averages);
   const std::vector<int> rank_places = competition_places(negated_ranks);
   for (std::size_t i = 0; i < complete.size(); ++i) {
-    complete[i]->average_place = average_places[i];
-    complete[i]->average_rank_place = rank_places[i];
+    const bool some = complete[i]->average->mean > 0;
+    complete[i]->average_place = some ? average_places[i] : 0;
+    complete[i]->average_rank_place = some ? rank_places[i] : 0;
   }
 }
 

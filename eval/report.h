@@ -16,7 +16,8 @@
 // table's tasks. The references are shown in every table but excluded from ranks, places and emphasis:
 // they bound the methods from above and below and would otherwise take first and last place.
 // Emphasis follows competition places: place 1 bold (so tied best are all bold), place 2 underlined
-// (none when two or more share the first place).
+// (none when two or more share the first place). A success of 0 % takes no place (its place is 0 and
+// null in summary.json): rows tied at nothing are not the best.
 //
 // Group tables. "main" (or no group) gives the per-task table of each setting (`single` is the
 // single-view table); "components" reads params action_wise, velocity_limit, early_termination;
@@ -69,7 +70,7 @@ struct Row {
   // filled against the row's table
   std::optional<SuccessStat> average;
   std::map<std::string, double> rank;  // per task, ranked rows only
-  std::map<std::string, int> place;    // per task competition place, ranked rows only
+  std::map<std::string, int> place;    // per task competition place, ranked rows only (0: no success)
   std::optional<double> average_rank;
   int average_place = 0, average_rank_place = 0;  // 0 = unplaced
 

@@ -33,7 +33,8 @@ json row_json(const Row& row) {
     json t = stat_json(s);
     const auto rank = row.rank.find(task);
     t["rank"] = rank == row.rank.end() ? json(nullptr) : json(rank->second);
-    t["place"] = rank == row.rank.end() ? json(nullptr) : json(row.place.at(task));
+    const int place = rank == row.rank.end() ? 0 : row.place.at(task);
+    t["place"] = place > 0 ? json(place) : json(nullptr);
     tasks[task] = t;
   }
   json failures = json::object();

@@ -30,6 +30,10 @@ struct Interval {
 // values.
 std::optional<Interval> ci95_of_mean(std::span<const double> v);
 
+// Wilson's 95 % score interval of a success probability from `successes` of `n` trials (in [0, 1]);
+// [0, 1] for no trials. What a row with one repeat has for an interval: its episodes are the trials.
+Interval wilson_ci95(int successes, int n);
+
 // Ranks of `values` where higher is better: the best gets 1; tied values share the mean of the ranks
 // they span ({9, 9, 5} -> {1.5, 1.5, 3}).
 std::vector<double> fractional_ranks(std::span<const double> values);

@@ -182,6 +182,51 @@ TEST(ReportTest, AverageRankSharesTiedRanks) {
   EXPECT_EQ(format_stat(row_of(t, "A").tasks.at("turn_tap")), "75.0");
 }
 
+// rows tied at 0 % are not the best: no place, no emphasis, null in summary.json; the page opens with
+// the average chart (Wilson's intervals with one repeat), then the per-task chart, the failures folded
+TEST(ReportTest, TiesAtZeroAreNotBestAndThePageLeadsWithCharts) {
+  const fs::path dir = scratch("zero") / "run";
+  fs::create_directories(dir);
+  std::ofstream(dir / "config.json") << "{}";
+  // A and B solve nothing on open_drawer; C solves 2 of 4 turn_tap episodes
+  const std::vector<std::tuple<std::string, std::string, int, int>> rows = {
+      {"tudp", "A", 0, 0}, {"ddpm", "B", 0, 0}, {"tudp", "C", 0, 2}};
+  for (const auto& [method, label, drawer, tap] : rows)
+    for (int e = 0; e < 4; ++e) {
+      append_record(dir / "episodes.jsonl", fixtures::make_record("zero", method, label, "multi", "",
+                                                                  "open_drawer", e, 0, e < drawer));
+      append_record(dir / "episodes.jsonl", fixtures::make_record("zero", method, label, "multi", "",
+                                                                  "turn_tap", e, 0, e < tap));
+    }
+  const Report report = build_report({dir});
+  const Table& t = *report.find("multi", "main");
+  for (const char* label : {"A", "B", "C"}) EXPECT_EQ(row_of(t, label).place.at("open_drawer"), 0) << label;
+  EXPECT_EQ(row_of(t, "C").place.at("turn_tap"), 1);
+  EXPECT_EQ(row_of(t, "A").place.at("turn_tap"), 0);
+  EXPECT_EQ(row_of(t, "A").average_place, 0);
+  EXPECT_EQ(row_of(t, "C").average_place, 1);
+  const std::string md = to_markdown(success_grid(t));
+  EXPECT_EQ(md.find("**0.0**"), std::string::npos) << md;
+  EXPECT_NE(md.find("**50.0**"), std::string::npos) << md;
+  const fs::path out = scratch("zero") / "out";
+  write_report(report, out);
+  const nlohmann::json summary = nlohmann::json::parse(read_text(out / "summary.json"));
+  EXPECT_TRUE(summary["tables"][0]["rows"][0]["tasks"]["open_drawer"]["place"].is_null());
+  const std::string html = read_text(out / "index.html");
+  const size_t averages = html.find("Average success (%) per row"), tasks = html.find("Success (%) per task, the rows");
+  const size_t table = html.find("<table>"), failures = html.find("<details><summary>Failure breakdown");
+  ASSERT_NE(averages, std::string::npos);
+  ASSERT_NE(tasks, std::string::npos);
+  ASSERT_NE(failures, std::string::npos);
+  EXPECT_LT(averages, tasks);
+  EXPECT_LT(tasks, table);
+  EXPECT_LT(table, failures);
+  EXPECT_NE(html.find("Wilson"), std::string::npos);
+  // C's turn_tap: 2 of 4, Wilson's [15.0, 85.0] %
+  EXPECT_NE(html.find("C, turn_tap: 50.0 % [15.0, 85.0], 2 of 4"), std::string::npos);
+  EXPECT_NE(html.find("max-width:1100px"), std::string::npos);
+}
+
 // a learned run's checkpoint with a done.json beside it (as sweeps write): the report carries that
 // training's keyframe errors per task, train and validation, in training.md, report.md and index.html
 TEST(ReportTest, TrainingErrorsOfTheEvaluatedCheckpoints) {

@@ -51,6 +51,20 @@ TEST(StatsTest, ConfidenceIntervalUsesStudentT) {
   EXPECT_FALSE(ci95_of_mean(std::vector<double>{50}));
 }
 
+// Wilson's score interval: the textbook values (2 of 4: 0.150 to 0.850; 0 of 10: 0 to 0.278)
+TEST(StatsTest, WilsonIntervalOfEpisodes) {
+  const Interval half = wilson_ci95(2, 4);
+  EXPECT_NEAR(half.low, 0.1500, 1e-4);
+  EXPECT_NEAR(half.high, 0.8500, 1e-4);
+  const Interval none = wilson_ci95(0, 10);
+  EXPECT_DOUBLE_EQ(none.low, 0.0);
+  EXPECT_NEAR(none.high, 0.2775, 1e-4);
+  const Interval all = wilson_ci95(10, 10);
+  EXPECT_NEAR(all.low, 0.7225, 1e-4);
+  EXPECT_DOUBLE_EQ(all.high, 1.0);
+  EXPECT_DOUBLE_EQ(wilson_ci95(0, 0).high, 1.0);
+}
+
 TEST(StatsTest, TiesShareTheMeanRank) {
   EXPECT_EQ(fractional_ranks(std::vector<double>{9, 9, 5}), (std::vector<double>{1.5, 1.5, 3}));
   EXPECT_EQ(fractional_ranks(std::vector<double>{1, 2, 3, 3}), (std::vector<double>{4, 3, 1.5, 1.5}));
