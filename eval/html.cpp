@@ -46,21 +46,22 @@ std::string videos_html(const Report& report, const std::string& setting) {
     std::string& c = cell[{v.task, row}];
     c += std::string(c.empty() ? "" : " ") + "<a class=\"" + (v.success ? "ok" : "no") + "\" href=\"" +
          escape_html(v.path.string()) + "\" title=\"episode " + std::to_string(v.episode) + ": " +
-         escape_html(v.outcome) + "\">" + (v.success ? "&#10003; " : "&#10007; ") + std::to_string(v.episode) +
-         (v.success ? "" : " " + escape_html(v.outcome)) + "</a>";
+         escape_html(v.outcome) + "\">" + (v.success ? "&#10003; " : "&#10007; ") +
+         std::to_string(v.episode) + (v.success ? "" : " " + escape_html(v.outcome)) + "</a>";
   }
   if (rows.empty()) return "";
   std::sort(tasks.begin(), tasks.end());
-  std::string h = "<h2>" + escape_html(view_of(setting)) +
-                  ": videos</h2>\n<p>Of each row and task the first filmed episode that succeeded (&#10003;) and "
-                  "the first that did not (&#10007;, with its failure), from <code>eval --video</code>; the still is "
-                  "the task's first filmed observation.</p>\n<table class=\"videos\">\n<thead><tr><th "
-                  "class=\"l\">task</th><th class=\"l\">first observation</th>";
+  std::string h =
+      "<h2>" + escape_html(view_of(setting)) +
+      ": videos</h2>\n<p>Of each row and task the first filmed episode that succeeded (&#10003;) and "
+      "the first that did not (&#10007;, with its failure), from <code>eval --video</code>; the still is "
+      "the task's first filmed observation.</p>\n<table class=\"videos\">\n<thead><tr><th "
+      "class=\"l\">task</th><th class=\"l\">first observation</th>";
   for (const auto& r : rows) h += "<th class=\"l\">" + escape_html(r) + "</th>";
   h += "</tr></thead>\n<tbody>\n";
   for (const auto& t : tasks) {
-    h += "<tr><td class=\"l\">" + escape_html(t) + "</td><td class=\"l\"><img src=\"" + escape_html(still[t]) +
-         "\" alt=\"" + escape_html(t) + "\" width=\"96\" loading=\"lazy\"></td>";
+    h += "<tr><td class=\"l\">" + escape_html(t) + "</td><td class=\"l\"><img src=\"" +
+         escape_html(still[t]) + "\" alt=\"" + escape_html(t) + "\" width=\"96\" loading=\"lazy\"></td>";
     for (const auto& r : rows) {
       const auto it = cell.find({t, r});
       h += "<td class=\"l\">" + (it == cell.end() ? std::string("—") : it->second) + "</td>";

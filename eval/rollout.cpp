@@ -35,7 +35,7 @@ struct Job {
   std::string task;
   int episode = 0;
   int repeat = 0;
-  bool video = false;     // filmed (eval --video)
+  bool video = false;    // filmed (eval --video)
   std::string expected;  // filming an episode recorded before: its recorded outcome
 };
 
@@ -54,7 +54,9 @@ EpisodeRecord blank_record(const EvalOptions& o, const std::string& method, cons
 }
 
 // what a video's last frame says of an episode: "success" or the failure's name
-std::string outcome(const EpisodeRecord& r) { return r.success ? "success" : to_string(r.failure); }
+std::string outcome(const EpisodeRecord& r) {
+  return r.success ? "success" : to_string(r.failure);
+}
 
 // one episode of one job in a worker's environment, filmed into `video` when there is one
 EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& env, EvalPolicy& policy,
@@ -104,8 +106,8 @@ EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& 
                     step});
     if (!next) break;
     caption(step + 1);
-    const sim::ActionResult res =
-        env.step(next->action, video ? video->hooks() : sim::ExecutionHooks{}, next->move, /*stop_on_success=*/true);
+    const sim::ActionResult res = env.step(next->action, video ? video->hooks() : sim::ExecutionHooks{},
+                                           next->move, /*stop_on_success=*/true);
     r.actions.push_back(next->action.to_array());
     r.iterations_used.push_back(next->iterations);
     r.inference_ms.push_back(next->inference_ms);
@@ -180,8 +182,8 @@ void run_job(const EvalOptions& o, const Job& job, WorkerState& w, bool append) 
   if (append) {
     append_record(o.out / "episodes.jsonl", r);
   } else if (outcome(r) != job.expected) {
-    std::fprintf(stderr, "eval: filmed again, %s episode %d ended in %s; its record says %s\n", job.task.c_str(),
-                 job.episode, outcome(r).c_str(), job.expected.c_str());
+    std::fprintf(stderr, "eval: filmed again, %s episode %d ended in %s; its record says %s\n",
+                 job.task.c_str(), job.episode, outcome(r).c_str(), job.expected.c_str());
   }
 }
 
@@ -290,7 +292,9 @@ json run_config(const EvalOptions& o, const std::string& method) {
 }
 
 // whether `eval --video` films this job's episode: the first K of each task, repeat 0
-bool filmed(const EvalOptions& o, const Job& j) { return j.episode < o.video.episodes && j.repeat == 0; }
+bool filmed(const EvalOptions& o, const Job& j) {
+  return j.episode < o.video.episodes && j.repeat == 0;
+}
 
 struct Pending {
   std::vector<Job> record;  // episodes not yet recorded (filmed where filmed())
@@ -302,7 +306,8 @@ std::map<RecordKey, EpisodeRecord> read_done(const fs::path& records, bool repor
   if (!fs::exists(records)) return done;
   RecordFile f = read_records(records);
   if (report_problems)
-    for (const auto& p : f.problems) std::fprintf(stderr, "eval: skipping a corrupt record: %s\n", p.str().c_str());
+    for (const auto& p : f.problems)
+      std::fprintf(stderr, "eval: skipping a corrupt record: %s\n", p.str().c_str());
   for (auto& r : f.records) {
     const RecordKey key = record_key(r);
     done.emplace(key, std::move(r));
@@ -383,7 +388,8 @@ void run_pool(const EvalOptions& o, const std::string& method, const std::vector
       for (const auto& r : read_records(records).records) now.insert(record_key(r));
     std::vector<size_t> left;
     for (size_t i : round) {
-      const bool done = append ? now.count(record_key(blank_record(o, method, jobs[i]))) > 0 : video_done(jobs[i]);
+      const bool done =
+          append ? now.count(record_key(blank_record(o, method, jobs[i]))) > 0 : video_done(jobs[i]);
       if (!done) left.push_back(i);
     }
     return left;

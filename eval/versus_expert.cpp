@@ -132,15 +132,16 @@ std::string versus_expert_text(const VersusExpert& v) {
 nlohmann::json versus_expert_json(const VersusExpert& v) {
   nlohmann::json rows = nlohmann::json::array();
   for (const StepErrors& r : v.rows) {
-    rows.push_back({{"task", r.task},
-                    {"step", r.step + 1},
-                    {"success", r.success},
-                    {"episodes", r.episodes},
-                    {"position_median_cm", r.position_median_cm},
-                    {"position_p90_cm", r.position_p90_cm},
-                    {"signed_median_cm", {r.signed_median_cm[0], r.signed_median_cm[1], r.signed_median_cm[2]}},
-                    {"rotation_median_deg", r.rotation_median_deg},
-                    {"gripper_agreement", r.gripper_agreement}});
+    rows.push_back(
+        {{"task", r.task},
+         {"step", r.step + 1},
+         {"success", r.success},
+         {"episodes", r.episodes},
+         {"position_median_cm", r.position_median_cm},
+         {"position_p90_cm", r.position_p90_cm},
+         {"signed_median_cm", {r.signed_median_cm[0], r.signed_median_cm[1], r.signed_median_cm[2]}},
+         {"rotation_median_deg", r.rotation_median_deg},
+         {"gripper_agreement", r.gripper_agreement}});
   }
   return {{"run", v.run.string()},
           {"expert", v.expert.string()},

@@ -22,7 +22,9 @@ using nlohmann::json;
 namespace {
 
 // the caption band below the image: two lines of text at a size that scales with the image
-int band_height(int size) { return std::max(24, size / 6) & ~1; }
+int band_height(int size) {
+  return std::max(24, size / 6) & ~1;
+}
 
 // `text` drawn at (x, baseline y), shrunk until it fits `width`
 void put_fitted(cv::Mat& img, const std::string& text, int x, int y, int width, double scale,
@@ -44,10 +46,11 @@ void check_video_options(const VideoOptions& o, const std::string& flags) {
     throw InputError(flags + "camera must be one of " + known + ", not '" + o.camera + "'");
   }
   if (o.size < 64 || o.size > sim::kMaxImageSize || o.size % 2 != 0) {
-    throw InputError(flags + "size must be even and in [64, " + std::to_string(sim::kMaxImageSize) + "] px, not " +
-                     std::to_string(o.size));
+    throw InputError(flags + "size must be even and in [64, " + std::to_string(sim::kMaxImageSize) +
+                     "] px, not " + std::to_string(o.size));
   }
-  if (o.episodes < 0) throw InputError("--video must be 0 or more episodes, not " + std::to_string(o.episodes));
+  if (o.episodes < 0)
+    throw InputError("--video must be 0 or more episodes, not " + std::to_string(o.episodes));
   if (!(o.fps > 0)) throw InputError("a video's frame rate must be positive");
 }
 
@@ -133,7 +136,9 @@ void EpisodeVideo::set_caption(std::string instruction, std::string status) {
   impl_->status = std::move(status);
 }
 
-int EpisodeVideo::frames() const { return impl_->count; }
+int EpisodeVideo::frames() const {
+  return impl_->count;
+}
 
 void EpisodeVideo::frame(const sim::World& world) {
   Impl& m = *impl_;
@@ -165,23 +170,27 @@ void EpisodeVideo::finish(const std::string& outcome, bool success) {
   m.writer.release();
   const fs::path still = video_still_path(m.file);
   const fs::path still_partial = m.partial.parent_path() / (m.partial.stem().string() + ".png");
-  if (!cv::imwrite(still_partial.string(), m.still)) throw InputError("cannot write '" + still.string() + "'");
+  if (!cv::imwrite(still_partial.string(), m.still))
+    throw InputError("cannot write '" + still.string() + "'");
   fs::rename(still_partial, still);
   fs::rename(m.partial, m.file);
   m.finished = true;
 }
 
-int film_demo(const fs::path& episode, const fs::path& out, const VideoOptions& options, const fs::path& urdf) {
+int film_demo(const fs::path& episode, const fs::path& out, const VideoOptions& options,
+              const fs::path& urdf) {
   check_video_options(options, "--");
   if (!fs::exists(episode / "meta.json")) {
-    throw InputError("'" + episode.string() + "' is not a dataset episode (no meta.json): expected DATASET/<task>/episode<k>");
+    throw InputError("'" + episode.string() +
+                     "' is not a dataset episode (no meta.json): expected DATASET/<task>/episode<k>");
   }
   const tasks::Episode stored = tasks::read_episode(episode);
   const tasks::EpisodeMeta& meta = stored.meta;
   const json& cfg = meta.config;
   tasks::EnvConfig env_config;
   if (cfg.contains("physics_dt_s")) env_config.physics.time_step_s = cfg["physics_dt_s"].get<double>();
-  if (cfg.contains("control_period_steps")) env_config.motion.control_period_steps = cfg["control_period_steps"].get<int>();
+  if (cfg.contains("control_period_steps"))
+    env_config.motion.control_period_steps = cfg["control_period_steps"].get<int>();
   tasks::DemoOptions demo_options;
   if (cfg.contains("demo_max_tries")) demo_options.max_tries = cfg["demo_max_tries"].get<int>();
   if (cfg.contains("demo_perturb_m")) demo_options.perturb_m = cfg["demo_perturb_m"].get<double>();
@@ -189,7 +198,8 @@ int film_demo(const fs::path& episode, const fs::path& out, const VideoOptions& 
   tasks::TaskEnv env(tasks::find_task(meta.task), robot, env_config);
   const std::optional<tasks::Demo> demo = tasks::record_demo(env, meta.variation, meta.seed, demo_options);
   if (!demo || demo->episode.seed != meta.demo_seed || demo->frames.size() != stored.frames.size()) {
-    throw InputError("episode '" + episode.string() + "' does not replay: the scripted demo from its seed gives " +
+    throw InputError("episode '" + episode.string() +
+                     "' does not replay: the scripted demo from its seed gives " +
                      (demo ? std::to_string(demo->frames.size()) + " frames" : std::string("no demo")) +
                      " where the dataset holds " + std::to_string(stored.frames.size()) +
                      " (written by another version of tudp-bench: " + meta.generator + ")");
@@ -203,8 +213,8 @@ int film_demo(const fs::path& episode, const fs::path& out, const VideoOptions& 
   int keyframe = 0;
   for (int i = 0; i < n; ++i) {
     while (keyframe < static_cast<int>(demo->keyframes.size()) && demo->keyframes[keyframe] <= i) ++keyframe;
-    video.set_caption(meta.instructions.front(), meta.task + ", demo " + std::to_string(meta.index) + ", keyframe " +
-                                                     std::to_string(keyframe) + " / " +
+    video.set_caption(meta.instructions.front(), meta.task + ", demo " + std::to_string(meta.index) +
+                                                     ", keyframe " + std::to_string(keyframe) + " / " +
                                                      std::to_string(demo->keyframes.size()));
     env.world().restore_state(demo->states[i]);
     video.frame(env.world());

@@ -27,9 +27,9 @@ struct VideoOptions {
   // eval --video K: the first K episodes of each task (repeat 0), and where those hold no success
   // (or no failure) and a later episode does, the first such one too (filmed again once recorded)
   int episodes = 0;
-  std::string camera = "side";   // one of sim::rig_camera_names(); side shows the arm and the scene
-  int size = 256;                // px, the image (the caption band comes below it)
-  double fps = 20.0;             // frames per second: the control rate (callers set it from the env)
+  std::string camera = "side";  // one of sim::rig_camera_names(); side shows the arm and the scene
+  int size = 256;               // px, the image (the caption band comes below it)
+  double fps = 20.0;            // frames per second: the control rate (callers set it from the env)
 };
 
 // InputError naming the option (`flags` + "camera", + "size": "--video-" for eval's, "--" for the
@@ -37,7 +37,8 @@ struct VideoOptions {
 void check_video_options(const VideoOptions& options, const std::string& flags = "--video-");
 
 // where `eval --video` puts the video of a task's episode: RUN/videos/<task>/episode<k>.mp4
-std::filesystem::path episode_video_path(const std::filesystem::path& run, const std::string& task, int episode);
+std::filesystem::path episode_video_path(const std::filesystem::path& run, const std::string& task,
+                                         int episode);
 // the still beside a video (its first frame): FILE with .png
 std::filesystem::path video_still_path(const std::filesystem::path& video);
 
@@ -71,7 +72,7 @@ class EpisodeVideo {
 // seed and generation settings (meta.json), checked against the stored one (the same successful try,
 // the same frames), and every one of its frames rendered. Returns the number of frames. InputError
 // naming the episode when it is not one, or when the replay differs from what the dataset holds.
-int film_demo(const std::filesystem::path& episode, const std::filesystem::path& out, const VideoOptions& options,
-              const std::filesystem::path& urdf);
+int film_demo(const std::filesystem::path& episode, const std::filesystem::path& out,
+              const VideoOptions& options, const std::filesystem::path& urdf);
 
 }  // namespace tudp::eval

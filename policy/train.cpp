@@ -103,11 +103,12 @@ std::string losses_text(const StepLosses& l, double samples_per_s) {
 }
 
 // probe.csv's lines of one probe: a line per task of the split
-void append_probe_rows(std::ostream& csv, int step, const char* split, const std::vector<KeyframeErrors>& errors) {
+void append_probe_rows(std::ostream& csv, int step, const char* split,
+                       const std::vector<KeyframeErrors>& errors) {
   for (const KeyframeErrors& e : errors) {
     csv << step << "," << split << "," << e.task << "," << e.samples << "," << e.position_median_cm << ","
-        << e.position_p90_cm << "," << e.rotation_median_deg << "," << e.open_accuracy << "," << e.collide_accuracy
-        << "," << e.iterations_mean << "\n";
+        << e.position_p90_cm << "," << e.rotation_median_deg << "," << e.open_accuracy << ","
+        << e.collide_accuracy << "," << e.iterations_mean << "\n";
   }
   csv.flush();
 }

@@ -91,9 +91,8 @@ void augment_batch(nn::Batch& b, const PolicyConfig& c, at::Generator& gen) {
   if (t.history_noise_m > 0) {
     // every past pose's position by its own offset, in normalised units per axis
     const sim::Vec3 half = (c.model.workspace_hi - c.model.workspace_lo) / 2;
-    const torch::Tensor scale =
-        torch::tensor({t.history_noise_m / half.x(), t.history_noise_m / half.y(), t.history_noise_m / half.z()},
-                      opts);
+    const torch::Tensor scale = torch::tensor(
+        {t.history_noise_m / half.x(), t.history_noise_m / half.y(), t.history_noise_m / half.z()}, opts);
     const torch::Tensor u = torch::rand({b.history.size(0), b.history.size(1), 3}, gen, opts) * 2 - 1;
     b.history = b.history.clone();
     b.history.narrow(-1, 0, 3).add_(u * scale);
@@ -148,7 +147,8 @@ torch::Tensor gripper_loss(const torch::Tensor& grip, const nn::Batch& b) {
 }
 }  // namespace
 
-torch::Tensor Trainer::anchor_term(const torch::Tensor& logits, const nn::Encoded& e, const nn::Batch& b) const {
+torch::Tensor Trainer::anchor_term(const torch::Tensor& logits, const nn::Encoded& e,
+                                   const nn::Batch& b) const {
   if (!logits.defined() || c_.model.anchor_loss <= 0) return {};
   // ModelConfig::anchor_target: every row towards its label's position, or the rows with a focus
   // towards it
@@ -174,7 +174,8 @@ torch::Tensor Trainer::tudp_loss(const nn::Batch& b, int step, at::Generator& ge
   if (phase1) {
     const torch::Tensor y = alg::noisy_actions(b.target.cpu(), M, t, gen).to(device_);
     const torch::Tensor y_hat = b.target.unsqueeze(1).expand_as(y);
-    const torch::Tensor loss = alg::score_loss(tudp_net->score_logits(e, y), alg::score_label(y, y_hat, t), t).mean();
+    const torch::Tensor loss =
+        alg::score_loss(tudp_net->score_logits(e, y), alg::score_label(y, y_hat, t), t).mean();
     out.score = loss.item<double>();
     return loss;
   }

@@ -36,8 +36,8 @@ Pose look_along(const Vec3& position, const Vec3& axis, const Vec3& down_W) {
 }
 
 const std::vector<std::string>& rig_camera_names() {
-  static const std::vector<std::string> names = {"front", "left_shoulder", "right_shoulder", "wrist",
-                                                 "overhead", "side"};
+  static const std::vector<std::string> names = {"front", "left_shoulder", "right_shoulder",
+                                                 "wrist", "overhead",      "side"};
   return names;
 }
 

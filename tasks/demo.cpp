@@ -32,7 +32,8 @@ Demo run_once(TaskEnv& env, int variation, Seed seed, const DemoOptions& options
     Pose X = w.refine ? w.refine(world) : w.X_WT;
     if (options.perturb_m > 0 && w.gripper_open == open && i + 1 < waypoints.size() &&
         waypoints[i + 1].gripper_open != w.gripper_open) {
-      for (int k = 0; k < 3; ++k) X.translation()[k] += perturb.uniform(-options.perturb_m, options.perturb_m);
+      for (int k = 0; k < 3; ++k)
+        X.translation()[k] += perturb.uniform(-options.perturb_m, options.perturb_m);
     }
     open = w.gripper_open;
     const sim::Action a = sim::Action::from_pose(X, w.gripper_open, w.ignore_collisions);

@@ -81,14 +81,14 @@ int count_done(const GenerateOptions& o) {
 
 json generation_config(const GenerateOptions& o) {
   json j = {{"split", to_string(o.split)},
-          {"base_seed", o.base_seed.value},
-          {"image_size", o.write.image_size},
-          {"cameras", o.write.cameras},
-          {"every_nth", o.write.every_nth},
-          {"demo_max_tries", o.demo.max_tries},
-          {"physics_dt_s", o.env.physics.time_step_s},
-          {"control_period_steps", o.env.motion.control_period_steps},
-          {"generator", kGeneratorVersion}};
+            {"base_seed", o.base_seed.value},
+            {"image_size", o.write.image_size},
+            {"cameras", o.write.cameras},
+            {"every_nth", o.write.every_nth},
+            {"demo_max_tries", o.demo.max_tries},
+            {"physics_dt_s", o.env.physics.time_step_s},
+            {"control_period_steps", o.env.motion.control_period_steps},
+            {"generator", kGeneratorVersion}};
   // only when set, so that the datasets written before the option keep their bytes
   if (o.demo.perturb_m > 0) j["demo_perturb_m"] = o.demo.perturb_m;
   return j;

@@ -57,7 +57,8 @@ int run_eval(const EvalArgs& a) {
   std::cout << s.episodes << " episodes recorded (" << s.recorded_before << " were already), success "
             << (s.episodes > 0 ? 100.0 * s.successes / s.episodes : 0.0) << " %, " << s.episodes_per_min
             << " episodes/min, in " << a.out << "/episodes.jsonl\n";
-  if (a.video.episodes > 0) std::cout << "videos in " << (std::filesystem::path(a.out) / "videos").string() << "\n";
+  if (a.video.episodes > 0)
+    std::cout << "videos in " << (std::filesystem::path(a.out) / "videos").string() << "\n";
   return 0;
 }
 
@@ -174,7 +175,8 @@ void add_eval_command(CLI::App& app, Action& action) {
                   "film the first K episodes of each task into RUN/videos/<task>/episode<k>.mp4 (episodes "
                   "recorded before are filmed again)")
       ->check(CLI::Range(0, 100000));
-  cmd->add_option("--video-camera", a->video.camera, "the videos' camera (" + camera_list() + "; default side)");
+  cmd->add_option("--video-camera", a->video.camera,
+                  "the videos' camera (" + camera_list() + "; default side)");
   cmd->add_option("--video-size", a->video.size, "the videos' image size in px (even)");
   cmd->add_option("--out", a->out, "run folder")->required();
   cmd->callback([&action, a] { action = [a] { return run_eval(*a); }; });

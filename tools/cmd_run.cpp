@@ -43,7 +43,8 @@ eval::Plan load_named_plan(const std::string& name) {
   if (name == "standard") return eval::parse_plan(presets::kStandard, "'standard'");
   if (name == "paper") return eval::parse_plan(presets::kPaper, "'paper'");
   if (!fs::exists(name))
-    throw InputError("preset '" + name + "' is neither quick, standard, paper nor an existing YAML plan file");
+    throw InputError("preset '" + name +
+                     "' is neither quick, standard, paper nor an existing YAML plan file");
   return eval::load_plan_file(name);
 }
 

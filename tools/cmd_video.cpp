@@ -17,10 +17,12 @@ int run_video(const VideoArgs& a) {
   namespace fs = std::filesystem;
   fs::path episode(a.episode);
   if (episode.filename().empty()) episode = episode.parent_path();  // a trailing slash
-  const fs::path out = a.out.empty() ? fs::path(episode.parent_path().filename().string() + "_" +
-                                                episode.filename().string() + ".mp4")
-                                     : fs::path(a.out);
-  if (out.extension() != ".mp4") throw InputError("--out '" + out.string() + "': expected a file name ending in .mp4");
+  const fs::path out =
+      a.out.empty()
+          ? fs::path(episode.parent_path().filename().string() + "_" + episode.filename().string() + ".mp4")
+          : fs::path(a.out);
+  if (out.extension() != ".mp4")
+    throw InputError("--out '" + out.string() + "': expected a file name ending in .mp4");
   const int frames = eval::film_demo(episode, out, a.video, assets_dir() / "panda" / "panda.urdf");
   std::cout << frames << " frames (" << frames / a.video.fps << " s at " << a.video.fps << " Hz) from the "
             << a.video.camera << " camera into " << out.string() << ", its first frame in "

@@ -195,8 +195,8 @@ TEST(ReportTest, TiesAtZeroAreNotBestAndThePageLeadsWithCharts) {
     for (int e = 0; e < 4; ++e) {
       append_record(dir / "episodes.jsonl", fixtures::make_record("zero", method, label, "multi", "",
                                                                   "open_drawer", e, 0, e < drawer));
-      append_record(dir / "episodes.jsonl", fixtures::make_record("zero", method, label, "multi", "",
-                                                                  "turn_tap", e, 0, e < tap));
+      append_record(dir / "episodes.jsonl",
+                    fixtures::make_record("zero", method, label, "multi", "", "turn_tap", e, 0, e < tap));
     }
   const Report report = build_report({dir});
   const Table& t = *report.find("multi", "main");
@@ -213,7 +213,8 @@ TEST(ReportTest, TiesAtZeroAreNotBestAndThePageLeadsWithCharts) {
   const nlohmann::json summary = nlohmann::json::parse(read_text(out / "summary.json"));
   EXPECT_TRUE(summary["tables"][0]["rows"][0]["tasks"]["open_drawer"]["place"].is_null());
   const std::string html = read_text(out / "index.html");
-  const size_t averages = html.find("Average success (%) per row"), tasks = html.find("Success (%) per task, the rows");
+  const size_t averages = html.find("Average success (%) per row"),
+               tasks = html.find("Success (%) per task, the rows");
   const size_t table = html.find("<table>"), failures = html.find("<details><summary>Failure breakdown");
   ASSERT_NE(averages, std::string::npos);
   ASSERT_NE(tasks, std::string::npos);
