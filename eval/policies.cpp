@@ -109,6 +109,32 @@ const Entry* find_entry(Registry& r, const std::string& name) {
   return nullptr;
 }
 
+class FollowingTheExpert final : public EvalPolicy {
+ public:
+  explicit FollowingTheExpert(std::unique_ptr<EvalPolicy> policy)
+      : policy_(std::move(policy)), expert_(std::make_unique<OraclePolicy>()) {}
+  std::string method() const override { return policy_->method(); }
+  std::vector<std::string> cameras() const override { return policy_->cameras(); }
+  int image_size() const override { return policy_->image_size(); }
+  void begin(tasks::TaskEnv& env, Seed seed, int repeat) override {
+    policy_->begin(env, seed, repeat);
+    expert_->begin(env, seed, repeat);
+  }
+  std::optional<PolicyAction> act(const PolicyStep& step) override {
+    const std::optional<PolicyAction> mine = policy_->act(step);
+    std::optional<PolicyAction> theirs = expert_->act(step);
+    if (!mine || !theirs) return std::nullopt;
+    theirs->recorded = mine->action;
+    theirs->iterations = mine->iterations;
+    theirs->inference_ms = mine->inference_ms;
+    return theirs;
+  }
+  bool settles() const override { return expert_->settles(); }
+
+ private:
+  std::unique_ptr<EvalPolicy> policy_, expert_;
+};
+
 }  // namespace
 
 bool valid_method_name(const std::string& name) {
@@ -180,6 +206,10 @@ std::string display_name(const std::string& method) {
 bool is_reference_method(const std::string& method) {
   const PolicyInfo* p = find_policy(method);
   return p && p->reference;
+}
+
+std::unique_ptr<EvalPolicy> following_the_expert(std::unique_ptr<EvalPolicy> policy) {
+  return std::make_unique<FollowingTheExpert>(std::move(policy));
 }
 
 }  // namespace tudp::eval

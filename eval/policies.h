@@ -41,8 +41,11 @@ struct PolicyStep {
 struct PolicyAction {
   sim::Action action;
   sim::MoveOptions move;
+  // what the record keeps instead of `action`, when set: the learned policy's own prediction while the
+  // expert's action is executed (follow_expert)
   int iterations = 0;  // denoising iterations (0 for a policy that does not denoise)
   double inference_ms = 0;
+  std::optional<sim::Action> recorded;
 };
 
 class EvalPolicy {
@@ -99,6 +102,11 @@ std::vector<std::string> named_policies();
 // A registered policy by name, or the checkpoint file spec.policy names. Throws InputError naming the
 // value for a checkpoint that cannot be loaded.
 std::unique_ptr<EvalPolicy> make_policy(const PolicySpec& spec);
+
+// `policy` predicting at every step while the scripted expert acts (teacher forcing): each step's
+// record is the policy's prediction, the motion the expert's, so that `versus-expert` reads the
+// policy's error on the expert's own states, apart from its compounding errors. The policy's method.
+std::unique_ptr<EvalPolicy> following_the_expert(std::unique_ptr<EvalPolicy> policy);
 
 // what reports call a method (a registered one's display name, else the name)
 std::string display_name(const std::string& method);

@@ -108,7 +108,7 @@ EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& 
     caption(step + 1);
     const sim::ActionResult res = env.step(next->action, video ? video->hooks() : sim::ExecutionHooks{},
                                            next->move, /*stop_on_success=*/true);
-    r.actions.push_back(next->action.to_array());
+    r.actions.push_back(next->recorded.value_or(next->action).to_array());
     r.iterations_used.push_back(next->iterations);
     r.inference_ms.push_back(next->inference_ms);
     r.steps = step + 1;
@@ -154,6 +154,7 @@ struct WorkerState {
   explicit WorkerState(const EvalOptions& o)
       : robot(std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(o.urdf))) {
     policy = make_policy(policy_spec(o));
+    if (o.follow_expert) policy = following_the_expert(std::move(policy));
     if (!policy->cameras().empty()) rig = sim::make_camera_rig(policy->cameras(), policy->image_size());
     if (!policy->cameras().empty() || o.video.episodes > 0) renderer = std::make_unique<sim::Renderer>();
   }
@@ -224,8 +225,15 @@ json merged_config(const fs::path& file, json mine) {
                      "' has a corrupt config.json; choose another --out or remove it");
   }
   std::string differ;
+  // absent means false: a run of the expert's states never mixes with a run of the policy's own
+  if (theirs.value("follow_expert", false) != mine.value("follow_expert", false)) {
+    differ = std::string("follow_expert (") + (theirs.value("follow_expert", false) ? "true" : "false") +
+             " there, " + (mine.value("follow_expert", false) ? "true" : "false") + " now)";
+  }
   for (const auto& [key, value] : mine.items()) {
-    if (key == "tasks" || key == "episodes" || key == "repeats" || !theirs.contains(key)) continue;
+    if (key == "tasks" || key == "episodes" || key == "repeats" || key == "follow_expert" ||
+        !theirs.contains(key))
+      continue;
     if (theirs[key] != value && !(key == "policy" && same_file(theirs[key], value))) {
       differ += (differ.empty() ? "" : ", ") + key + " (" + theirs[key].dump() + " there, " + value.dump() +
                 " now)";
@@ -273,22 +281,25 @@ std::string checked_method(const EvalOptions& o) {
 
 // what RUN/config.json says of this evaluation
 json run_config(const EvalOptions& o, const std::string& method) {
-  return {{"policy", o.policy},
-          {"method", method},
-          {"tasks", o.tasks},
-          {"setting", o.setting},
-          {"episodes", o.episodes},
-          {"repeats", o.repeats},
-          {"max_steps", o.max_steps},
-          {"iterations", o.iterations},
-          {"early_termination", o.early_termination},
-          {"base_seed", o.base_seed.value},
-          {"split", tasks::to_string(o.split)},
-          {"label", o.label},
-          {"group", o.group},
-          {"params", o.params},
-          // PROTOCOL.md: an unreachable target or a failed plan ends the episode (PerAct)
-          {"failed_step", "ends the episode"}};
+  json j = {{"policy", o.policy},
+            {"method", method},
+            {"tasks", o.tasks},
+            {"setting", o.setting},
+            {"episodes", o.episodes},
+            {"repeats", o.repeats},
+            {"max_steps", o.max_steps},
+            {"iterations", o.iterations},
+            {"early_termination", o.early_termination},
+            {"base_seed", o.base_seed.value},
+            {"split", tasks::to_string(o.split)},
+            {"label", o.label},
+            {"group", o.group},
+            {"params", o.params},
+            // PROTOCOL.md: an unreachable target or a failed plan ends the episode (PerAct)
+            {"failed_step", "ends the episode"}};
+  // only when set, so that the config.json of every other run keeps its bytes
+  if (o.follow_expert) j["follow_expert"] = true;
+  return j;
 }
 
 // whether `eval --video` films this job's episode: the first K of each task, repeat 0

@@ -32,6 +32,9 @@ struct EvalOptions {
   int iterations = 0;  // > 0 overrides the checkpoint's N or K
   std::string method;  // tudp or ddpm: a checkpoint of another method is refused ("" = any)
   bool early_termination = true;
+  // the scripted expert acts while the policy predicts; records hold the predictions (teacher
+  // forcing, eval/policies.h's following_the_expert), their success the expert's
+  bool follow_expert = false;
   int workers = 1;
   Seed base_seed{0};  // the dataset's base seed: test episodes are its test split
   // the split the episodes are drawn from: test for every table; val to choose settings on episodes

@@ -20,7 +20,7 @@ struct EvalArgs {
   int episodes = 25, repeats = 1, iterations = 0, workers = 1, max_steps = 25;
   eval::VideoOptions video;
   std::uint64_t seed = 0;
-  bool no_early_termination = false, quiet = false;
+  bool no_early_termination = false, quiet = false, follow_expert = false;
 };
 
 int run_eval(const EvalArgs& a) {
@@ -42,6 +42,7 @@ int run_eval(const EvalArgs& a) {
   o.repeats = a.repeats;
   o.iterations = a.iterations;
   o.early_termination = !a.no_early_termination;
+  o.follow_expert = a.follow_expert;
   o.workers = a.workers;
   o.max_steps = a.max_steps;
   o.base_seed = Seed{a.seed};
@@ -163,6 +164,9 @@ void add_eval_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(0, 100000));
   cmd->add_flag("--no-early-termination", a->no_early_termination, "TUDP: always run N iterations");
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
+  cmd->add_flag("--follow-expert", a->follow_expert,
+                "the scripted expert acts while the policy predicts; records hold the predictions (read them "
+                "with versus-expert)");
   cmd->add_option("--max-steps", a->max_steps, "keyframe steps per episode")->check(CLI::Range(1, 1000));
   cmd->add_option("--workers", a->workers, "worker processes")->check(CLI::Range(1, 256));
   cmd->add_option("--seed", a->seed, "the dataset's base seed (test episodes are its test split)");

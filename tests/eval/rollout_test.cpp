@@ -146,5 +146,41 @@ TEST(RolloutTest, BadInputIsNamed) {
   }
 }
 
+// teacher forcing: the expert acts (every episode succeeds), the records hold the policy's own
+// predictions (random poses here: its first step's prediction is the plain run's first action), and
+// such a run never mixes with a plain one
+TEST(RolloutTest, FollowingTheExpertRecordsThePredictionsAndTheExpertsOutcome) {
+  const fs::path plain = scratch("plain_random"), forced = scratch("forced_random");
+  EvalOptions a = options("random", plain, 3, 1);
+  a.tasks = {"open_drawer"};
+  EvalOptions b = a;
+  b.out = forced;
+  b.follow_expert = true;
+  run_evaluation(a);
+  run_evaluation(b);
+  std::map<int, EpisodeRecord> first, teacher;
+  for (const auto& r : read_records(plain / "episodes.jsonl").records) first[r.episode] = r;
+  for (const auto& r : read_records(forced / "episodes.jsonl").records) teacher[r.episode] = r;
+  ASSERT_EQ(teacher.size(), 3U);
+  for (const auto& [k, r] : teacher) {
+    EXPECT_TRUE(r.success) << "episode " << k << ": the expert acted";
+    EXPECT_FALSE(first.at(k).success);
+    ASSERT_FALSE(r.actions.empty());
+    EXPECT_EQ(r.actions.front(), first.at(k).actions.front()) << "episode " << k;
+    EXPECT_EQ(r.method, "random");
+  }
+  EvalOptions again = a;
+  again.out = forced;
+  try {
+    run_evaluation(again);
+    FAIL() << "a plain run went into a run of the expert's states";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("follow_expert (true there, false now)"), std::string::npos)
+        << e.what();
+  }
+  fs::remove_all(plain);
+  fs::remove_all(forced);
+}
+
 }  // namespace
 }  // namespace tudp::eval
