@@ -5,6 +5,7 @@
 #include "sim/camera.h"
 #include "sim/error.h"
 #include "tasks/dataset.h"
+#include "tasks/image_io.h"
 #include "tasks/registry.h"
 
 namespace tudp::eval {
@@ -127,7 +128,11 @@ policy::Observation observation_from_frames(const std::vector<sim::CameraFrame>&
     c.size = f.size;
     c.rgb = f.rgb;
     c.depth = f.depth;
-    c.points_W = f.points_W;
+    for (float& d : c.depth) {
+      d = tasks::stored_mm_to_depth(tasks::depth_to_stored_mm(d, f.far_m));
+      if (d <= 0.0F) d = static_cast<float>(f.far_m);  // as camera_from_disk reads a 0
+    }
+    sim::depth_to_points(f.K, f.X_WC, c.depth, c.points_W);
     o.cameras.push_back(std::move(c));
   }
   o.gripper_history = gripper_history;

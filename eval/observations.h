@@ -28,7 +28,11 @@ struct SampleOptions {
 std::vector<policy::Sample> load_training_samples(const std::filesystem::path& data,
                                                   const SampleOptions& options, int* episodes_read = nullptr);
 
-// A policy observation of the world now from rendered frames (points straight from the renderer).
+// A policy observation of the world now from rendered frames, with the depth as a dataset holds it:
+// whole millimetres (tasks/image_io.h), nothing hit on the far plane, and the points lifted from that
+// depth as load_training_samples lifts them. A policy trained on a dataset sees in rollouts exactly what
+// training showed it; with the renderer's continuous depth instead, E38's checkpoint put the same
+// state's grasp 2 cm off (results/learning, round 7).
 policy::Observation observation_from_frames(const std::vector<sim::CameraFrame>& frames,
                                             const std::vector<sim::Pose>& gripper_history, bool gripper_open,
                                             const std::string& instruction);

@@ -49,15 +49,17 @@ void write_depth_png(const std::filesystem::path& path, int size, const std::vec
                      double far_m) {
   TUDP_DEMAND(depth_m.size() == static_cast<size_t>(size * size), "depth buffer size");
   cv::Mat m(size, size, CV_16UC1);
-  for (int i = 0; i < size * size; ++i) {
-    // nothing hit (0): the renderer gives such pixels the far plane less a float's rounding
-    // (4499.99x mm), which would round to the far plane itself
-    const double d = depth_m[static_cast<size_t>(i)];
-    double mm = std::isfinite(d) ? std::round(d * 1000.0) : 0.0;
-    if (mm >= std::round(far_m * 1000.0)) mm = 0.0;
-    m.at<std::uint16_t>(i / size, i % size) = static_cast<std::uint16_t>(std::clamp(mm, 0.0, 65535.0));
-  }
+  for (int i = 0; i < size * size; ++i)
+    m.at<std::uint16_t>(i / size, i % size) = depth_to_stored_mm(depth_m[static_cast<size_t>(i)], far_m);
   write_png(path, m);
+}
+
+std::uint16_t depth_to_stored_mm(double d, double far_m) {
+  // nothing hit (0): the renderer gives such pixels the far plane less a float's rounding
+  // (4499.99x mm), which would round to the far plane itself
+  double mm = std::isfinite(d) ? std::round(d * 1000.0) : 0.0;
+  if (mm >= std::round(far_m * 1000.0)) mm = 0.0;
+  return static_cast<std::uint16_t>(std::clamp(mm, 0.0, 65535.0));
 }
 
 void write_mask_png(const std::filesystem::path& path, int size, const std::vector<std::int32_t>& mask) {
@@ -81,7 +83,7 @@ std::vector<float> read_depth_png(const std::filesystem::path& path, int size) {
   const cv::Mat m = read_png(path, size, CV_16UC1, "depth");
   std::vector<float> out(static_cast<size_t>(size * size));
   for (int i = 0; i < size * size; ++i)
-    out[static_cast<size_t>(i)] = m.at<std::uint16_t>(i / size, i % size) / 1000.0F;
+    out[static_cast<size_t>(i)] = stored_mm_to_depth(m.at<std::uint16_t>(i / size, i % size));
   return out;
 }
 

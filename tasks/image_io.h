@@ -18,6 +18,15 @@ void write_depth_png(const std::filesystem::path& path, int size, const std::vec
                      double far_m);
 void write_mask_png(const std::filesystem::path& path, int size, const std::vector<std::int32_t>& mask);
 
+// A depth as the dataset stores it: whole millimetres, 0 where nothing was hit (the renderer gives such
+// pixels the far plane less a float's rounding) or beyond 65.535 m; and the metres read_depth_png gives
+// back for it. Evaluation passes live depth through both (eval/observations.h), so that a policy sees
+// in rollouts the millimetre steps it was trained on.
+std::uint16_t depth_to_stored_mm(double depth_m, double far_m);
+inline float stored_mm_to_depth(std::uint16_t mm) {
+  return mm / 1000.0F;
+}
+
 std::vector<std::uint8_t> read_rgb_png(const std::filesystem::path& path, int size);
 std::vector<float> read_depth_png(const std::filesystem::path& path, int size);  // metres
 std::vector<std::int32_t> read_mask_png(const std::filesystem::path& path, int size);

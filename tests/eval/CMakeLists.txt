@@ -13,3 +13,4 @@ tudp_add_test(eval_rollout_test SOURCES rollout_test.cpp DEPS tudp_eval TIMEOUT 
 tudp_add_test(eval_sweep_test SOURCES sweep_test.cpp DEPS tudp_eval)
 tudp_add_test(eval_policies_test SOURCES policies_test.cpp DEPS tudp_eval TIMEOUT 300)
 tudp_add_test(eval_video_test SOURCES video_test.cpp DEPS tudp_eval TIMEOUT 300)
+tudp_add_test(eval_observations_test SOURCES observations_test.cpp DEPS tudp_eval)
