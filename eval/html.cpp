@@ -71,6 +71,27 @@ std::string videos_html(const Report& report, const std::string& setting) {
   return h + "</tbody>\n</table>\n";
 }
 
+// each training job's velocity-field figure (tudp-bench field), when its sweep drew one
+std::string fields_html(const Report& report) {
+  std::string h;
+  for (const TrainingSummary& t : report.training) {
+    if (t.field.empty()) continue;
+    const std::string png = "fields/" + t.job + ".png";
+    h += "<figure><a href=\"fields/" + escape_html(t.job) + ".svg\"><img src=\"" + escape_html(png) +
+         "\" alt=\"the velocity field of " + escape_html(t.job) +
+         "\" style=\"max-width:100%\"></a><figcaption>" + escape_html(t.job) + " (" + escape_html(t.method) +
+         ")</figcaption></figure>\n";
+  }
+  if (h.empty()) return h;
+  return "<h2>Velocity fields</h2>\n<p>Each training job's field over the horizontal plane through the "
+         "label action of the first validation sample (<code>tudp-bench field</code>): |eps| red where "
+         "small, "
+         "blue where large; arrows where an iterate moves; the label a blue star, the checkpoint's own "
+         "action a cross. TUDP's is time-unified; the baseline's is shown at its first and its last "
+         "timestep.</p>\n" +
+         h;
+}
+
 }  // namespace
 
 std::string index_html(const Report& report) {
@@ -110,6 +131,7 @@ std::string index_html(const Report& report) {
   }
   for (const char* setting : {"multi", "single"}) h += videos_html(report, setting);
   if (!report.training.empty()) h += "<h2>Training</h2>\n" + to_html(training_grid(report));
+  h += fields_html(report);
   h += "<h2>Runs</h2>\n";
   for (const RunSummary& r : report.runs) {
     h += "<details><summary>" + escape_html(r.dir.string()) + ": " + std::to_string(r.records) +

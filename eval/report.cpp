@@ -217,6 +217,7 @@ void read_training(const nlohmann::json& config, Report& report) {
   t.ms_per_step = done.value("ms_per_step", 0.0);
   t.train = figures_of(done.value("train_errors", nlohmann::json()));
   t.validation = figures_of(done.value("validation_errors", nlohmann::json()));
+  if (const fs::path field = file.parent_path() / "field.png"; fs::exists(field)) t.field = field;
   report.training.push_back(std::move(t));
 }
 

@@ -98,6 +98,9 @@ struct TrainingSummary {
   int steps = 0, samples = 0;
   double ms_per_step = 0;
   std::map<std::string, policy::KeyframeErrors> train, validation;  // per task, as policy/probe.h gives them
+  // the velocity-field figure a sweep draws beside done.json (field.png and field.svg; empty if none),
+  // copied into the report as fields/<job>.png and .svg
+  std::filesystem::path field;
 };
 
 // A filmed episode (eval --video, RUN/videos): of each row and task, the first successful and the

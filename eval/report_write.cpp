@@ -96,11 +96,25 @@ void write_files(const Report& report, const fs::path& dir) {
     }
   }
   if (!report.training.empty()) write_grid(dir, "training", training_grid(report), false, all);
+  std::string fields;
+  for (const TrainingSummary& t : report.training)
+    if (!t.field.empty()) fields += "![the velocity field of " + t.job + "](fields/" + t.job + ".png)\n\n";
+  if (!fields.empty())
+    all += "\n## Velocity fields (tudp-bench field, the first validation sample)\n\n" + fields;
   if (ablations) write_file(dir / "ablations.csv", ablations_csv(report));
   write_file(dir / "failures.csv", failures_csv(report));
   write_file(dir / "report.md", all);
   write_file(dir / "summary.json", summary_json(report).dump(2) + "\n");
   write_file(dir / "index.html", index_html(report));
+  for (const TrainingSummary& t : report.training) {
+    if (t.field.empty()) continue;
+    fs::create_directories(dir / "fields");
+    for (const char* ext : {".png", ".svg"}) {
+      const fs::path from = fs::path(t.field).replace_extension(ext);
+      if (fs::exists(from))
+        fs::copy_file(from, dir / "fields" / (t.job + ext), fs::copy_options::overwrite_existing);
+    }
+  }
   for (const Video& v : report.videos) {
     fs::create_directories((dir / v.path).parent_path());
     fs::copy_file(v.file, dir / v.path);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "eval/curves.h"
+#include "eval/field_plot.h"
 #include "eval/observations.h"
 #include "eval/policies.h"
 #include "eval/rollout.h"
@@ -246,6 +247,10 @@ void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::
     if (plan.data_val_episodes > 0) to.validation = load_training_samples(val_data_dir(out), so);
     const policy::TrainReport r = policy::train_policy(samples, task_vocabulary(), c, to);
     write_training_plots(to.out);
+    // the field figure of the checkpoint on the first validation sample (else the first training one)
+    const std::vector<policy::Sample>& shown = to.validation.empty() ? samples : to.validation;
+    if (!shown.empty())
+      write_field_files(policy::velocity_field(r.checkpoint, shown.front(), 0), to.out / "field");
     json done = {{"job", job.id},
                  {"setting", job.setting},
                  {"steps", c.train.steps},

@@ -156,6 +156,7 @@ void each_field(S& t, F&& f) {
   f("init_normal", t.init_normal);
   f("start_fraction", t.start_fraction);
   f("clip_sample", t.clip_sample);
+  f("score_in_phase2", t.score_in_phase2);
 }
 
 template <class S, class F>

@@ -183,6 +183,11 @@ struct TudpConfig {
   // background lie up to 3 units out) gives a position outside the workspace, which ends the episode
   // on invalid_action (our choice; the paper is silent)
   bool clip_sample = false;
+  // Phase 2 keeps training the score branch (L_score added, on phase 1's sampling) while lambda is
+  // read from it. The paper freezes it; with finetune_encoder its input drifts under it: on E38's
+  // open_drawer checkpoint s(x, y) was 0.03-0.12 over the whole plane through the label (tudp-bench
+  // field), so lambda was 0.9-1.1 where it should be 2 at the label (our choice; off = the paper's)
+  bool score_in_phase2 = false;
 };
 
 struct DdpmConfig {

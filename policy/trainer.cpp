@@ -210,7 +210,18 @@ torch::Tensor Trainer::tudp_loss(const nn::Batch& b, int step, at::Generator& ge
   const torch::Tensor g = gripper_loss(grip, b);
   out.noise = noise.item<double>();
   out.gripper = g.item<double>();
-  return noise + t.w_open * g;
+  torch::Tensor loss = noise + t.w_open * g;
+  if (t.action_wise && t.score_in_phase2) {
+    // the score branch goes on learning, on phase 1's sampling, from the encoder as it is now
+    const torch::Tensor ys = alg::noisy_actions(b.target.cpu(), M, t, gen).to(device_);
+    const torch::Tensor score =
+        alg::score_loss(tudp_net->score_logits(e, ys),
+                        alg::score_label(ys, b.target.unsqueeze(1).expand_as(ys), t), t)
+            .mean();
+    out.score = score.item<double>();
+    loss = loss + score;
+  }
+  return loss;
 }
 
 torch::Tensor Trainer::ddpm_loss(const nn::Batch& b, at::Generator& gen, StepLosses& out) {
@@ -348,6 +359,7 @@ json checkpoint_config(const json& meta) {
   default_to("tudp", "position_weight", 1.0);
   default_to("tudp", "target_loss", 0.0);
   default_to("tudp", "clip_sample", false);
+  default_to("tudp", "score_in_phase2", false);
   default_to("model", "anchor_target", "keyframe");
   default_to("model", "history_order", false);
   return c;

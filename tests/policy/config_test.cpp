@@ -80,6 +80,7 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   c.tudp.noise_loss = "l1";
   c.tudp.early_termination = false;
   c.tudp.clip_sample = true;
+  c.tudp.score_in_phase2 = true;
   c.ddpm.inference_steps = 10;
   c.train.method = "ddpm";
   c.train.seed = 18446744073709551557ull;  // beyond int64
@@ -88,7 +89,7 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   ASSERT_EQ(j.size(), 4u);
   EXPECT_EQ(j.begin().key(), "ddpm");  // nlohmann's object keeps its keys sorted
   EXPECT_EQ(j["model"].size(), 26u);
-  EXPECT_EQ(j["tudp"].size(), 23u);
+  EXPECT_EQ(j["tudp"].size(), 24u);
   EXPECT_EQ(j["ddpm"].size(), 7u);
   EXPECT_EQ(j["train"].size(), 21u);
   const PolicyConfig back = config_from_json(j, "test");
@@ -99,6 +100,7 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   EXPECT_EQ(back.model.anchor_target, "interaction");
   EXPECT_FALSE(back.tudp.early_termination);
   EXPECT_TRUE(back.tudp.clip_sample);
+  EXPECT_TRUE(back.tudp.score_in_phase2);
 }
 
 TEST(ConfigJsonTest, AVectorOfTheWrongLengthIsNamed) {

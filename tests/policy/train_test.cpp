@@ -9,8 +9,10 @@
 #include <map>
 #include <sstream>
 
+#include "eval/field_plot.h"
 #include "eval/observations.h"
 #include "policy/data.h"
+#include "policy/field.h"
 #include "policy/policy.h"
 #include "policy/probe.h"
 #include "policy/trainer.h"
@@ -497,6 +499,76 @@ TEST(TrainTest, EarlyTerminationReportsTheIterationsUsed) {
   EXPECT_EQ(act(1e6, true).iterations, 1) << "every step is below a huge delta";
   EXPECT_EQ(act(0.0, true).iterations, 50) << "no step is below 0";
   EXPECT_LT(full.steps.back(), full.steps.front()) << "the field's steps shrink as it converges";
+}
+
+// The field figure reads the network over a plane through the label: the grid's centre is the label
+// itself (an odd resolution around it), the ideal field there is 0 and v = 0.5 beyond v, each arrow
+// points where -eps goes, the marked action is the one probe predicts with the same seed, and the
+// baseline shows its first and last timestep
+TEST(TrainTest, TheFieldFigureReadsTheNetworkOverAPlaneThroughTheLabel) {
+  const auto data = samples();
+  TrainOptions o;
+  o.progress = false;
+  PolicyConfig c = small_config("tudp", 40);
+  c.tudp.phase1_fraction = 0.5;
+  o.out = scratch("field_tudp");
+  const TrainReport t = train_policy(data, eval::task_vocabulary(), c, o);
+  FieldOptions fo;
+  fo.resolution = 9;
+  fo.half_width = 0.4;
+  fo.seed = 3;
+  const Sample& s = data[1];
+  const VelocityField f = velocity_field(t.checkpoint, s, 1, fo);
+  ASSERT_EQ(f.panels.size(), 3u) << "ideal, learned and score";
+  EXPECT_EQ(f.method, "tudp");
+  EXPECT_EQ(f.task, "open_drawer");
+  EXPECT_DOUBLE_EQ(f.z, s.target.position.z());
+  EXPECT_NEAR(f.x_hi - f.x_lo, 0.8, 1e-12);
+  for (const FieldPanel& p : f.panels) {
+    ASSERT_EQ(p.magnitude.size(), 81u) << p.title;
+    ASSERT_EQ(p.move_x.size(), 81u) << p.title;
+  }
+  const FieldPanel& ideal = f.panels[0];
+  EXPECT_LT(ideal.magnitude[40], 1e-5) << "the centre is the label";
+  EXPECT_NEAR(ideal.magnitude[0], 0.5, 1e-5) << "0.4 m (0.8 units) from the label, the velocity limit";
+  EXPECT_LT(ideal.move_x[40 + 4], 0.0) << "an iterate right of the label moves left";
+  EXPECT_GT(ideal.move_x[40 - 4], 0.0) << "and one left of it moves right";
+  EXPECT_GT(ideal.move_y[4], 0.0) << "one below it moves up";
+  for (double v : f.panels[1].magnitude) EXPECT_LE(v, 0.5 + 1e-5) << "the target output stays within v";
+  for (double v : f.panels[2].magnitude) {
+    EXPECT_GE(v, 0.0);
+    EXPECT_LE(v, 1.0);
+  }
+  ProbeOptions po;
+  po.seed = 3;
+  const auto predicted = predict_samples(t.checkpoint, {s}, po);
+  EXPECT_EQ(f.predicted_x, predicted[0].action.position.x());
+  EXPECT_EQ(f.predicted_y, predicted[0].action.position.y());
+  EXPECT_EQ(f.iterations, predicted[0].iterations);
+  // the figure and its files
+  const std::string svg = eval::field_svg(f);
+  EXPECT_NE(svg.find("TUDP: score s(x, y)"), std::string::npos);
+  EXPECT_NE(svg.find("open_drawer, sample 1"), std::string::npos);
+  EXPECT_GT(std::count(svg.begin(), svg.end(), '\n'), 3 * 81) << "every cell drawn";
+  const fs::path stem = scratch("field_files") / "f";
+  fs::create_directories(stem.parent_path());
+  eval::write_field_files(f, stem);
+  for (const char* ext : {".svg", ".png", ".json"})
+    EXPECT_GT(fs::file_size(stem.string() + ext), 100u) << ext;
+  std::ifstream png(stem.string() + ".png", std::ios::binary);
+  char magic[4] = {};
+  png.read(magic, 4);
+  EXPECT_EQ(std::string(magic + 1, 3), "PNG");
+  EXPECT_FALSE(fs::exists(stem.string() + ".partial.png"));
+  EXPECT_THROW(velocity_field(t.checkpoint, s, 1, FieldOptions{2, 0, 0}), InputError);
+  // the baseline: its first and last timestep
+  o.out = scratch("field_ddpm");
+  const TrainReport d = train_policy(data, eval::task_vocabulary(), small_config("ddpm", 10), o);
+  const VelocityField g = velocity_field(d.checkpoint, s, 1, fo);
+  ASSERT_EQ(g.panels.size(), 2u);
+  EXPECT_EQ(g.panels[0].timestep, 99);
+  EXPECT_EQ(g.panels[1].timestep, 0);
+  EXPECT_EQ(g.iterations, 100);
 }
 
 }  // namespace
