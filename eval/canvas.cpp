@@ -157,7 +157,7 @@ void Canvas::write_png(const std::filesystem::path& file, double k) const {
   }
   bool written = false;
   try {
-    written = cv::imwrite(file.string(), img);
+    written = cv::imwrite(file.string(), img, {cv::IMWRITE_PNG_COMPRESSION, 9});
   } catch (const cv::Exception&) {
     written = false;
   }

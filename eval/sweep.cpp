@@ -41,6 +41,24 @@ std::uint64_t fnv1a(const std::string& s) {
   return h;
 }
 
+// A resolved config without the fields at their defaults: what names a training job. A setting added
+// later, at its default, leaves every job's id (and so a run directory's finished trainings) as it was
+json without_defaults(const json& resolved) {
+  static const json defaults = policy::to_json(policy::PolicyConfig{});
+  json out = json::object();
+  for (const auto& [section, fields] : resolved.items()) {
+    if (!fields.is_object() || !defaults.contains(section)) {
+      out[section] = fields;
+      continue;
+    }
+    for (const auto& [key, value] : fields.items()) {
+      const json& d = defaults[section];
+      if (!d.contains(key) || d[key] != value) out[section][key] = value;
+    }
+  }
+  return out;
+}
+
 std::string value_text(const json& v) {
   if (v.is_string()) return v.get<std::string>();
   return v.dump();
@@ -133,9 +151,7 @@ Jobs expand(const Plan& plan) {
           const policy::PolicyConfig c = policy::config_from_json(overlay, where);
           policy::validate(c, where);
           const json resolved = policy::to_json(c);
-          std::string key = resolved.dump();
-          for (const auto& t : tasks) key += "|" + t;
-          const std::string id = row.policy + "_" + setting + "_" + hex64(fnv1a(key)).substr(0, 8);
+          const std::string id = training_job_id(row.policy, setting, resolved, tasks);
           auto it = train_index.find(id);
           if (it == train_index.end()) {
             it = train_index.emplace(id, static_cast<int>(jobs.train.size())).first;
@@ -306,6 +322,13 @@ std::vector<fs::path> eval_runs(const fs::path& out, const Jobs& jobs) {
   for (const auto& e : jobs.eval)
     if (fs::exists(eval_dir(out, e) / "episodes.jsonl")) runs.push_back(eval_dir(out, e));
   return runs;
+}
+
+std::string training_job_id(const std::string& policy, const std::string& setting, const json& resolved,
+                            const std::vector<std::string>& tasks) {
+  std::string key = without_defaults(resolved).dump();
+  for (const auto& t : tasks) key += "|" + t;
+  return policy + "_" + setting + "_" + hex64(fnv1a(key)).substr(0, 8);
 }
 
 }  // namespace tudp::eval

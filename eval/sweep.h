@@ -110,6 +110,12 @@ void run_job(const Plan& plan, const Jobs& jobs, const std::filesystem::path& ou
 // a label as a folder name: lower case letters, digits and '_'
 std::string slug(const std::string& label);
 
+// A training job's name: "<policy>_<setting>_" and a hash of its resolved config's fields that differ
+// from the defaults and of its tasks. A field at its default (one a config from before its setting
+// existed lacks) changes no name, so a run directory's finished trainings stay found
+std::string training_job_id(const std::string& policy, const std::string& setting,
+                            const nlohmann::json& resolved, const std::vector<std::string>& tasks);
+
 std::filesystem::path data_dir(const std::filesystem::path& out);
 std::filesystem::path val_data_dir(const std::filesystem::path& out);  // the val split's demos
 std::filesystem::path checkpoint_path(const std::filesystem::path& out, const TrainJob& job);

@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 
+#include "policy/config.h"
 #include "sim/error.h"
 #include "tasks/registry.h"
 
@@ -80,6 +81,32 @@ TEST(SweepTest, ThePaperPresetTrainsOncePerDistinctConfig) {
   EXPECT_EQ(jobs.train[single.train].config["model"]["cameras"], nlohmann::json::array({"front"}));
   EXPECT_LT(single.tasks.size(), plan.tasks.size() + 1);
   EXPECT_EQ(jobs.train[main.train].config["train"]["steps"], 40000);
+}
+
+// A training job is named by its config's fields that differ from the defaults: a row that spells a
+// default out trains the same job (and a setting added later, at its default, renames no job of an
+// existing run directory), while a row that changes it trains another
+TEST(SweepTest, AJobsIdIgnoresSettingsLeftAtTheirDefaults) {
+  auto train_id = [](const std::string& config) {
+    const Plan p = parse_plan(std::string(kHead) + "rows:\n  - {label: TUDP, policy: tudp" + config + "}\n",
+                              "'test.yaml'");
+    const Jobs jobs = expand(p);
+    EXPECT_EQ(jobs.train.size(), 1u);
+    return jobs.train.at(0).id;
+  };
+  const std::string plain = train_id("");
+  EXPECT_EQ(train_id(", config: {tudp: {clip_sample: false, radius: 0.1}}"), plain);
+  EXPECT_NE(train_id(", config: {tudp: {clip_sample: true}}"), plain);
+  EXPECT_NE(train_id(", config: {tudp: {radius: 0.2}}"), plain);
+  // a config written before a setting existed: the same job
+  nlohmann::json resolved = policy::to_json(policy::PolicyConfig{});
+  const std::string now = training_job_id("tudp", "multi", resolved, {"open_drawer"});
+  resolved["tudp"].erase("score_in_phase2");
+  resolved["model"].erase("anchor_target");
+  EXPECT_EQ(training_job_id("tudp", "multi", resolved, {"open_drawer"}), now);
+  resolved["tudp"]["radius"] = 0.3;
+  EXPECT_NE(training_job_id("tudp", "multi", resolved, {"open_drawer"}), now);
+  EXPECT_NE(training_job_id("tudp", "multi", policy::to_json(policy::PolicyConfig{}), {"turn_tap"}), now);
 }
 
 TEST(SweepTest, EveryShippedPlanAndPresetIsValid) {
