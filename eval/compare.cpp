@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "eval/report.h"
@@ -27,6 +29,15 @@ std::map<RowKey, const Row*> rows_of(const Report& r, const std::string& label) 
 
 std::string key_text(const RowKey& k) {
   return std::get<0>(k) + "/" + std::get<1>(k) + " '" + std::get<2>(k) + "'";
+}
+
+std::string fixed(double v, int digits);
+
+void check_options(const CompareOptions& o) {
+  if (!(o.margin_pp >= 0 && o.margin_pp <= 100))
+    throw InputError("--margin " + fixed(o.margin_pp, 2) + ": expected percentage points from 0 to 100");
+  if (!(o.alpha > 0 && o.alpha < 1))
+    throw InputError("--alpha " + fixed(o.alpha, 4) + ": expected a level in (0, 1)");
 }
 
 Verdict verdict_of(double diff_pp, double p, const CompareOptions& o) {
@@ -125,14 +136,84 @@ bool CompareResult::regression() const {
   return false;
 }
 
+namespace {
+
+std::optional<SuccessStat> stat_from_json(const json& j) {
+  if (!j.is_object()) return std::nullopt;
+  SuccessStat s;
+  s.mean = j.value("mean", 0.0);
+  if (j.contains("std") && j["std"].is_number()) s.std = j["std"].get<double>();
+  if (j.contains("ci95") && j["ci95"].is_array() && j["ci95"].size() == 2)
+    s.ci95 = Interval{j["ci95"][0].get<double>(), j["ci95"][1].get<double>()};
+  s.repeats = j.value("repeats", std::vector<int>{});
+  s.per_repeat = j.value("per_repeat", std::vector<double>{});
+  s.episodes = j.value("episodes", 0);
+  s.successes = j.value("successes", 0);
+  return s;
+}
+
+// a report's summary.json read back into its tables and rows (counts and intervals, no records)
+Report report_from_summary(const fs::path& file) {
+  std::ifstream in(file);
+  const json j = json::parse(in, nullptr, false);
+  if (!j.is_object() || !j.contains("tables") || !j["tables"].is_array())
+    throw InputError("'" + file.string() + "': expected a report's summary.json (tudp-bench report --out)");
+  Report r;
+  try {
+    r.records = j.value("records", 0);
+    for (const json& t : j["tables"]) {
+      Table table;
+      table.setting = t.at("setting").get<std::string>();
+      table.group = t.at("group").get<std::string>();
+      table.tasks = t.at("tasks").get<std::vector<std::string>>();
+      for (const json& row : t.at("rows")) {
+        Row x;
+        x.setting = table.setting;
+        x.group = table.group;
+        x.label = row.at("label").get<std::string>();
+        x.method = row.value("method", "");
+        x.params = row.value("params", json::object());
+        x.records = row.value("records", 0);
+        x.inference_s_per_action = row.value("inference_s_per_action", 0.0);
+        for (const auto& [task, stat] : row.at("tasks").items())
+          if (auto st = stat_from_json(stat)) x.tasks[task] = *st;
+        x.average = stat_from_json(row.value("average", json()));
+        table.rows.push_back(std::move(x));
+      }
+      r.tables.push_back(std::move(table));
+    }
+  } catch (const json::exception& e) {
+    throw InputError("'" + file.string() + "': not a report's summary.json (" + e.what() + ")");
+  }
+  return r;
+}
+
+}  // namespace
+
+Report load_results(const fs::path& dir) {
+  if (fs::exists(dir / "episodes.jsonl")) return build_report({dir});
+  if (fs::is_directory(dir / "eval")) {
+    std::vector<fs::path> runs;
+    for (const auto& e : fs::directory_iterator(dir / "eval"))
+      if (fs::exists(e.path() / "episodes.jsonl")) runs.push_back(e.path());
+    std::sort(runs.begin(), runs.end());
+    if (!runs.empty()) return build_report(runs);
+  }
+  if (fs::exists(dir / "summary.json")) return report_from_summary(dir / "summary.json");
+  throw InputError("'" + dir.string() +
+                   "': expected an evaluation run (episodes.jsonl), a sweep's output (eval/*/episodes.jsonl) "
+                   "or a report (summary.json)");
+}
+
 CompareResult compare_runs(const fs::path& base, const fs::path& new_run, const CompareOptions& o) {
-  if (!(o.margin_pp >= 0 && o.margin_pp <= 100))
-    throw InputError("--margin " + fixed(o.margin_pp, 2) + ": expected percentage points from 0 to 100");
-  if (!(o.alpha > 0 && o.alpha < 1))
-    throw InputError("--alpha " + fixed(o.alpha, 4) + ": expected a level in (0, 1)");
+  check_options(o);
+  return compare_reports(load_results(base), load_results(new_run), o, base, new_run);
+}
+
+CompareResult compare_reports(const Report& b, const Report& n, const CompareOptions& o, const fs::path& base,
+                              const fs::path& new_run) {
+  check_options(o);
   CompareResult result{base, new_run, o, {}, {}};
-  const Report b = build_report({base});
-  const Report n = build_report({new_run});
   for (const auto& w : b.warnings) result.warnings.push_back("BASE: " + w);
   for (const auto& w : n.warnings) result.warnings.push_back("NEW: " + w);
   const auto base_rows = rows_of(b, o.label), new_rows = rows_of(n, o.label);

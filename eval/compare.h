@@ -2,9 +2,10 @@
 // dashboards in CI.
 //
 // BASE and NEW are run directories (RUN/episodes.jsonl, as `report` reads them; corrupt lines are
-// skipped and listed as warnings). Their records are aggregated as the report does (report.h), and the
-// rows with the same (setting, group, label) in both are compared; when the runs share no such row but
-// each has exactly one, those two are compared. `label` restricts both sides to one label.
+// skipped and listed as warnings), sweep outputs or reports (load_results below). Their records are
+// aggregated as the report does (report.h), and the rows with the same (setting, group, label) in both are
+// compared; when the runs share no such row but each has exactly one, those two are compared. `label`
+// restricts both sides to one label.
 //
 // Per task: the difference of the report's success (%, mean over repeats), NEW minus BASE, in
 // percentage points, with Fisher's exact test on the success counts pooled over repeats (two-sided).
@@ -58,7 +59,19 @@ struct CompareResult {
   bool regression() const;
 };
 
-// InputError for an unreadable run, a margin or alpha out of range, or nothing to compare.
+// The results a directory holds, as the report aggregates them: an evaluation run (episodes.jsonl), a
+// sweep's or `run`'s output (its eval/*/episodes.jsonl, in name order), or a report (`report --out`,
+// read back from its summary.json: rows, per-task success counts and intervals, no records). InputError
+// naming the directory and what was expected otherwise.
+struct Report;
+Report load_results(const std::filesystem::path& dir);
+
+// The rows of BASE and NEW compared (the rules above); InputError for a margin or alpha out of range
+// or nothing to compare. `base_name` and `new_name` name the sides in messages.
+CompareResult compare_reports(const Report& base, const Report& next, const CompareOptions& options,
+                              const std::filesystem::path& base_name, const std::filesystem::path& new_name);
+
+// load_results of both, then compare_reports
 CompareResult compare_runs(const std::filesystem::path& base, const std::filesystem::path& new_run,
                            const CompareOptions& options);
 

@@ -144,42 +144,8 @@ json summary_json(const Report& report) {
           {"tables", tables}};
 }
 
-void write_report(const Report& report, const fs::path& out_arg) {
-  fs::path out = out_arg.lexically_normal();
-  if (out.filename().empty()) out = out.parent_path();
-  if (out.empty()) throw InputError("--out: expected a directory for the report");
-  const fs::path parent = out.has_parent_path() ? out.parent_path() : fs::path(".");
-  // hidden siblings: the report being written and the one it replaces
-  std::string hidden = ".";
-  hidden += out.filename().string();
-  hidden += '.';
-  hidden += std::to_string(::getpid());
-  const fs::path tmp = parent / (hidden + ".tmp"), old = parent / (hidden + ".old");
-  std::error_code ec;
-  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
-    throw InputError("--out '" + out.string() + "': exists and is not a directory");
-  fs::create_directories(parent, ec);
-  fs::remove_all(tmp, ec);
-  if (!fs::create_directory(tmp, ec))
-    throw InputError("--out '" + out.string() + "': cannot create '" + tmp.string() + "' (" + ec.message() +
-                     ")");
-  try {
-    write_files(report, tmp);
-  } catch (...) {
-    fs::remove_all(tmp, ec);
-    throw;
-  }
-  // the previous report moves aside only once the new one is complete
-  const bool replace = fs::exists(out, ec);
-  if (replace) fs::rename(out, old, ec);
-  if (!ec) fs::rename(tmp, out, ec);
-  if (ec) {
-    const std::string why = ec.message();
-    if (replace && !fs::exists(out)) fs::rename(old, out, ec);
-    fs::remove_all(tmp, ec);
-    throw InputError("--out '" + out.string() + "': cannot move the report into place (" + why + ")");
-  }
-  if (replace) fs::remove_all(old, ec);
+void write_report(const Report& report, const fs::path& out) {
+  replace_directory(out, "report", [&](const fs::path& tmp) { write_files(report, tmp); });
 }
 
 }  // namespace tudp::eval

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 
 namespace tudp {
@@ -15,5 +16,12 @@ void write_file_atomic(const std::filesystem::path& file, const std::string& tex
 // `dir` and its parents; throws InputError "cannot create <what> '<dir>': <reason>" (what: "output
 // directory (--out)", say) when it cannot be made or is not a directory
 void create_output_directory(const std::filesystem::path& dir, const std::string& what);
+
+// Fills a hidden sibling of `out` with `fill` and only then puts it in place of `out` (the previous
+// directory moved aside and removed once the new one is in), so a failure or a crash never leaves half
+// of it; on a throw of `fill` nothing changes. InputError "--out '<out>': ..." naming `what` (e.g.
+// "report") when `out` is a file or the swap fails.
+void replace_directory(const std::filesystem::path& out, const std::string& what,
+                       const std::function<void(const std::filesystem::path&)>& fill);
 
 }  // namespace tudp

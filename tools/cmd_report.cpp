@@ -4,8 +4,10 @@
 // the scripted expert's (eval/versus_expert.h).
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "eval/compare.h"
+#include "eval/dashboard.h"
 #include "eval/report.h"
 #include "eval/versus_expert.h"
 #include "sim/error.h"
@@ -51,6 +53,25 @@ int run_compare(const CompareArgs& a) {
   return r.regression() ? eval::kRegressionExitCode : 0;
 }
 
+struct DashboardArgs {
+  std::vector<std::string> points;
+  std::string out, names;
+  eval::DashboardOptions options;
+  bool fail_on_regression = false;
+};
+
+int run_dashboard(DashboardArgs a) {
+  if (!a.names.empty()) {
+    std::stringstream in(a.names);
+    for (std::string n; std::getline(in, n, ',');) a.options.names.push_back(n);
+  }
+  const std::vector<fs::path> points(a.points.begin(), a.points.end());
+  const eval::DashboardResult r = eval::write_dashboard(points, a.out, a.options);
+  std::cout << points.size() << " point(s), " << r.regressions << " regression(s) flagged; wrote "
+            << (fs::path(a.out) / "index.html").string() << "\n";
+  return a.fail_on_regression && r.regressions > 0 ? eval::kRegressionExitCode : 0;
+}
+
 struct VersusArgs {
   std::string run, expert;
   int steps = 3;
@@ -91,6 +112,26 @@ void add_report_command(CLI::App& app, Action& action) {
   compare->add_option("--label", ca->options.label, "compare only the rows of this label");
   compare->add_flag("--json", ca->json, "print the comparison as JSON");
   compare->callback([&action, ca] { action = [ca] { return run_compare(*ca); }; });
+
+  auto* dashboard = app.add_subcommand(
+      "dashboard",
+      "average and per-task success over a series of runs or reports, with compare's regressions");
+  auto da = std::make_shared<DashboardArgs>();
+  dashboard
+      ->add_option("points", da->points,
+                   "in commit or date order: evaluation runs, sweep outputs (RUN) or reports (report --out)")
+      ->required();
+  dashboard->add_option("--out", da->out, "the dashboard directory (replaced as a whole once complete)")
+      ->required();
+  dashboard->add_option("--names", da->names,
+                        "a,b,...: one name per point (default: the directories' names)");
+  dashboard->add_option("--title", da->options.title, "the page's title");
+  dashboard->add_option("--margin", da->options.compare.margin_pp,
+                        "the tolerated drop in percentage points (default 5)");
+  dashboard->add_option("--alpha", da->options.compare.alpha, "the significance level (default 0.05)");
+  dashboard->add_flag("--fail-on-regression", da->fail_on_regression,
+                      "exit with code 3 when any point regressed against the one before");
+  dashboard->callback([&action, da] { action = [da] { return run_dashboard(*da); }; });
 
   auto* versus = app.add_subcommand(
       "versus-expert", "each step's action of a run against the scripted expert's on the same episodes");

@@ -3,6 +3,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <fstream>
+#include <sstream>
+
+#include "eval/dashboard.h"
+#include "eval/report.h"
 #include "sim/error.h"
 #include "tests/eval/fixtures/fixture_runs.h"
 
@@ -124,6 +129,58 @@ TEST_F(CompareTest, LabelPicksTheRowsToCompare) {
   // main has push_buttons, open_drawer and turn_tap at 8 episodes each
   EXPECT_EQ(r.comparisons[0].tasks.size(), 3u);
   EXPECT_EQ(task_of(r.comparisons[0], "open_drawer").base_episodes, 8);
+}
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// a report's summary.json compares as the runs it was made from
+TEST_F(CompareTest, AReportComparesAsTheRunsItWasMadeFrom) {
+  write_report(build_report({run("base")}), root_ / "base_report");
+  const CompareResult from_runs = compare_runs(run("base"), run("drop20"), {});
+  const CompareResult from_report = compare_runs(root_ / "base_report", run("drop20"), {});
+  EXPECT_EQ(compare_json(from_report)["comparisons"], compare_json(from_runs)["comparisons"]);
+  EXPECT_TRUE(from_report.regression());
+  try {
+    load_results(root_ / "nothing_here");
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("nothing_here"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("summary.json"), std::string::npos) << e.what();
+  }
+}
+
+// three points: the same seeds twice, then the planted drop, flagged against the point before only
+TEST_F(CompareTest, TheDashboardFlagsADropAgainstThePointBefore) {
+  const fs::path out = root_ / "dash";
+  DashboardOptions o;
+  o.names = {"one", "two", "three"};
+  const DashboardResult r = write_dashboard({run("base"), run("same"), run("drop20")}, out, o);
+  EXPECT_EQ(r.regressions, 2) << "open_drawer and the average of the third point";
+  const nlohmann::json j = nlohmann::json::parse(slurp(out / "dashboard.json"));
+  EXPECT_EQ(j["points"].size(), 3u);
+  ASSERT_EQ(j["boards"].size(), 1u);
+  const nlohmann::json& tudp = j["boards"][0]["rows"][0];
+  EXPECT_EQ(tudp["label"], "TUDP");
+  EXPECT_FALSE(tudp["points"][1]["regression"]);
+  EXPECT_TRUE(tudp["points"][2]["regression"]);
+  EXPECT_DOUBLE_EQ(tudp["points"][0]["tasks"]["open_drawer"]["mean"].get<double>(), 90.0);
+  const std::string html = slurp(out / "index.html");
+  EXPECT_NE(html.find("2 regression(s) flagged"), std::string::npos);
+  EXPECT_NE(html.find("three vs two, TUDP: open_drawer 88.0 -&gt; 70.0 %"), std::string::npos)
+      << html.substr(html.find("<ul"), 400);
+  EXPECT_GT(fs::file_size(out / "average_multi.png"), 1000u);
+  EXPECT_TRUE(fs::exists(out / "average_multi.svg"));
+  // bad input writes nothing: the dashboard there stays as it was
+  o.names = {"one", "two"};
+  EXPECT_THROW(write_dashboard({run("base"), run("same"), run("drop20")}, out, o), InputError);
+  const DashboardOptions defaults;
+  EXPECT_THROW(write_dashboard({run("base"), root_ / "nothing_here"}, out, defaults), InputError);
+  EXPECT_EQ(slurp(out / "index.html"), html);
 }
 
 }  // namespace

@@ -99,3 +99,10 @@ tudp_cli_test(cli_progress_in_a_log_is_plain_lines_and_quiet_is_silent
 # video: a demo as an MP4, and bad input named with nothing written
 tudp_cli_test(cli_video_of_a_demo_and_of_a_non_episode
   "rm -rf v_data v_out.mp4 v_out.png && ${TUDP_BIN} demos --tasks turn_tap --episodes 1 --size 32 --out v_data --quiet >/dev/null && ${TUDP_BIN} video v_data/turn_tap/episode0 --size 64 --out v_out.mp4 | grep -q 'frames' && test -s v_out.mp4 && test -s v_out.png && { ${TUDP_BIN} video v_data/turn_tap --out v_bad.mp4 2>err_video.txt; test $? -eq 1; } && grep -q 'v_data/turn_tap' err_video.txt && grep -q 'DATASET/<task>/episode<k>' err_video.txt && { ${TUDP_BIN} video v_data/turn_tap/episode0 --camera fisheye --out v_bad.mp4 2>err_video2.txt; test $? -eq 1; } && grep -q -- '--camera must be one of' err_video2.txt && test ! -e v_bad.mp4")
+
+# tools/ci-regression.sh on a tiny sweep, twice: each run's report kept in the history, the dashboard
+# over the base and both, compare's verdict as the exit code; a missing base is a named error
+set(TUDP_CI_SCRIPT ${PROJECT_SOURCE_DIR}/tools/ci-regression.sh)
+tudp_cli_test(cli_ci_regression_keeps_history_and_draws_the_dashboard
+  "rm -rf ci_run ci_hist && ${TUDP_BIN} sweep ${TUDP_TINY_PLAN} --out ci_run --quiet >/dev/null 2>&1 && bash ${TUDP_CI_SCRIPT} --run ci_run --base ci_run/report --history ci_hist --bin ${TUDP_BIN} >ci1.txt && grep -q '2 point(s), 0 regression' ci1.txt && bash ${TUDP_CI_SCRIPT} --run ci_run --base ci_run/report --history ci_hist --bin ${TUDP_BIN} >ci2.txt && test $(ls -d ci_hist/*_*/ | wc -l) -eq 2 && grep -q '3 point(s), 0 regression' ci2.txt && grep -q 'no regression beyond the margin' ci2.txt && test -s ci_hist/dashboard/average_multi.png && grep -q '\"name\": \"committed\"' ci_hist/dashboard/dashboard.json && { bash ${TUDP_CI_SCRIPT} --run ci_run --base nowhere --history ci_hist --bin ${TUDP_BIN} 2>ci3.txt; test $? -eq 1; } && grep -q nowhere ci3.txt")
+set_tests_properties(cli_ci_regression_keeps_history_and_draws_the_dashboard PROPERTIES TIMEOUT 600)
