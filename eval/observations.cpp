@@ -19,11 +19,8 @@ policy::CameraObservation camera_from_disk(const tasks::CameraRecord& rec,
   c.name = rec.name;
   c.size = size;
   c.rgb = std::move(img.rgb);
-  // depth 0 means nothing was hit: such pixels lie on the far plane, as the renderer gives them
   c.depth = std::move(img.depth);
-  for (float& d : c.depth) {
-    if (d <= 0.0F) d = static_cast<float>(rec.far_m);
-  }
+  for (float& d : c.depth) d = tasks::observed_depth(d, rec.far_m);
   sim::depth_to_points(rec.K, rec.X_WC, c.depth, c.points_W);
   return c;
 }
@@ -128,10 +125,8 @@ policy::Observation observation_from_frames(const std::vector<sim::CameraFrame>&
     c.size = f.size;
     c.rgb = f.rgb;
     c.depth = f.depth;
-    for (float& d : c.depth) {
-      d = tasks::stored_mm_to_depth(tasks::depth_to_stored_mm(d, f.far_m));
-      if (d <= 0.0F) d = static_cast<float>(f.far_m);  // as camera_from_disk reads a 0
-    }
+    for (float& d : c.depth)
+      d = tasks::observed_depth(tasks::stored_mm_to_depth(tasks::depth_to_stored_mm(d, f.far_m)), f.far_m);
     sim::depth_to_points(f.K, f.X_WC, c.depth, c.points_W);
     o.cameras.push_back(std::move(c));
   }

@@ -99,6 +99,10 @@ const std::string& EpisodeRecord::group_or_main() const {
   return group.empty() ? kMain : group;
 }
 
+std::string EpisodeRecord::outcome() const {
+  return success ? "success" : to_string(failure);
+}
+
 void to_json(json& j, const EpisodeRecord& r) {
   json conditions = json::array();
   for (const auto& c : r.conditions) conditions.push_back({{"name", c.name}, {"met", c.met}});

@@ -106,6 +106,8 @@ struct EpisodeRecord {
 
   // the ablation family, with "" read as "main"
   const std::string& group_or_main() const;
+  // "success" or the failure's name (what a video's last second and the report's video list say)
+  std::string outcome() const;
 };
 
 // The JSON adapter. from_json throws InputError naming the key and what was expected for a missing

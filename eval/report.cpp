@@ -229,15 +229,7 @@ void add_video(const fs::path& dir, const EpisodeRecord& r, std::size_t row,
   const auto key = std::make_tuple(row, r.task, !r.success);  // success sorts first
   const auto it = videos.find(key);
   if (it != videos.end() && it->second.episode <= r.episode) return;
-  Video v{r.setting,
-          r.group_or_main(),
-          r.label,
-          r.task,
-          r.episode,
-          r.success,
-          r.success ? "success" : to_string(r.failure),
-          file,
-          {}};
+  Video v{r.setting, r.group_or_main(), r.label, r.task, r.episode, r.success, r.outcome(), file, {}};
   v.path = fs::path("videos") /
            (file_part(r.setting) + "_" + file_part(r.group_or_main()) + "_" + file_part(r.label)) /
            (r.task + "_episode" + std::to_string(r.episode) + ".mp4");

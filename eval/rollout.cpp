@@ -53,11 +53,6 @@ EpisodeRecord blank_record(const EvalOptions& o, const std::string& method, cons
   return r;
 }
 
-// what a video's last frame says of an episode: "success" or the failure's name
-std::string outcome(const EpisodeRecord& r) {
-  return r.success ? "success" : to_string(r.failure);
-}
-
 // one episode of one job in a worker's environment, filmed into `video` when there is one
 EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& env, EvalPolicy& policy,
                           sim::Renderer* renderer, const sim::CameraRig& rig, EpisodeVideo* video) {
@@ -75,7 +70,7 @@ EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& 
     if (success) r.failure_detail.clear();
     for (const auto& c : env.evaluate().conditions) r.conditions.push_back({c.name, c.met});
     r.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-    if (video) video->finish(outcome(r), success);
+    if (video) video->finish(r.outcome(), success);
     return r;
   };
   auto caption = [&](int step) {
@@ -174,7 +169,7 @@ void run_job(const EvalOptions& o, const Job& job, WorkerState& w, bool append) 
   std::unique_ptr<EpisodeVideo> video;
   if (job.video) {
     VideoOptions v = o.video;
-    v.fps = 1.0 / (env->config().physics.time_step_s * env->config().motion.control_period_steps);
+    v.fps = env->config().control_rate_hz();
     video = std::make_unique<EpisodeVideo>(episode_video_path(o.out, job.task, job.episode), *w.renderer, v);
   }
   // the observation renderer, when the policy has one, has no cameras while filming only
@@ -182,9 +177,9 @@ void run_job(const EvalOptions& o, const Job& job, WorkerState& w, bool append) 
   const EpisodeRecord r = run_episode(o, job, *env, *w.policy, observer, w.rig, video.get());
   if (append) {
     append_record(o.out / "episodes.jsonl", r);
-  } else if (outcome(r) != job.expected) {
+  } else if (r.outcome() != job.expected) {
     std::fprintf(stderr, "eval: filmed again, %s episode %d ended in %s; its record says %s\n",
-                 job.task.c_str(), job.episode, outcome(r).c_str(), job.expected.c_str());
+                 job.task.c_str(), job.episode, r.outcome().c_str(), job.expected.c_str());
   }
 }
 
@@ -360,7 +355,7 @@ std::vector<Job> film_jobs(const EvalOptions& o, const std::string& method, cons
       Job j{t, k, 0, true, {}};
       const auto it = done.find(record_key(blank_record(o, method, j)));
       if (it == done.end()) continue;
-      j.expected = outcome(it->second);
+      j.expected = it->second.outcome();
       const bool success = it->second.success;
       if (filmed(o, j)) {
         (success ? filmed_success : filmed_failure) = true;

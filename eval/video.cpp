@@ -41,9 +41,7 @@ void put_fitted(cv::Mat& img, const std::string& text, int x, int y, int width, 
 void check_video_options(const VideoOptions& o, const std::string& flags) {
   const auto& names = sim::rig_camera_names();
   if (std::find(names.begin(), names.end(), o.camera) == names.end()) {
-    std::string known;
-    for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
-    throw InputError(flags + "camera must be one of " + known + ", not '" + o.camera + "'");
+    throw InputError(flags + "camera must be one of " + sim::rig_camera_list() + ", not '" + o.camera + "'");
   }
   if (o.size < 64 || o.size > sim::kMaxImageSize || o.size % 2 != 0) {
     throw InputError(flags + "size must be even and in [64, " + std::to_string(sim::kMaxImageSize) +
@@ -207,7 +205,7 @@ int film_demo(const fs::path& episode, const fs::path& out, const VideoOptions& 
   sim::Renderer renderer;
   renderer.load(env.world());
   VideoOptions v = options;
-  v.fps = 1.0 / (env_config.physics.time_step_s * env_config.motion.control_period_steps);
+  v.fps = env_config.control_rate_hz();
   EpisodeVideo video(out, renderer, v);
   const int n = static_cast<int>(demo->states.size());
   int keyframe = 0;

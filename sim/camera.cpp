@@ -41,6 +41,15 @@ const std::vector<std::string>& rig_camera_names() {
   return names;
 }
 
+std::string rig_camera_list() {
+  std::string known;
+  for (const auto& n : rig_camera_names()) {
+    if (!known.empty()) known += ", ";
+    known += n;
+  }
+  return known;
+}
+
 const std::vector<std::string>& default_camera_names() {
   static const std::vector<std::string> names = {"front", "left_shoulder", "right_shoulder", "wrist"};
   return names;
@@ -74,9 +83,7 @@ CameraSpec rig_camera(const std::string& name) {
     c.X_PC = look_along(Vec3(0.20, 0.0, 2.10), -Vec3::UnitZ(), -Vec3::UnitX());
     c.far_m = 3.5;
   } else {
-    std::string known;
-    for (const auto& n : rig_camera_names()) known += (known.empty() ? "" : ", ") + n;
-    throw InputError("unknown camera '" + name + "' (expected one of " + known + ")");
+    throw InputError("unknown camera '" + name + "' (expected one of " + rig_camera_list() + ")");
   }
   return c;
 }

@@ -68,6 +68,8 @@ inline constexpr const char* kWristCameraLink = "panda_hand";
 CameraSpec rig_camera(const std::string& name);
 // the names rig_camera knows, the four of the multi-view setting first.
 const std::vector<std::string>& rig_camera_names();
+// the same as one line for messages and help texts: "front, left_shoulder, ..."
+std::string rig_camera_list();
 // the multi-view setting's four cameras (front, left_shoulder, right_shoulder, wrist).
 const std::vector<std::string>& default_camera_names();
 // a rig of the named cameras at `size`; throws InputError for an unknown name or a size outside

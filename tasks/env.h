@@ -26,6 +26,9 @@ struct EnvConfig {
   Vec3 start_tcp_W = Vec3(0.20, 0.0, 1.30);
   double settle_s = 0.3;
   int placement_tries = 5;
+
+  // the control rate (Hz): one control step per motion.control_period_steps physics steps (20 Hz)
+  double control_rate_hz() const { return 1.0 / (physics.time_step_s * motion.control_period_steps); }
 };
 
 struct EpisodeInfo {

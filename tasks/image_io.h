@@ -26,6 +26,11 @@ std::uint16_t depth_to_stored_mm(double depth_m, double far_m);
 inline float stored_mm_to_depth(std::uint16_t mm) {
   return mm / 1000.0F;
 }
+// What a policy is shown for a stored depth (m): itself, and the far plane where nothing was hit (0),
+// as the renderer gives such pixels; training and rollouts both read depth through this
+inline float observed_depth(float stored_m, double far_m) {
+  return stored_m > 0.0F ? stored_m : static_cast<float>(far_m);
+}
 
 std::vector<std::uint8_t> read_rgb_png(const std::filesystem::path& path, int size);
 std::vector<float> read_depth_png(const std::filesystem::path& path, int size);  // metres

@@ -1,6 +1,5 @@
 #include <cstdlib>
 
-#include "sim/camera.h"
 #include "tools/commands.h"
 
 namespace tudp::tools {
@@ -16,12 +15,6 @@ std::filesystem::path assets_dir() {
     if (fs::exists(installed / "panda" / "panda.urdf", ec)) return installed;
   }
   return TUDP_ASSETS_DIR;  // the source tree this binary was built from
-}
-
-std::string camera_list() {
-  std::string out;
-  for (const auto& n : sim::rig_camera_names()) out += (out.empty() ? "" : ", ") + n;
-  return out;
 }
 
 }  // namespace tudp::tools

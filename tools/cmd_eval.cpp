@@ -8,6 +8,7 @@
 #include "eval/machine.h"
 #include "eval/policies.h"
 #include "eval/rollout.h"
+#include "sim/camera.h"
 #include "sim/error.h"
 #include "tasks/registry.h"
 #include "tools/commands.h"
@@ -180,7 +181,7 @@ void add_eval_command(CLI::App& app, Action& action) {
                   "recorded before are filmed again)")
       ->check(CLI::Range(0, 100000));
   cmd->add_option("--video-camera", a->video.camera,
-                  "the videos' camera (" + camera_list() + "; default side)");
+                  "the videos' camera (" + sim::rig_camera_list() + "; default side)");
   cmd->add_option("--video-size", a->video.size, "the videos' image size in px (even)");
   cmd->add_option("--out", a->out, "run folder")->required();
   cmd->callback([&action, a] { action = [a] { return run_eval(*a); }; });

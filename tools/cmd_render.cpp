@@ -8,6 +8,7 @@
 #include <iostream>
 #include <sstream>
 
+#include "sim/camera.h"
 #include "sim/demo_scene.h"
 #include "sim/error.h"
 #include "sim/renderer.h"
@@ -139,7 +140,7 @@ void add_render_command(CLI::App& app, Action& action) {
   cmd->add_option("--out", args->out, "output directory")->required();
   cmd->add_option("--size", args->size, "image width = height in pixels (128; 256 is the paper's)");
   cmd->add_option("--cameras", args->cameras,
-                  "comma-separated cameras: " + camera_list() + " (default: the first four)");
+                  "comma-separated cameras: " + sim::rig_camera_list() + " (default: the first four)");
   cmd->add_option("--task", args->task, "render this task's first observation (see `tudp-bench tasks`)");
   cmd->add_option("--variation", args->variation, "the task's variation")->check(CLI::NonNegativeNumber);
   cmd->add_option("--seed", args->seed, "the episode seed");

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "eval/video.h"
+#include "sim/camera.h"
 #include "sim/error.h"
 #include "tools/commands.h"
 
@@ -37,7 +38,7 @@ void add_video_command(CLI::App& app, Action& action) {
   auto a = std::make_shared<VideoArgs>();
   cmd->add_option("episode", a->episode, "the episode folder, DATASET/<task>/episode<k>")->required();
   cmd->add_option("--out", a->out, "the MP4 file (default: <task>_episode<k>.mp4 here)");
-  cmd->add_option("--camera", a->video.camera, "the camera (" + camera_list() + ")");
+  cmd->add_option("--camera", a->video.camera, "the camera (" + sim::rig_camera_list() + ")");
   cmd->add_option("--size", a->video.size, "the image size in px (even)");
   cmd->callback([&action, a] { action = [a] { return run_video(*a); }; });
 }

@@ -28,9 +28,6 @@ void add_field_command(CLI::App& app, Action& action);
 // `bench render`, registered under `bench` by add_bench_command
 void add_bench_render(CLI::App* bench, Action& action);
 
-// the cameras a --camera option takes, for help texts: "front, left_shoulder, ..."
-std::string camera_list();
-
 // the project's assets: $TUDP_ASSETS if set; else, for an installed binary (PREFIX/bin), the assets
 // installed beside it (PREFIX/share/tudp-bench/assets); else the source tree's assets/ it was built from.
 std::filesystem::path assets_dir();

@@ -571,5 +571,39 @@ TEST(TrainTest, TheFieldFigureReadsTheNetworkOverAPlaneThroughTheLabel) {
   EXPECT_EQ(g.iterations, 100);
 }
 
+// tudp.score_in_phase2: phase 2 adds the score loss (logged in curve.csv's score column) and so moves
+// the score branch; by default (the paper's) phase 2 logs no score loss
+TEST(TrainTest, TheScoreBranchTrainsInPhaseTwoOnlyWhenAskedTo) {
+  const auto data = samples();
+  auto phase2_scores = [&](bool on) {
+    PolicyConfig c = small_config("tudp", 20);
+    c.tudp.phase1_fraction = 0.5;
+    c.tudp.score_in_phase2 = on;
+    TrainOptions o;
+    o.progress = false;
+    o.out = scratch(on ? "score_on" : "score_off");
+    train_policy(data, eval::task_vocabulary(), c, o);
+    std::ifstream in(o.out / "curve.csv");
+    std::string line;
+    std::getline(in, line);  // the header
+    std::vector<double> scores;
+    while (std::getline(in, line)) {
+      std::stringstream row(line);
+      std::string step, phase, loss, score;
+      std::getline(row, step, ',');
+      std::getline(row, phase, ',');
+      std::getline(row, loss, ',');
+      std::getline(row, score, ',');
+      if (phase == "2") scores.push_back(std::stod(score));
+    }
+    return scores;
+  };
+  const std::vector<double> off = phase2_scores(false), on = phase2_scores(true);
+  ASSERT_FALSE(off.empty());
+  ASSERT_EQ(on.size(), off.size());
+  for (double v : off) EXPECT_EQ(v, 0.0);
+  for (double v : on) EXPECT_GT(v, 0.0);
+}
+
 }  // namespace
 }  // namespace tudp::policy
