@@ -200,7 +200,7 @@ Report load_results(const fs::path& dir) {
     if (!runs.empty()) return build_report(runs);
   }
   if (fs::exists(dir / "summary.json")) return report_from_summary(dir / "summary.json");
-  throw InputError("'" + dir.string() +
+  throw InputError("run '" + dir.string() +
                    "': expected an evaluation run (episodes.jsonl), a sweep's output (eval/*/episodes.jsonl) "
                    "or a report (summary.json)");
 }
