@@ -25,6 +25,7 @@ void add_render_command(CLI::App& app, Action& action);
 void add_report_command(CLI::App& app, Action& action);  // also `compare`
 void add_video_command(CLI::App& app, Action& action);
 void add_field_command(CLI::App& app, Action& action);
+void add_export_command(CLI::App& app, Action& action);
 // `bench render`, registered under `bench` by add_bench_command
 void add_bench_render(CLI::App* bench, Action& action);
 

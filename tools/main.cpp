@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   tudp::tools::add_render_command(app, action);
   tudp::tools::add_report_command(app, action);
   tudp::tools::add_video_command(app, action);
+  tudp::tools::add_export_command(app, action);
   tudp::tools::add_field_command(app, action);
   try {
     app.parse(argc, argv);

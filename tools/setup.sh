@@ -14,6 +14,7 @@ packages=(
   libegl-mesa0 libgl1-mesa-dri             # run time: Mesa's EGL vendor and llvmpipe (libEGL is dlopen'ed)
   libtorch-dev libopenblas0-pthread        # OpenBLAS: reference BLAS trains 10-25x slower
   nlohmann-json3-dev libcli11-dev libyaml-cpp-dev
+  libhdf5-dev python3                      # the robomimic export; its reader's test (tools/robomimic_reader.py)
   libompl-dev                              # its config links these by file name or by name:
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
   libgtest-dev                             # the test suite (GTest::gtest; GMock is optional in its config)
