@@ -114,7 +114,7 @@ Stage stage_from_name(const std::string& n) {
   if (n == "data") return Stage::kData;
   if (n == "train") return Stage::kTrain;
   if (n == "eval") return Stage::kEval;
-  throw InputError("stage '" + n + "' is not data, train or eval");
+  throw InputError("stage '" + n + "': expected data, train or eval (sweep --stage also takes report)");
 }
 
 int Jobs::count(Stage s) const {

@@ -125,11 +125,14 @@ std::filesystem::path eval_dir(const std::filesystem::path& out, const EvalJob& 
 std::vector<std::filesystem::path> eval_runs(const std::filesystem::path& out, const Jobs& jobs);
 
 // A Slurm job array per stage and a submit script that chains them (afterok), each array task running
-// `binary sweep PLAN --out OUT --stage S --job $SLURM_ARRAY_TASK_ID` against the shared OUT. Returns
-// the files written (under OUT/slurm).
+// `binary sweep PLAN --out OUT --stage S --job $SLURM_ARRAY_TASK_ID` against the shared OUT, then one
+// job for the report (`--stage report`, the same report a local sweep writes). Each training task asks
+// for `gpus_per_training` GPUs (--gres=gpu:N; 0 asks for none, for a CPU cluster). Returns the files
+// written (under OUT/slurm).
 std::vector<std::filesystem::path> write_slurm(const Plan& plan, const Jobs& jobs,
                                                const std::filesystem::path& plan_file,
                                                const std::filesystem::path& out,
-                                               const std::filesystem::path& binary);
+                                               const std::filesystem::path& binary,
+                                               int gpus_per_training = 1);
 
 }  // namespace tudp::eval

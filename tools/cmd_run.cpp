@@ -120,6 +120,15 @@ std::string eta_text(const eval::Jobs& jobs, eval::Stage stage, int next,
   return any ? "about " + human_duration(left) + " left" : "the last job";
 }
 
+// the report of a run directory's evaluation jobs: what a local sweep ends with and a Slurm run's last
+// job (`sweep --stage report`) writes
+void write_plan_report(const fs::path& out, const eval::Jobs& jobs, const fs::path& report_out) {
+  const std::vector<fs::path> runs = eval::eval_runs(out, jobs);
+  eval::Report report = eval::build_report(runs);
+  for (const auto& w : report.warnings) std::cerr << "report: " << w << "\n";
+  eval::write_report(report, report_out);
+}
+
 int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& report_out, bool quiet) {
   const auto t0 = Clock::now();
   const fs::path plan_file = claim_run_dir(plan, out);
@@ -170,10 +179,7 @@ int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& re
     stages[std::string(eval::stage_name(s)) + "_jobs_s"] = per_job;
   }
   if (!quiet) std::cout << "report\n";
-  const std::vector<fs::path> runs = eval::eval_runs(out, jobs);
-  eval::Report report = eval::build_report(runs);
-  for (const auto& w : report.warnings) std::cerr << "report: " << w << "\n";
-  eval::write_report(report, report_out);
+  write_plan_report(out, jobs, report_out);
   json training = json::object();
   for (const auto& t : jobs.train) {
     std::ifstream in(out / "train" / t.id / "done.json");
@@ -210,7 +216,7 @@ void print_jobs(const eval::Plan& plan, const eval::Jobs& jobs) {
 
 struct SweepArgs {
   std::string plan, out, stage;
-  int job = -1;
+  int job = -1, slurm_gpus = 1;
   bool emit_slurm = false, list = false, quiet = false;
 };
 
@@ -223,6 +229,11 @@ int sweep_main(const SweepArgs& a) {
   }
   if (a.out.empty()) throw InputError("sweep needs --out DIR (the run directory)");
   const fs::path out = a.out;
+  if (a.stage == "report") {  // a Slurm run's last job: the report of what the jobs recorded
+    write_plan_report(out, jobs, out / "report");
+    std::cout << "report: " << (out / "report" / "index.html").string() << "\n";
+    return 0;
+  }
   if (!a.stage.empty()) {  // one job, in this process (a local child or a Slurm array task)
     if (a.job < 0) throw InputError("--stage needs --job I");
     eval::run_job(plan, jobs, out, urdf_path(), eval::stage_from_name(a.stage), a.job, !a.quiet);
@@ -232,7 +243,8 @@ int sweep_main(const SweepArgs& a) {
   if (a.emit_slurm) {
     const fs::path plan_file = claim_run_dir(plan, out);
     const fs::path self = fs::read_symlink("/proc/self/exe");
-    for (const auto& f : eval::write_slurm(plan, jobs, plan_file, out, self)) std::cout << f.string() << "\n";
+    for (const auto& f : eval::write_slurm(plan, jobs, plan_file, out, self, a.slurm_gpus))
+      std::cout << f.string() << "\n";
     std::cout << "submit with: bash " << (out / "slurm" / "submit.sh").string() << "\n";
     return 0;
   }
@@ -275,7 +287,10 @@ void add_run_command(CLI::App& app, Action& action) {
   sweep->add_flag("--emit-slurm", a->emit_slurm, "write OUT/slurm/*.sbatch and submit.sh instead of running");
   sweep->add_flag("--list", a->list, "print the jobs and exit");
   sweep->add_flag("--quiet", a->quiet, "no per-job lines and no progress from the jobs (errors still print)");
-  sweep->add_option("--stage", a->stage, "run one job of this stage only (data, train, eval)");
+  sweep->add_option("--slurm-gpus", a->slurm_gpus,
+                    "GPUs each training task asks Slurm for (--emit-slurm; 0 for a cluster without GPUs)");
+  sweep->add_option("--stage", a->stage,
+                    "run one job of this stage only (data, train, eval), or write the report (report)");
   sweep->add_option("--job", a->job, "the job's index within its stage (with --stage)")
       ->check(CLI::NonNegativeNumber);
   sweep->callback([&action, a] { action = [a] { return sweep_main(*a); }; });

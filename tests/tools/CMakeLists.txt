@@ -113,3 +113,10 @@ set(TUDP_CI_SCRIPT ${PROJECT_SOURCE_DIR}/tools/ci-regression.sh)
 tudp_cli_test(cli_ci_regression_keeps_history_and_draws_the_dashboard
   "rm -rf ci_run ci_hist && ${TUDP_BIN} sweep ${TUDP_TINY_PLAN} --out ci_run --quiet >/dev/null 2>&1 && bash ${TUDP_CI_SCRIPT} --run ci_run --base ci_run/report --history ci_hist --bin ${TUDP_BIN} >ci1.txt && grep -q '2 point(s), 0 regression' ci1.txt && bash ${TUDP_CI_SCRIPT} --run ci_run --base ci_run/report --history ci_hist --bin ${TUDP_BIN} >ci2.txt && test $(ls -d ci_hist/*_*/ | wc -l) -eq 2 && grep -q '3 point(s), 0 regression' ci2.txt && grep -q 'no regression beyond the margin' ci2.txt && test -s ci_hist/dashboard/average_multi.png && grep -q '\"name\": \"committed\"' ci_hist/dashboard/dashboard.json && { bash ${TUDP_CI_SCRIPT} --run ci_run --base nowhere --history ci_hist --bin ${TUDP_BIN} 2>ci3.txt; test $? -eq 1; } && grep -q nowhere ci3.txt")
 set_tests_properties(cli_ci_regression_keeps_history_and_draws_the_dashboard PROPERTIES TIMEOUT 600)
+
+# a real Slurm: tools/slurm-local.sh starts a single-node cluster, the tiny plan's job arrays run on it,
+# and its report and records match a local sweep's; skipped where slurm-wlm and munge are missing
+add_test(NAME slurm_a_tiny_sweep_on_a_local_cluster_matches_the_local_sweep
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_sweep_test.sh ${TUDP_BIN} ${TUDP_TINY_PLAN} ${PROJECT_SOURCE_DIR}/tools/slurm-local.sh)
+set_tests_properties(slurm_a_tiny_sweep_on_a_local_cluster_matches_the_local_sweep PROPERTIES
+  ENVIRONMENT "DISPLAY=;TUDP_ASSETS=${PROJECT_SOURCE_DIR}/assets" LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 900)
