@@ -6,17 +6,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "eval/stats.h"
 #include "eval/tables.h"
 #include "sim/error.h"
 
 namespace tudp::eval {
 namespace {
-
-std::string f1(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f", v);
-  return buf;
-}
 
 std::string hex(const Rgb& c) {
   char buf[16];
@@ -54,7 +49,7 @@ void Canvas::text(double x, double y, const std::string& s, double size, Anchor 
 }
 
 std::string Canvas::svg() const {
-  const std::string w = f1(width_), h = f1(height_);
+  const std::string w = fixed(width_, 1), h = fixed(height_, 1);
   std::string s = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + w + "\" height=\"" + h +
                   "\" viewBox=\"0 0 " + w + " " + h + "\" font-family=\"Helvetica, Arial, sans-serif\">\n";
   s += "<rect width=\"" + w + "\" height=\"" + h + "\" fill=\"white\"/>\n";
@@ -62,30 +57,30 @@ std::string Canvas::svg() const {
     const auto& p = sh.points;
     switch (sh.kind) {
       case Kind::kRect:
-        s += "<rect x=\"" + f1(p[0][0]) + "\" y=\"" + f1(p[0][1]) + "\" width=\"" + f1(p[1][0]) +
-             "\" height=\"" + f1(p[1][1]) + "\" fill=\"" + hex(sh.fill) + "\"/>\n";
+        s += "<rect x=\"" + fixed(p[0][0], 1) + "\" y=\"" + fixed(p[0][1], 1) + "\" width=\"" +
+             fixed(p[1][0], 1) + "\" height=\"" + fixed(p[1][1], 1) + "\" fill=\"" + hex(sh.fill) + "\"/>\n";
         break;
       case Kind::kFrame:
-        s += "<rect x=\"" + f1(p[0][0]) + "\" y=\"" + f1(p[0][1]) + "\" width=\"" + f1(p[1][0]) +
-             "\" height=\"" + f1(p[1][1]) + "\" fill=\"none\" stroke=\"" + hex(sh.stroke) +
-             "\" stroke-width=\"" + f1(sh.stroke_width) + "\"/>\n";
+        s += "<rect x=\"" + fixed(p[0][0], 1) + "\" y=\"" + fixed(p[0][1], 1) + "\" width=\"" +
+             fixed(p[1][0], 1) + "\" height=\"" + fixed(p[1][1], 1) + "\" fill=\"none\" stroke=\"" +
+             hex(sh.stroke) + "\" stroke-width=\"" + fixed(sh.stroke_width, 1) + "\"/>\n";
         break;
       case Kind::kLine:
-        s += "<line x1=\"" + f1(p[0][0]) + "\" y1=\"" + f1(p[0][1]) + "\" x2=\"" + f1(p[1][0]) + "\" y2=\"" +
-             f1(p[1][1]) + "\" stroke=\"" + hex(sh.stroke) + "\" stroke-width=\"" + f1(sh.stroke_width) +
-             "\"/>\n";
+        s += "<line x1=\"" + fixed(p[0][0], 1) + "\" y1=\"" + fixed(p[0][1], 1) + "\" x2=\"" +
+             fixed(p[1][0], 1) + "\" y2=\"" + fixed(p[1][1], 1) + "\" stroke=\"" + hex(sh.stroke) +
+             "\" stroke-width=\"" + fixed(sh.stroke_width, 1) + "\"/>\n";
         break;
       case Kind::kPolygon: {
         std::string pts;
         for (const auto& q : p) {
           if (!pts.empty()) pts += ' ';
-          pts += f1(q[0]);
+          pts += fixed(q[0], 1);
           pts += ',';
-          pts += f1(q[1]);
+          pts += fixed(q[1], 1);
         }
         s += "<polygon points=\"" + pts + "\" fill=\"" + hex(sh.fill) + "\"";
         if (sh.stroke_width > 0)
-          s += " stroke=\"" + hex(sh.stroke) + "\" stroke-width=\"" + f1(sh.stroke_width) + "\"";
+          s += " stroke=\"" + hex(sh.stroke) + "\" stroke-width=\"" + fixed(sh.stroke_width, 1) + "\"";
         s += "/>\n";
         break;
       }
@@ -93,9 +88,9 @@ std::string Canvas::svg() const {
         const char* anchor = sh.anchor == Anchor::kStart    ? "start"
                              : sh.anchor == Anchor::kMiddle ? "middle"
                                                             : "end";
-        s += "<text x=\"" + f1(p[0][0]) + "\" y=\"" + f1(p[0][1]) + "\" font-size=\"" + f1(sh.size) +
-             "\" text-anchor=\"" + anchor + "\"" + (sh.bold ? " font-weight=\"bold\"" : "") + ">" +
-             escape_html(sh.text) + "</text>\n";
+        s += "<text x=\"" + fixed(p[0][0], 1) + "\" y=\"" + fixed(p[0][1], 1) + "\" font-size=\"" +
+             fixed(sh.size, 1) + "\" text-anchor=\"" + anchor + "\"" +
+             (sh.bold ? " font-weight=\"bold\"" : "") + ">" + escape_html(sh.text) + "</text>\n";
         break;
       }
     }

@@ -34,13 +34,6 @@ std::string colour(const Table& t, const Row& row) {
   return palette[k % 7];
 }
 
-// the interval of a stat in %: over repeats, else Wilson's over its episodes
-Interval interval_of(const SuccessStat& s) {
-  if (s.ci95) return {std::max(0.0, s.ci95->low), std::min(100.0, s.ci95->high)};
-  const Interval w = wilson_ci95(s.successes, s.episodes);
-  return {100 * w.low, 100 * w.high};
-}
-
 bool over_repeats(const Table& t) {
   for (const Row& r : t.rows)
     for (const auto& [task, s] : r.tasks)
@@ -98,7 +91,7 @@ std::string averages_chart_svg(const Table& t) {
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& r = *rows[i];
     const double y = top + step * static_cast<double>(i);
-    const Interval ci = interval_of(*r.average);
+    const Interval ci = percent_ci95(*r.average);
     h += "<text x=\"" + std::to_string(kLabel) + "\" y=\"" + num(y + 13) + "\" text-anchor=\"end\">" +
          escape_html(r.label) + "</text>";
     h += bar(y + 2, 16, r.average->mean, ci, colour(t, r),
@@ -138,7 +131,7 @@ std::string tasks_chart_svg(const Table& t) {
       const Row& r = t.rows[static_cast<std::size_t>(ri)];
       const auto it = r.tasks.find(task);
       if (it == r.tasks.end()) continue;
-      const Interval ci = interval_of(it->second);
+      const Interval ci = percent_ci95(it->second);
       h += bar(y0 + ri * bar_h, bar_h - 1, it->second.mean, ci, colour(t, r),
                r.label + ", " + task + ": " + num(it->second.mean) + " % [" + num(ci.low) + ", " +
                    num(ci.high) + "], " + std::to_string(it->second.successes) + " of " +

@@ -31,8 +31,6 @@ std::string key_text(const RowKey& k) {
   return std::get<0>(k) + "/" + std::get<1>(k) + " '" + std::get<2>(k) + "'";
 }
 
-std::string fixed(double v, int digits);
-
 void check_options(const CompareOptions& o) {
   if (!(o.margin_pp >= 0 && o.margin_pp <= 100))
     throw InputError("--margin " + fixed(o.margin_pp, 2) + ": expected percentage points from 0 to 100");
@@ -86,18 +84,6 @@ Comparison compare_rows(const Row& base, const Row& next, const CompareOptions& 
   a.p = cmh_p(strata);
   a.verdict = c.tasks.empty() ? Verdict::kSame : verdict_of(a.diff_pp, a.p, o);
   return c;
-}
-
-std::string fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
-std::string p_text(double p) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, p < 1e-4 ? "%.1e" : "%.4f", p);
-  return buf;
 }
 
 json difference_json(const Difference& d) {
@@ -263,7 +249,7 @@ std::string compare_text(const CompareResult& r) {
       const std::string counts_n = std::to_string(d.new_successes) + "/" + std::to_string(d.new_episodes);
       std::snprintf(line, sizeof line, "  %-*s %10s %10s %+9.1f %9s  %-21s  (%s vs %s)\n",
                     static_cast<int>(w), d.task.c_str(), fixed(d.base_pct, 1).c_str(),
-                    fixed(d.new_pct, 1).c_str(), d.diff_pp, p_text(d.p).c_str(), to_string(d.verdict),
+                    fixed(d.new_pct, 1).c_str(), d.diff_pp, p_value_text(d.p).c_str(), to_string(d.verdict),
                     counts_b.c_str(), counts_n.c_str());
       out += line;
     };

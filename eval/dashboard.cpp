@@ -25,25 +25,6 @@ constexpr std::array<Rgb, 6> kPalette = {
 constexpr Rgb kOracle{150, 150, 150}, kRandom{205, 205, 205}, kRed{200, 30, 30}, kBlack{0, 0, 0},
     kGrid{225, 225, 225};
 
-std::string pct(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f", v);
-  return b;
-}
-
-std::string p_text(double p) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.3g", p);
-  return b;
-}
-
-// a success stat's 95 % interval in %: over repeats, else Wilson's over its episodes
-Interval interval_of(const SuccessStat& s) {
-  if (s.ci95) return {std::max(0.0, s.ci95->low), std::min(100.0, s.ci95->high)};
-  const Interval w = wilson_ci95(s.successes, s.episodes);
-  return {100 * w.low, 100 * w.high};
-}
-
 struct Point {
   std::string name;
   fs::path dir;
@@ -121,15 +102,15 @@ Board board_of(const std::vector<Point>& points, const std::string& setting, con
         if (c.average.verdict == Verdict::kRegression) {
           s.regressed[k] = true;
           ++regressions;
-          s.notes[k].push_back("Avg " + pct(c.average.base_pct) + " -> " + pct(c.average.new_pct) +
-                               " % (p = " + p_text(c.average.p) + ")");
+          s.notes[k].push_back("Avg " + fixed(c.average.base_pct, 1) + " -> " + fixed(c.average.new_pct, 1) +
+                               " % (p = " + p_value_text(c.average.p) + ")");
         }
         for (const Difference& d : c.tasks) {
           if (d.verdict != Verdict::kRegression) continue;
           s.regressed_tasks[k].insert(d.task);
           ++regressions;
-          s.notes[k].push_back(d.task + " " + pct(d.base_pct) + " -> " + pct(d.new_pct) +
-                               " % (p = " + p_text(d.p) + ")");
+          s.notes[k].push_back(d.task + " " + fixed(d.base_pct, 1) + " -> " + fixed(d.new_pct, 1) +
+                               " % (p = " + p_value_text(d.p) + ")");
         }
       }
     }
@@ -177,7 +158,7 @@ Canvas average_chart(const Board& b, const std::vector<Point>& points) {
       }
       const double x = px(k) + (static_cast<double>(i) - 0.5 * static_cast<double>(b.series.size() - 1)) * 3;
       const double y = py(s.average[k]->mean);
-      const Interval ci = interval_of(*s.average[k]);
+      const Interval ci = percent_ci95(*s.average[k]);
       c.line(x, py(ci.low), x, py(ci.high), col, 1.5);
       c.line(x - 4, py(ci.low), x + 4, py(ci.low), col, 1.5);
       c.line(x - 4, py(ci.high), x + 4, py(ci.high), col, 1.5);
@@ -229,8 +210,8 @@ std::string tasks_table(const Board& b, const RowSeries& s, const std::vector<Po
       const bool flagged = s.regressed_tasks[k].count(task) > 0;
       h += "<td style=\"background:" + cell_colour(it->second.mean) + "\"" +
            (flagged ? " class=\"reg\"" : "") + " title=\"" + std::to_string(it->second.successes) + "/" +
-           std::to_string(it->second.episodes) + "\">" + pct(it->second.mean) + (flagged ? " &#9660;" : "") +
-           "</td>";
+           std::to_string(it->second.episodes) + "\">" + fixed(it->second.mean, 1) +
+           (flagged ? " &#9660;" : "") + "</td>";
     }
     h += "</tr>\n";
   }
@@ -239,7 +220,7 @@ std::string tasks_table(const Board& b, const RowSeries& s, const std::vector<Po
 
 json stat_json(const std::optional<SuccessStat>& s) {
   if (!s) return nullptr;
-  const Interval ci = interval_of(*s);
+  const Interval ci = percent_ci95(*s);
   return {
       {"mean", s->mean}, {"ci95", {ci.low, ci.high}}, {"successes", s->successes}, {"episodes", s->episodes}};
 }
@@ -299,8 +280,8 @@ DashboardResult write_dashboard(const std::vector<fs::path>& dirs, const fs::pat
       "td.reg{outline:2px solid #c81e1e;font-weight:bold}td.none{color:#aaa}.flag{color:#c81e1e}"
       "svg{max-width:100%;height:auto}</style></head><body>\n<h1>" +
       escape_html(o.title) + "</h1>\n<p>" + std::to_string(points.size()) +
-      " points in the order given. A regression: a drop of more than " + pct(o.compare.margin_pp) +
-      " points with p &lt; " + p_text(o.compare.alpha) +
+      " points in the order given. A regression: a drop of more than " + fixed(o.compare.margin_pp, 1) +
+      " points with p &lt; " + fixed(o.compare.alpha, 3) +
       " against the point before (Fisher's exact test per task, Cochran-Mantel-Haenszel over tasks "
       "for the average), as <code>tudp-bench compare</code> flags it.</p>\n";
   h += result.regressions == 0 ? "<p><b>No regression.</b></p>\n"

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 #include <set>
 
+#include "eval/stats.h"
 #include "sim/error.h"
 
 namespace tudp::eval {
@@ -88,12 +89,6 @@ std::string xml(const std::string& s) {
   return out;
 }
 
-std::string f1(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.1f", v);
-  return buf;
-}
-
 }  // namespace
 
 std::string plot_svg(const LinePlot& p) {
@@ -102,29 +97,30 @@ std::string plot_svg(const LinePlot& p) {
       "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"800\" height=\"480\" viewBox=\"0 0 800 480\" "
       "font-family=\"Helvetica, Arial, sans-serif\" font-size=\"13\">\n";
   s += "<rect width=\"800\" height=\"480\" fill=\"white\"/>\n";
-  s += "<text x=\"" + f1(kLeft) + "\" y=\"28\" font-size=\"16\" font-weight=\"bold\">" + xml(p.title) +
+  s += "<text x=\"" + fixed(kLeft, 1) + "\" y=\"28\" font-size=\"16\" font-weight=\"bold\">" + xml(p.title) +
        "</text>\n";
   // grid and ticks
   for (double y : l.y_ticks) {
-    const std::string yy = f1(l.py(y));
-    s += "<line x1=\"" + f1(kLeft) + "\" y1=\"" + yy + "\" x2=\"" + f1(kRight) + "\" y2=\"" + yy +
+    const std::string yy = fixed(l.py(y), 1);
+    s += "<line x1=\"" + fixed(kLeft, 1) + "\" y1=\"" + yy + "\" x2=\"" + fixed(kRight, 1) + "\" y2=\"" + yy +
          "\" stroke=\"#dddddd\"/>\n";
-    s += "<text x=\"" + f1(kLeft - 8) + "\" y=\"" + f1(l.py(y) + 4) + "\" text-anchor=\"end\">" + number(y) +
-         "</text>\n";
+    s += "<text x=\"" + fixed(kLeft - 8, 1) + "\" y=\"" + fixed(l.py(y) + 4, 1) + "\" text-anchor=\"end\">" +
+         number(y) + "</text>\n";
   }
   for (double x : l.x_ticks) {
-    const std::string xx = f1(l.px(x));
-    s += "<line x1=\"" + xx + "\" y1=\"" + f1(kBottom) + "\" x2=\"" + xx + "\" y2=\"" + f1(kBottom + 5) +
-         "\" stroke=\"black\"/>\n";
-    s += "<text x=\"" + xx + "\" y=\"" + f1(kBottom + 20) + "\" text-anchor=\"middle\">" + number(x) +
+    const std::string xx = fixed(l.px(x), 1);
+    s += "<line x1=\"" + xx + "\" y1=\"" + fixed(kBottom, 1) + "\" x2=\"" + xx + "\" y2=\"" +
+         fixed(kBottom + 5, 1) + "\" stroke=\"black\"/>\n";
+    s += "<text x=\"" + xx + "\" y=\"" + fixed(kBottom + 20, 1) + "\" text-anchor=\"middle\">" + number(x) +
          "</text>\n";
   }
-  s += "<rect x=\"" + f1(kLeft) + "\" y=\"" + f1(kTop) + "\" width=\"" + f1(kRight - kLeft) + "\" height=\"" +
-       f1(kBottom - kTop) + "\" fill=\"none\" stroke=\"black\"/>\n";
+  s += "<rect x=\"" + fixed(kLeft, 1) + "\" y=\"" + fixed(kTop, 1) + "\" width=\"" +
+       fixed(kRight - kLeft, 1) + "\" height=\"" + fixed(kBottom - kTop, 1) +
+       "\" fill=\"none\" stroke=\"black\"/>\n";
   // axis labels
-  s += "<text x=\"" + f1((kLeft + kRight) / 2) + "\" y=\"" + f1(kHeight - 16) + "\" text-anchor=\"middle\">" +
-       xml(p.x_label + (l.log_x ? " (log scale)" : "")) + "</text>\n";
-  s += "<text transform=\"translate(22 " + f1((kTop + kBottom) / 2) +
+  s += "<text x=\"" + fixed((kLeft + kRight) / 2, 1) + "\" y=\"" + fixed(kHeight - 16, 1) +
+       "\" text-anchor=\"middle\">" + xml(p.x_label + (l.log_x ? " (log scale)" : "")) + "</text>\n";
+  s += "<text transform=\"translate(22 " + fixed((kTop + kBottom) / 2, 1) +
        ") rotate(-90)\" text-anchor=\"middle\">" + xml(p.y_label) + "</text>\n";
   // series: error bars, line, markers, legend entry
   for (std::size_t k = 0; k < p.series.size(); ++k) {
@@ -134,22 +130,25 @@ std::string plot_svg(const LinePlot& p) {
     for (std::size_t i = 0; i < ser.x.size(); ++i) {
       const double x = l.px(ser.x[i]), y = l.py(ser.y[i]);
       if (i > 0) points += ' ';
-      points += f1(x) + "," + f1(y);
+      points += fixed(x, 1) + "," + fixed(y, 1);
       if (!ser.err.empty() && ser.err[i] > 0) {
         const double a = l.py(ser.y[i] - ser.err[i]), b = l.py(ser.y[i] + ser.err[i]);
-        s += "<path d=\"M" + f1(x) + " " + f1(a) + "V" + f1(b) + "M" + f1(x - 4) + " " + f1(a) + "h8M" +
-             f1(x - 4) + " " + f1(b) + "h8\" stroke=\"" + c + "\" fill=\"none\"/>\n";
+        s += "<path d=\"M" + fixed(x, 1) + " " + fixed(a, 1) + "V" + fixed(b, 1) + "M" + fixed(x - 4, 1) +
+             " " + fixed(a, 1) + "h8M" + fixed(x - 4, 1) + " " + fixed(b, 1) + "h8\" stroke=\"" + c +
+             "\" fill=\"none\"/>\n";
       }
     }
     s += "<polyline points=\"" + points + "\" fill=\"none\" stroke=\"" + c + "\" stroke-width=\"2.5\"/>\n";
     for (std::size_t i = 0; i < ser.x.size(); ++i)
-      s += "<circle cx=\"" + f1(l.px(ser.x[i])) + "\" cy=\"" + f1(l.py(ser.y[i])) + "\" r=\"4\" fill=\"" + c +
-           "\"/>\n";
+      s += "<circle cx=\"" + fixed(l.px(ser.x[i]), 1) + "\" cy=\"" + fixed(l.py(ser.y[i]), 1) +
+           "\" r=\"4\" fill=\"" + c + "\"/>\n";
     const double lx = kRight - 150.0 * static_cast<double>(p.series.size() - k), ly = kTop - 16;
-    s += "<line x1=\"" + f1(lx) + "\" y1=\"" + f1(ly) + "\" x2=\"" + f1(lx + 28) + "\" y2=\"" + f1(ly) +
-         "\" stroke=\"" + c + "\" stroke-width=\"2.5\"/>\n";
-    s += "<circle cx=\"" + f1(lx + 14) + "\" cy=\"" + f1(ly) + "\" r=\"4\" fill=\"" + c + "\"/>\n";
-    s += "<text x=\"" + f1(lx + 34) + "\" y=\"" + f1(ly + 4) + "\">" + xml(ser.name) + "</text>\n";
+    s += "<line x1=\"" + fixed(lx, 1) + "\" y1=\"" + fixed(ly, 1) + "\" x2=\"" + fixed(lx + 28, 1) +
+         "\" y2=\"" + fixed(ly, 1) + "\" stroke=\"" + c + "\" stroke-width=\"2.5\"/>\n";
+    s +=
+        "<circle cx=\"" + fixed(lx + 14, 1) + "\" cy=\"" + fixed(ly, 1) + "\" r=\"4\" fill=\"" + c + "\"/>\n";
+    s +=
+        "<text x=\"" + fixed(lx + 34, 1) + "\" y=\"" + fixed(ly + 4, 1) + "\">" + xml(ser.name) + "</text>\n";
   }
   return s + "</svg>\n";
 }

@@ -10,6 +10,12 @@
 #include "sim/error.h"
 
 namespace tudp::eval {
+
+Interval percent_ci95(const SuccessStat& s) {
+  if (s.ci95) return {std::max(0.0, s.ci95->low), std::min(100.0, s.ci95->high)};
+  const Interval w = wilson_ci95(s.successes, s.episodes);
+  return {100 * w.low, 100 * w.high};
+}
 namespace {
 
 namespace fs = std::filesystem;

@@ -51,6 +51,8 @@ struct SuccessStat {
   std::vector<double> per_repeat;  // the success rate of each of `repeats`
   int episodes = 0, successes = 0;
 };
+// a stat's 95 % interval in %: over its repeats, else Wilson's over its episodes
+Interval percent_ci95(const SuccessStat& s);
 
 // why a row's unsuccessful episodes of a task failed
 struct FailureCounts {

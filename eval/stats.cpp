@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 
 #include "sim/error.h"
@@ -117,6 +118,18 @@ double cmh_p(std::span<const Stratum> strata) {
   const double chi2 = corrected * corrected / variance;
   // the upper tail of chi-square with one degree of freedom
   return std::erfc(std::sqrt(chi2 / 2.0));
+}
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+std::string p_value_text(double p) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, p < 1e-4 ? "%.1e" : "%.4f", p);
+  return buf;
 }
 
 }  // namespace tudp::eval

@@ -12,6 +12,7 @@
 
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace tudp::eval {
@@ -54,5 +55,10 @@ struct Stratum {
 // corrected) that the success probabilities of a and b are equal in every stratum. 1 when no stratum
 // carries information (every trial succeeded or every trial failed).
 double cmh_p(std::span<const Stratum> strata);
+
+// v with `digits` decimals ("%.*f"): the one number format of the tables, plots and messages
+std::string fixed(double v, int digits);
+// a p-value as the reports print it: 4 decimals, or as "1.2e-05" below 1e-4
+std::string p_value_text(double p);
 
 }  // namespace tudp::eval

@@ -6,6 +6,7 @@
 #include <set>
 
 #include "eval/policies.h"
+#include "eval/stats.h"
 #include "tasks/registry.h"
 
 namespace tudp::eval {
@@ -14,12 +15,6 @@ namespace {
 using nlohmann::json;
 
 const std::string kDash = "—";
-
-std::string fixed(double v, int digits) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
 
 // the shortest text that reads back as the same double
 std::string exact(double v) {
