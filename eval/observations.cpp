@@ -9,6 +9,15 @@
 #include "tasks/registry.h"
 
 namespace tudp::eval {
+
+SampleOptions sample_options(const policy::ModelConfig& model, std::vector<std::string> tasks) {
+  SampleOptions so;
+  so.tasks = std::move(tasks);
+  so.cameras = model.cameras;
+  so.image_size = model.image_size;
+  so.history = model.history;
+  return so;
+}
 namespace fs = std::filesystem;
 
 namespace {

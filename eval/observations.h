@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "policy/config.h"
 #include "policy/sample.h"
 #include "policy/vocabulary.h"
 #include "sim/renderer.h"
@@ -21,6 +22,9 @@ struct SampleOptions {
   int max_episodes = -1;  // per task; -1 = all
   int history = 3;        // keyframe gripper poses kept
 };
+
+// the samples a model of `model` reads (its cameras, image size and history), of `tasks` (empty: all)
+SampleOptions sample_options(const policy::ModelConfig& model, std::vector<std::string> tasks = {});
 
 // Every stored observation that has a next keyframe, paired with that keyframe's action. The
 // instruction of each sample is one of its episode's paraphrases, chosen by a hash of (episode seed,

@@ -247,11 +247,7 @@ void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::
     const TrainJob& job = jobs.train[index];
     if (fs::exists(report_file(out, job))) return;  // finished (the run directory holds one plan)
     const policy::PolicyConfig c = policy::config_from_json(job.config, "training job " + job.id);
-    SampleOptions so;
-    so.tasks = job.tasks;
-    so.cameras = c.model.cameras;
-    so.image_size = c.model.image_size;
-    so.history = c.model.history;
+    const SampleOptions so = sample_options(c.model, job.tasks);
     if (!fs::exists(data_dir(out)))
       throw InputError("training job " + job.id + " needs the data of " + data_dir(out).string() +
                        " (stage data)");

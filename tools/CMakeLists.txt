@@ -1,5 +1,5 @@
 add_executable(tudp-bench main.cpp assets.cpp cmd_info.cpp cmd_bench.cpp cmd_run.cpp
-               cmd_render.cpp cmd_video.cpp cmd_bench_render.cpp render_files.cpp egl_env.cpp cmd_demos.cpp cmd_train.cpp cmd_eval.cpp cmd_probe.cpp cmd_field.cpp cmd_export.cpp
+               cmd_render.cpp cmd_video.cpp cmd_bench_render.cpp render_files.cpp egl_env.cpp cmd_demos.cpp cmd_train.cpp cmd_eval.cpp cmd_probe.cpp cmd_field.cpp cmd_export.cpp checkpoint_samples.cpp
                cmd_report.cpp)
 target_link_libraries(tudp-bench PRIVATE tudp_eval tudp_tasks tudp_policy tudp_sim CLI11::CLI11 nlohmann_json::nlohmann_json
                       yaml-cpp fcl ${OMPL_LIBRARIES} ${OpenCV_LIBS})

@@ -9,7 +9,6 @@
 #include "policy/probe.h"
 #include "sim/error.h"
 #include "sim/files.h"
-#include "tasks/registry.h"
 #include "tools/commands.h"
 
 namespace tudp::tools {
@@ -23,14 +22,7 @@ struct FieldArgs {
 };
 
 int run_field(const FieldArgs& a) {
-  const nlohmann::json config = policy::read_checkpoint_config(a.checkpoint);
-  eval::SampleOptions so;
-  if (!a.tasks.empty()) {
-    for (const tasks::Task* t : tasks::select_tasks(a.tasks)) so.tasks.push_back(t->name());
-  }
-  so.cameras = config.at("model").at("cameras").get<std::vector<std::string>>();
-  so.image_size = config.at("model").at("image_size").get<int>();
-  so.history = config.at("model").at("history").get<int>();
+  const eval::SampleOptions so = checkpoint_samples(a.checkpoint, a.tasks);
   const auto samples = eval::load_training_samples(a.data, so);
   if (a.sample < 0 || static_cast<std::size_t>(a.sample) >= samples.size()) {
     throw InputError("--sample " + std::to_string(a.sample) + ": " + a.data + " holds " +

@@ -24,14 +24,7 @@ struct ProbeArgs {
 };
 
 int run_probe(const ProbeArgs& a) {
-  const nlohmann::json meta = policy::read_checkpoint_config(a.checkpoint);
-  eval::SampleOptions so;
-  if (!a.tasks.empty()) {
-    for (const tasks::Task* t : tasks::select_tasks(a.tasks)) so.tasks.push_back(t->name());
-  }
-  so.cameras = meta.at("model").at("cameras").get<std::vector<std::string>>();
-  so.image_size = meta.at("model").at("image_size").get<int>();
-  so.history = meta.at("model").at("history").get<int>();
+  eval::SampleOptions so = checkpoint_samples(a.checkpoint, a.tasks);
   so.max_episodes = a.episodes;
   int episodes = 0;
   const auto samples = eval::load_training_samples(a.data, so, &episodes);

@@ -36,11 +36,7 @@ int run_train(const TrainArgs& a) {
   if (a.steps > 0) c.train.steps = a.steps;
   if (a.probe_every >= 0) c.train.probe_every = a.probe_every;
   policy::validate(c, "the training config");
-  eval::SampleOptions so;
-  so.tasks = names(a.tasks);
-  so.cameras = c.model.cameras;
-  so.image_size = c.model.image_size;
-  so.history = c.model.history;
+  const eval::SampleOptions so = eval::sample_options(c.model, names(a.tasks));
   int episodes = 0;
   const auto samples = eval::load_training_samples(a.data, so, &episodes);
   std::cout << "training " << c.train.method << " on " << samples.size() << " samples from " << episodes

@@ -7,6 +7,10 @@
 #include <functional>
 #include <string>
 
+namespace tudp::eval {
+struct SampleOptions;
+}
+
 namespace tudp::tools {
 
 using Action = std::function<int()>;
@@ -32,5 +36,9 @@ void add_bench_render(CLI::App* bench, Action& action);
 // the project's assets: $TUDP_ASSETS if set; else, for an installed binary (PREFIX/bin), the assets
 // installed beside it (PREFIX/share/tudp-bench/assets); else the source tree's assets/ it was built from.
 std::filesystem::path assets_dir();
+
+// the samples of a dataset as `checkpoint` reads them (its cameras, image size and history), of the
+// tasks of `tasks` ("a,b,c", "all" or empty: every task the dataset holds)
+eval::SampleOptions checkpoint_samples(const std::string& checkpoint, const std::string& tasks);
 
 }  // namespace tudp::tools
