@@ -17,7 +17,8 @@ stop    stops the daemons started from DIR (and leaves DIR).
 status  sinfo and squeue against DIR's configuration.
 
 DIR defaults to /tmp/tudp-slurm. Needs Debian's slurm-wlm and munge
-(apt-get install --no-install-recommends slurm-wlm munge); root is not needed.
+(apt-get install --no-install-recommends slurm-wlm munge). The daemons run as the current user
+(written for any user; checked as root only).
 EOF
 }
 
@@ -35,7 +36,11 @@ while [ $# -gt 0 ]; do
     *) usage >&2; die "unknown argument '$1'" ;;
   esac
 done
-case $cmd in -h|--help) usage; exit 0 ;; esac
+case $cmd in
+  -h|--help) usage; exit 0 ;;
+  start|stop|status) ;;
+  *) usage >&2; die "unknown command '$cmd': expected start, stop or status" ;;
+esac
 dir=$(mkdir -p "$dir" && cd "$dir" && pwd)
 export SLURM_CONF=$dir/slurm.conf
 
@@ -52,7 +57,6 @@ case $cmd in
   stop) stop_daemons; echo "slurm-local: stopped the daemons of $dir"; exit 0 ;;
   status) sinfo; squeue; exit 0 ;;
   start) ;;
-  *) usage >&2; die "unknown command '$cmd': expected start, stop or status" ;;
 esac
 
 for b in munged mungekey slurmctld slurmd sinfo sbatch; do
