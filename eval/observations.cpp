@@ -18,6 +18,7 @@ SampleOptions sample_options(const policy::ModelConfig& model, std::vector<std::
   so.history = model.history;
   return so;
 }
+
 namespace fs = std::filesystem;
 
 namespace {

@@ -16,6 +16,7 @@ Interval percent_ci95(const SuccessStat& s) {
   const Interval w = wilson_ci95(s.successes, s.episodes);
   return {100 * w.low, 100 * w.high};
 }
+
 namespace {
 
 namespace fs = std::filesystem;

@@ -85,14 +85,12 @@ void int_attribute(hid_t object, const std::string& name, std::int64_t value) {
   check(H5Awrite(attr.get(), H5T_NATIVE_INT64, &value), "attribute " + name);
 }
 
-// An array of `dims`; chunked one sample (the first dimension) per chunk and deflated at `level`, or
-// contiguous for level 0
-template <typename T>
-void write_array(hid_t parent, const std::string& name, hid_t file_type, hid_t memory_type,
-                 const std::vector<hsize_t>& dims, const std::vector<T>& data, int level) {
+// A dataset of `dims` elements of `file_type` from `data` (in `memory_type`); chunked one sample (the
+// first dimension) per chunk and deflated at `level`, or contiguous for level 0
+void write_dataset(hid_t parent, const std::string& name, hid_t file_type, hid_t memory_type,
+                   const std::vector<hsize_t>& dims, const void* data, int level) {
   hsize_t count = 1;
   for (hsize_t d : dims) count *= d;
-  if (count != data.size()) throw std::logic_error("write_array " + name + ": size does not match dims");
   const H5Handle space(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
                        "dataspace of " + name);
   const H5Handle dcpl = untimed(H5P_DATASET_CREATE, "dataset properties");
@@ -105,7 +103,16 @@ void write_array(hid_t parent, const std::string& name, hid_t file_type, hid_t m
   const H5Handle set(
       H5Dcreate2(parent, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
       H5Dclose, "dataset " + name);
-  if (count > 0) check(H5Dwrite(set.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data.data()), name);
+  if (count > 0) check(H5Dwrite(set.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), name);
+}
+
+template <typename T>
+void write_array(hid_t parent, const std::string& name, hid_t file_type, hid_t memory_type,
+                 const std::vector<hsize_t>& dims, const std::vector<T>& data, int level) {
+  hsize_t count = 1;
+  for (hsize_t d : dims) count *= d;
+  if (count != data.size()) throw std::logic_error("write_array " + name + ": size does not match dims");
+  write_dataset(parent, name, file_type, memory_type, dims, data.data(), level);
 }
 
 void write_f64(hid_t parent, const std::string& name, const std::vector<hsize_t>& dims,
@@ -119,13 +126,7 @@ void write_names(hid_t parent, const std::string& name, const std::vector<std::s
   std::vector<char> packed(names.size() * width, '\0');
   for (size_t i = 0; i < names.size(); ++i) std::copy(names[i].begin(), names[i].end(), &packed[i * width]);
   const H5Handle type = fixed_string_type(width);
-  const hsize_t dims[1] = {names.size()};
-  const H5Handle space(H5Screate_simple(1, dims, nullptr), H5Sclose, "dataspace of " + name);
-  const H5Handle dcpl = untimed(H5P_DATASET_CREATE, "dataset properties");
-  const H5Handle set(
-      H5Dcreate2(parent, name.c_str(), type.get(), space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
-      H5Dclose, "dataset " + name);
-  check(H5Dwrite(set.get(), type.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, packed.data()), name);
+  write_dataset(parent, name, type.get(), type.get(), {names.size()}, packed.data(), 0);
 }
 
 void push_pose_matrix(std::vector<double>& out, const sim::Pose& X) {
@@ -144,7 +145,8 @@ std::vector<size_t> sample_observations(const Episode& e) {
   return out;
 }
 
-void write_demo(hid_t data, const std::string& name, const Episode& e, int level) {
+// one episode as data/<name>; returns its sample count
+size_t write_demo(hid_t data, const std::string& name, const Episode& e, int level) {
   const std::vector<size_t> samples = sample_observations(e);
   const hsize_t n = samples.size();
   const H5Handle demo = make_group(data, name);
@@ -220,9 +222,10 @@ void write_demo(hid_t data, const std::string& name, const Episode& e, int level
     write_f64(obs.get(), cam + "_intrinsics", {n, 3, 3}, intrinsics);
     write_f64(obs.get(), cam + "_extrinsics", {n, 4, 4}, extrinsics);
   }
+  return samples.size();
 }
 
-// the episodes to export, in order, with the tasks and cameras they hold
+// the episodes to export, in order, and the tasks they hold
 struct Inputs {
   std::vector<fs::path> episodes;
   std::vector<std::string> tasks;  // registry order, each once
@@ -243,7 +246,7 @@ Inputs find_inputs(const std::vector<fs::path>& datasets, const RobomimicOptions
     size_t before = in.episodes.size();
     for (const Task* t : wanted) {
       const auto found = list_episodes(d, t->name());
-      if (!found.empty() && seen.insert(t->name()).second) in.tasks.push_back(t->name());
+      if (!found.empty()) seen.insert(t->name());
       in.episodes.insert(in.episodes.end(), found.begin(), found.end());
     }
     if (in.episodes.size() == before)
@@ -251,10 +254,8 @@ Inputs find_inputs(const std::vector<fs::path>& datasets, const RobomimicOptions
                        (o.tasks.empty() ? std::string() : " of the tasks asked for") +
                        " (expected DIR/<task>/episode<k>, as `tudp-bench demos` writes)");
   }
-  std::vector<std::string> ordered;  // the registry's order, whatever the datasets' order
-  for (const Task* t : all_tasks())
-    if (seen.count(t->name())) ordered.push_back(t->name());
-  in.tasks = ordered;
+  for (const Task* t : all_tasks())  // the registry's order, whatever the datasets' order
+    if (seen.count(t->name())) in.tasks.push_back(t->name());
   return in;
 }
 
@@ -310,8 +311,7 @@ RobomimicSummary export_robomimic(const std::vector<fs::path>& datasets, const f
                            std::to_string(image_size) + " px); one file holds one camera layout");
         }
         const std::string name = "demo_" + std::to_string(summary.demos);
-        write_demo(data.get(), name, e, o.compression);
-        summary.samples += static_cast<int>(sample_observations(e).size());
+        summary.samples += static_cast<int>(write_demo(data.get(), name, e, o.compression));
         masks[mask_name(e.meta.split)].push_back(name);
         masks[e.meta.task].push_back(name);
         ++summary.demos;

@@ -18,6 +18,7 @@ HDF5 file. As a command:
                                                                  folders it came from (JSON + PNG)
 """
 import json
+import mmap
 import os
 import struct
 import sys
@@ -41,8 +42,8 @@ class _Reader:
     """The file's bytes and its sizes of offsets and lengths."""
 
     def __init__(self, path):
-        with open(path, "rb") as fh:
-            self.buf = fh.read()
+        with open(path, "rb") as fh:  # mapped: an 18-task export is hundreds of MB
+            self.buf = mmap.mmap(fh.fileno(), 0, access=mmap.ACCESS_READ)
         self.path = path
         base = None
         for at in (0, 512, 1024, 2048, 4096):
@@ -98,7 +99,7 @@ class _Reader:
             raise FormatError(f"{self.path}: no local heap at {heap}")
         data = self.offset(heap + 8 + 2 * self.sl)
         start = data + offset
-        return self.buf[start:self.buf.index(b"\0", start)].decode()
+        return self.buf[start:self.buf.find(b"\0", start)].decode()
 
     def group_children(self, btree, heap):
         """{name: object header address} of a symbol-table group"""
@@ -409,7 +410,8 @@ def _flat(value):
 
 def verify(path, datasets):
     """Compares every sample of the export with the episode folders (found by the demos' `source`
-    attributes under `datasets`); returns the list of differences (empty: equal)."""
+    attributes under `datasets`); returns the differences (empty: equal), the images checked and the
+    demos read."""
     f = File(path)
     problems, checked = [], 0
     for name in sorted(f["data"].keys(), key=lambda n: int(n.split("_")[1])):
@@ -462,7 +464,7 @@ def verify(path, datasets):
                 if _flat(mask[s]) != png_mask:
                     problems.append(f"{name}: sample {s}: {cam}_mask differs from {base % 'mask'}")
                 checked += 3
-    return problems, checked
+    return problems, checked, len(f["data"].keys())
 
 
 def _show(group, indent=""):
@@ -486,10 +488,9 @@ def main(argv):
             if len(argv) < 3:
                 print("robomimic_reader: --verify needs the dataset folders", file=sys.stderr)
                 return 2
-            problems, checked = verify(argv[0], argv[2:])
+            problems, checked, demos = verify(argv[0], argv[2:])
             for p in problems[:20]:
                 print(p)
-            demos = len(File(argv[0])["data"].keys())
             print(f"{argv[0]}: {demos} demos, {checked} images checked against the episodes: "
                   f"{'equal' if not problems else str(len(problems)) + ' differences'}")
             return 0 if not problems else 1
