@@ -12,6 +12,22 @@ endif()
 
 option(TUDP_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(TUDP_WERROR "Treat compiler warnings as errors" OFF)
+# tools/sanitize.sh's build: every target with AddressSanitizer and UndefinedBehaviorSanitizer (any UB
+# ends the process), and with TUDP_FUZZ the libFuzzer targets of tests/fuzz (clang only: GCC has no
+# libFuzzer), the libraries instrumented for its coverage
+option(TUDP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TUDP_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang and TUDP_SANITIZE)" OFF)
+if(TUDP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(TUDP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang" OR NOT TUDP_SANITIZE)
+    message(FATAL_ERROR "TUDP_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-14) and -DTUDP_SANITIZE=ON, "
+                        "got ${CMAKE_CXX_COMPILER_ID} and TUDP_SANITIZE=${TUDP_SANITIZE}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # dependencies: Debian packages only (tools/setup.sh installs them)
 set(OpenGL_GL_PREFERENCE GLVND)

@@ -245,6 +245,53 @@ void add_video(const fs::path& dir, const EpisodeRecord& r, std::size_t row,
 
 }  // namespace
 
+namespace {
+
+// the rows into tables (ranked rows in order of appearance, then the references), the tables in the
+// report's order, and a warning for each ablation row without its group's numeric param
+void tabulate(std::vector<RowBuilder>& builders, Report& report) {
+  std::map<std::pair<std::string, std::string>, Table> tables;
+  for (RowBuilder& b : builders) {
+    for (const auto& [task, by_repeat] : b.tallies) b.row.tasks[task] = stat_of(by_repeat);
+    b.row.inference_s_per_action = b.row.steps > 0 ? b.inference_ms_sum / b.row.steps / 1000.0 : 0.0;
+    if (b.params_differ)
+      report.warnings.push_back(row_name(b.row) +
+                                ": records with different params; the first record's are shown");
+    Table& t = tables[{b.row.setting, b.row.group}];
+    t.setting = b.row.setting;
+    t.group = b.row.group;
+    t.rows.push_back(std::move(b.row));
+  }
+  for (auto& [key, t] : tables) {
+    std::set<std::string> tasks;
+    for (const Row& row : t.rows)
+      for (const auto& [task, s] : row.tasks) tasks.insert(task);
+    t.tasks.assign(tasks.begin(), tasks.end());
+    std::stable_partition(t.rows.begin(), t.rows.end(), [](const Row& row) { return !row.reference(); });
+    rank_table(t, report.warnings);
+    report.tables.push_back(std::move(t));
+  }
+  std::stable_sort(report.tables.begin(), report.tables.end(), [](const Table& a, const Table& b) {
+    const auto ka = std::make_tuple(a.setting != "multi", group_order(a.group), a.group);
+    const auto kb = std::make_tuple(b.setting != "multi", group_order(b.group), b.group);
+    return ka < kb;
+  });
+
+  // the param of each ablation group
+  const std::map<std::string, std::string> group_param = {
+      {"radius", "radius"}, {"variance", "sigma"}, {"iterations", "iterations"}};
+  for (const Table& t : report.tables) {
+    const auto it = group_param.find(t.group);
+    if (it == group_param.end()) continue;
+    for (const Row& row : t.rows)
+      if (!row.params.contains(it->second) || !row.params[it->second].is_number())
+        report.warnings.push_back(row_name(row) + ": no numeric params." + it->second + "; left out of the " +
+                                  t.group + " table");
+  }
+}
+
+}  // namespace
+
 Report build_report(const std::vector<fs::path>& dirs) {
   if (dirs.empty()) throw InputError("report: expected at least one run directory");
   Report report;
@@ -290,45 +337,7 @@ Report build_report(const std::vector<fs::path>& dirs) {
     throw InputError("report: no valid episode record in the runs given (" +
                      std::to_string(report.skipped_lines) + " corrupt lines skipped)");
 
-  // rows into tables: ranked rows in order of appearance, then the references
-  std::map<std::pair<std::string, std::string>, Table> tables;
-  for (RowBuilder& b : builders) {
-    for (const auto& [task, by_repeat] : b.tallies) b.row.tasks[task] = stat_of(by_repeat);
-    b.row.inference_s_per_action = b.row.steps > 0 ? b.inference_ms_sum / b.row.steps / 1000.0 : 0.0;
-    if (b.params_differ)
-      report.warnings.push_back(row_name(b.row) +
-                                ": records with different params; the first record's are shown");
-    Table& t = tables[{b.row.setting, b.row.group}];
-    t.setting = b.row.setting;
-    t.group = b.row.group;
-    t.rows.push_back(std::move(b.row));
-  }
-  for (auto& [key, t] : tables) {
-    std::set<std::string> tasks;
-    for (const Row& row : t.rows)
-      for (const auto& [task, s] : row.tasks) tasks.insert(task);
-    t.tasks.assign(tasks.begin(), tasks.end());
-    std::stable_partition(t.rows.begin(), t.rows.end(), [](const Row& row) { return !row.reference(); });
-    rank_table(t, report.warnings);
-    report.tables.push_back(std::move(t));
-  }
-  std::stable_sort(report.tables.begin(), report.tables.end(), [](const Table& a, const Table& b) {
-    const auto ka = std::make_tuple(a.setting != "multi", group_order(a.group), a.group);
-    const auto kb = std::make_tuple(b.setting != "multi", group_order(b.group), b.group);
-    return ka < kb;
-  });
-
-  // the param of each ablation group
-  const std::map<std::string, std::string> group_param = {
-      {"radius", "radius"}, {"variance", "sigma"}, {"iterations", "iterations"}};
-  for (const Table& t : report.tables) {
-    const auto it = group_param.find(t.group);
-    if (it == group_param.end()) continue;
-    for (const Row& row : t.rows)
-      if (!row.params.contains(it->second) || !row.params[it->second].is_number())
-        report.warnings.push_back(row_name(row) + ": no numeric params." + it->second + "; left out of the " +
-                                  t.group + " table");
-  }
+  tabulate(builders, report);
   return report;
 }
 

@@ -3,6 +3,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <concepts>
+#include <functional>
 #include <limits>
 #include <regex>
 #include <type_traits>
@@ -272,12 +273,13 @@ PolicyConfig load_config_file(const std::filesystem::path& path) {
   return config_from_json(yaml_to_json(root), "config file '" + path.string() + "'");
 }
 
-void validate(const PolicyConfig& c, const std::string& source) {
-  auto need = [&](bool ok, const std::string& what) {
-    if (!ok) throw InputError(source + ": " + what);
-  };
-  need(c.train.method == "tudp" || c.train.method == "ddpm",
-       "train.method must be tudp or ddpm, not '" + c.train.method + "'");
+namespace {
+
+// need(ok, what): throws InputError "<source>: <what>" unless ok
+using Need = std::function<void(bool, const std::string&)>;
+
+// the network: sizes, cameras, workspace, readout and anchors
+void validate_model(const PolicyConfig& c, const Need& need) {
   need(!c.model.cameras.empty(), "model.cameras is empty");
   need(c.model.image_size >= 16 && c.model.encoder_size >= 16 &&
            c.model.image_size % c.model.encoder_size == 0,
@@ -291,6 +293,27 @@ void validate(const PolicyConfig& c, const std::string& source) {
        "model sizes must be positive");
   need((c.model.workspace_hi - c.model.workspace_lo).minCoeff() > 0,
        "model.workspace_hi must exceed workspace_lo");
+  need(c.model.position_readout == "anchored" || c.model.position_readout == "absolute",
+       "model.position_readout must be anchored or absolute");
+  need(c.model.offset_scale > 0, "model.offset_scale must be > 0");
+  need(c.model.anchor_loss >= 0 && c.model.anchor_tau > 0,
+       "model.anchor_loss must be >= 0 and anchor_tau > 0");
+  need(c.model.anchor_target == "keyframe" || c.model.anchor_target == "interaction",
+       "model.anchor_target must be keyframe or interaction");
+  need(c.model.rotary_wavelengths.size() == 2 && c.model.rotary_wavelengths[0] > 0 &&
+           c.model.rotary_wavelengths[1] > 0,
+       "model.rotary_wavelengths must be two positive numbers (the first and the last wavelength)");
+  need(c.model.anchor_window >= 0, "model.anchor_window must be >= 0 (0 = off)");
+  need(c.model.anchor_votes >= 0 && c.model.anchor_votes <= 256,
+       "model.anchor_votes must be in [0, 256] (0 = off; else the vote's hidden width)");
+  need(c.model.anchor_stride == 4 || c.model.anchor_stride == 8, "model.anchor_stride must be 4 or 8");
+  need(c.model.geometry == "xyz" || c.model.geometry == "normals", "model.geometry must be xyz or normals");
+}
+
+// the two methods' settings (and what the anchored readout needs of them)
+void validate_methods(const PolicyConfig& c, const Need& need) {
+  need(c.train.method == "tudp" || c.train.method == "ddpm",
+       "train.method must be tudp or ddpm, not '" + c.train.method + "'");
   need(
       c.tudp.sigma > 0 && c.tudp.velocity_limit > 0 && c.tudp.radius > 0 && c.tudp.m < 0 && c.tudp.delta >= 0,
       "tudp: sigma, velocity_limit and radius must be > 0, m < 0, delta >= 0");
@@ -314,24 +337,6 @@ void validate(const PolicyConfig& c, const std::string& source) {
   need(c.ddpm.train_timesteps >= 2 && c.ddpm.inference_steps >= 1 &&
            c.ddpm.inference_steps <= c.ddpm.train_timesteps,
        "ddpm: 1 <= inference_steps <= train_timesteps");
-  need(c.train.steps >= 1 && c.train.batch >= 1 && c.train.lr > 0 && c.train.checkpoint_every >= 1 &&
-           c.train.log_every >= 1,
-       "train: steps, batch, lr, checkpoint_every and log_every must be positive");
-  need(c.model.position_readout == "anchored" || c.model.position_readout == "absolute",
-       "model.position_readout must be anchored or absolute");
-  need(c.model.offset_scale > 0, "model.offset_scale must be > 0");
-  need(c.model.anchor_loss >= 0 && c.model.anchor_tau > 0,
-       "model.anchor_loss must be >= 0 and anchor_tau > 0");
-  need(c.model.anchor_target == "keyframe" || c.model.anchor_target == "interaction",
-       "model.anchor_target must be keyframe or interaction");
-  need(c.model.rotary_wavelengths.size() == 2 && c.model.rotary_wavelengths[0] > 0 &&
-           c.model.rotary_wavelengths[1] > 0,
-       "model.rotary_wavelengths must be two positive numbers (the first and the last wavelength)");
-  need(c.model.anchor_window >= 0, "model.anchor_window must be >= 0 (0 = off)");
-  need(c.model.anchor_votes >= 0 && c.model.anchor_votes <= 256,
-       "model.anchor_votes must be in [0, 256] (0 = off; else the vote's hidden width)");
-  need(c.model.anchor_stride == 4 || c.model.anchor_stride == 8, "model.anchor_stride must be 4 or 8");
-  need(c.model.geometry == "xyz" || c.model.geometry == "normals", "model.geometry must be xyz or normals");
   need(c.ddpm.prediction == "epsilon" || c.ddpm.prediction == "sample",
        "ddpm.prediction must be epsilon or sample");
   if (c.model.position_readout == "anchored") {
@@ -341,6 +346,13 @@ void validate(const PolicyConfig& c, const std::string& source) {
     need(c.train.method != "ddpm" || c.ddpm.prediction == "sample",
          "model.position_readout anchored needs ddpm.prediction sample (an anchor is a point, not noise)");
   }
+}
+
+// the training loop: steps, schedule, probes, augmentation, device
+void validate_training(const PolicyConfig& c, const Need& need) {
+  need(c.train.steps >= 1 && c.train.batch >= 1 && c.train.lr > 0 && c.train.checkpoint_every >= 1 &&
+           c.train.log_every >= 1,
+       "train: steps, batch, lr, checkpoint_every and log_every must be positive");
   need(c.train.probe_every >= 0 && c.train.probe_samples >= 1, "train: probe_every >= 0, probe_samples >= 1");
   need(c.train.warmup_steps >= 0 && c.train.lr_floor >= 0 && c.train.lr_floor <= 1,
        "train: warmup_steps >= 0 and lr_floor in [0, 1]");
@@ -353,6 +365,17 @@ void validate(const PolicyConfig& c, const std::string& source) {
   need(c.train.ema >= 0 && c.train.ema < 1, "train.ema must be in [0, 1) (0 = off)");
   need(c.train.device == "auto" || c.train.device == "cpu" || c.train.device == "cuda",
        "train.device must be auto, cpu or cuda");
+}
+
+}  // namespace
+
+void validate(const PolicyConfig& c, const std::string& source) {
+  const Need need = [&](bool ok, const std::string& what) {
+    if (!ok) throw InputError(source + ": " + what);
+  };
+  validate_methods(c, need);
+  validate_model(c, need);
+  validate_training(c, need);
 }
 
 }  // namespace tudp::policy

@@ -326,16 +326,26 @@ json read_checkpoint_meta(const fs::path& path) {
   if (!archive.try_read("meta", meta) || !meta.isString()) {
     throw InputError("'" + path.string() + "' is not a tudp-bench checkpoint (no meta record)");
   }
+  return parse_checkpoint_meta(meta.toStringRef(), "checkpoint '" + path.string() + "'");
+}
+
+json parse_checkpoint_meta(const std::string& text, const std::string& source) {
   json j;
   try {
-    j = json::parse(meta.toStringRef());
+    j = json::parse(text);
   } catch (const json::exception&) {
-    throw InputError("checkpoint '" + path.string() + "' has a corrupt meta record");
+    throw InputError(source + " has a corrupt meta record");
   }
-  if (j.value("format", "") != kCheckpointFormat) {
-    throw InputError("'" + path.string() + "' is a checkpoint of format '" + j.value("format", "?") +
-                     "', expected '" + kCheckpointFormat + "'");
+  if (!j.is_object()) throw InputError(source + " has a meta record that is not a JSON object");
+  const json format = j.value("format", json());
+  if (format != kCheckpointFormat) {
+    throw InputError(source + " is a checkpoint of format " + format.dump() + ", expected '" +
+                     kCheckpointFormat + "'");
   }
+  if (!j.contains("method") || !j["method"].is_string())
+    throw InputError(source + " has a meta record without a method");
+  if (!j.contains("config") || !j["config"].is_object())
+    throw InputError(source + " has a meta record without a config object");
   return j;
 }
 

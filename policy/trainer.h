@@ -80,6 +80,9 @@ class AveragedWeights {
 // Reads a checkpoint's meta without building the model; InputError naming the file when it is
 // missing, truncated or foreign.
 nlohmann::json read_checkpoint_meta(const std::filesystem::path& path);
+// The meta record's text as JSON: an object of kCheckpointFormat with a method and a config object;
+// InputError naming `source` otherwise (read_checkpoint_meta's check, apart from the archive)
+nlohmann::json parse_checkpoint_meta(const std::string& text, const std::string& source);
 // The resolved config a checkpoint's meta records, with what checkpoints written before a setting
 // existed were trained with: tudp.field_output "direct", model.position_readout "absolute",
 // model.equivariant false, ddpm.prediction "epsilon", model.rotary_wavelengths [2, 200],

@@ -7,6 +7,7 @@
 #include <dlfcn.h>
 
 #include <cstdlib>
+#include <optional>
 #include <sstream>
 
 #include "sim/error.h"
@@ -70,10 +71,10 @@ struct EglContext::Handles {
   EGLContext context = EGL_NO_CONTEXT;
 };
 
-std::unique_ptr<EglContext> EglContext::create(const EglOptions& options) {
-  auto handles = std::make_unique<Handles>();
-  EglApi& api = handles->api;
-  const std::string lib_name = options.library.empty() ? "libEGL.so.1" : options.library;
+namespace {
+
+// libEGL loaded and the entry points looked up (the extensions' may be null)
+void load_api(EglApi& api, const std::string& lib_name) {
   api.lib = dlopen(lib_name.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (api.lib == nullptr) {
     throw InputError("no EGL: could not load " + lib_name + " (" + dlerror() + "); " + kFix);
@@ -93,78 +94,109 @@ std::unique_ptr<EglContext> EglContext::create(const EglOptions& options) {
   load(api.GetError, "eglGetError");
   load(api.QueryDevicesEXT, "eglQueryDevicesEXT");
   load(api.GetPlatformDisplayEXT, "eglGetPlatformDisplayEXT");
+}
 
+struct Opened {
+  EGLDisplay display = EGL_NO_DISPLAY;
+  EGLContext context = EGL_NO_CONTEXT;
+  int devices = 0;
+};
+
+// an initialised display of `platform` (its first device for kDevice), or why there is none
+EGLDisplay open_display(const EglApi& api, EglPlatform platform, int* devices, std::string* why) {
+  if (api.GetPlatformDisplayEXT == nullptr) {
+    *why = "eglGetPlatformDisplayEXT is missing";
+    return EGL_NO_DISPLAY;
+  }
+  EGLDisplay display = EGL_NO_DISPLAY;
+  if (platform == EglPlatform::kDevice) {
+    if (api.QueryDevicesEXT == nullptr) {
+      *why = "EGL_EXT_device_enumeration is missing";
+      return EGL_NO_DISPLAY;
+    }
+    EGLDeviceEXT list[16];
+    EGLint n = 0;
+    if (!api.QueryDevicesEXT(16, list, &n) || n == 0) {
+      *why = "no EGL devices";
+      return EGL_NO_DISPLAY;
+    }
+    *devices = n;
+    display = api.GetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, list[0], nullptr);
+  } else {
+    display = api.GetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
+  }
+  EGLint major = 0, minor = 0;
+  if (display == EGL_NO_DISPLAY || !api.Initialize(display, &major, &minor)) {
+    *why = "no display (" + egl_error_name(api.GetError()) + ")";
+    return EGL_NO_DISPLAY;
+  }
+  return display;
+}
+
+// an OpenGL 4.5 core context of `platform`, current without a surface; nothing (and why) if none
+std::optional<Opened> open_context(const EglApi& api, EglPlatform platform, std::string* why) {
+  Opened o;
+  o.display = open_display(api, platform, &o.devices, why);
+  if (o.display == EGL_NO_DISPLAY) return std::nullopt;
+  const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
+                                   EGL_NONE};
+  EGLConfig config = nullptr;
+  EGLint num_configs = 0;
+  if (!api.BindAPI(EGL_OPENGL_API) ||
+      !api.ChooseConfig(o.display, config_attribs, &config, 1, &num_configs) || num_configs == 0) {
+    *why = "no OpenGL config (" + egl_error_name(api.GetError()) + ")";
+    return std::nullopt;
+  }
+  const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
+                                    4,
+                                    EGL_CONTEXT_MINOR_VERSION,
+                                    5,
+                                    EGL_CONTEXT_OPENGL_PROFILE_MASK,
+                                    EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
+                                    EGL_NONE};
+  o.context = api.CreateContext(o.display, config, EGL_NO_CONTEXT, context_attribs);
+  if (o.context == EGL_NO_CONTEXT) {
+    *why = "no OpenGL 4.5 core context (" + egl_error_name(api.GetError()) + ")";
+    return std::nullopt;
+  }
+  if (!api.MakeCurrent(o.display, EGL_NO_SURFACE, EGL_NO_SURFACE, o.context)) {
+    *why = "cannot make the context current without a surface (" + egl_error_name(api.GetError()) + ")";
+    api.DestroyContext(o.display, o.context);
+    return std::nullopt;
+  }
+  return o;
+}
+
+std::string gl_string(GLenum name) {
+  const auto* s = reinterpret_cast<const char*>(glGetString(name));
+  return std::string(s ? s : "");
+}
+
+}  // namespace
+
+std::unique_ptr<EglContext> EglContext::create(const EglOptions& options) {
+  auto handles = std::make_unique<Handles>();
+  EglApi& api = handles->api;
+  load_api(api, options.library.empty() ? "libEGL.so.1" : options.library);
   std::vector<std::string> tried;
   auto context = std::unique_ptr<EglContext>(new EglContext());
   for (EglPlatform platform : options.platforms) {
     const std::string pname = platform == EglPlatform::kDevice ? "device" : "surfaceless";
-    auto fail = [&](const std::string& why) { tried.push_back("EGL " + pname + " platform: " + why); };
-    if (api.GetPlatformDisplayEXT == nullptr) {
-      fail("eglGetPlatformDisplayEXT is missing");
+    std::string why;
+    const std::optional<Opened> opened = open_context(api, platform, &why);
+    if (!opened) {
+      tried.push_back("EGL " + pname + " platform: " + why);
       continue;
     }
-    EGLDisplay display = EGL_NO_DISPLAY;
-    int devices = 0;
-    if (platform == EglPlatform::kDevice) {
-      if (api.QueryDevicesEXT == nullptr) {
-        fail("EGL_EXT_device_enumeration is missing");
-        continue;
-      }
-      EGLDeviceEXT list[16];
-      EGLint n = 0;
-      if (!api.QueryDevicesEXT(16, list, &n) || n == 0) {
-        fail("no EGL devices");
-        continue;
-      }
-      devices = n;
-      display = api.GetPlatformDisplayEXT(EGL_PLATFORM_DEVICE_EXT, list[0], nullptr);
-    } else {
-      display = api.GetPlatformDisplayEXT(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr);
-    }
-    EGLint major = 0, minor = 0;
-    if (display == EGL_NO_DISPLAY || !api.Initialize(display, &major, &minor)) {
-      fail("no display (" + egl_error_name(api.GetError()) + ")");
-      continue;
-    }
-    const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_BIT,
-                                     EGL_NONE};
-    EGLConfig config = nullptr;
-    EGLint num_configs = 0;
-    if (!api.BindAPI(EGL_OPENGL_API) ||
-        !api.ChooseConfig(display, config_attribs, &config, 1, &num_configs) || num_configs == 0) {
-      fail("no OpenGL config (" + egl_error_name(api.GetError()) + ")");
-      continue;
-    }
-    const EGLint context_attribs[] = {EGL_CONTEXT_MAJOR_VERSION,
-                                      4,
-                                      EGL_CONTEXT_MINOR_VERSION,
-                                      5,
-                                      EGL_CONTEXT_OPENGL_PROFILE_MASK,
-                                      EGL_CONTEXT_OPENGL_CORE_PROFILE_BIT,
-                                      EGL_NONE};
-    EGLContext ctx = api.CreateContext(display, config, EGL_NO_CONTEXT, context_attribs);
-    if (ctx == EGL_NO_CONTEXT) {
-      fail("no OpenGL 4.5 core context (" + egl_error_name(api.GetError()) + ")");
-      continue;
-    }
-    if (!api.MakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, ctx)) {
-      fail("cannot make the context current without a surface (" + egl_error_name(api.GetError()) + ")");
-      api.DestroyContext(display, ctx);
-      continue;
-    }
-    handles->display = display;
-    handles->context = ctx;
+    handles->display = opened->display;
+    handles->context = opened->context;
     EglInfo& info = context->info_;
     info.platform = pname;
-    info.devices = devices;
-    const char* v = api.QueryString(display, EGL_VENDOR);
+    info.devices = opened->devices;
+    const char* v = api.QueryString(opened->display, EGL_VENDOR);
     info.egl_vendor = v ? v : "";
-    v = api.QueryString(display, EGL_VERSION);
+    v = api.QueryString(opened->display, EGL_VERSION);
     info.egl_version = v ? v : "";
-    auto gl_string = [](GLenum name) {
-      const auto* s = reinterpret_cast<const char*>(glGetString(name));
-      return std::string(s ? s : "");
-    };
     info.gl_vendor = gl_string(GL_VENDOR);
     info.gl_renderer = gl_string(GL_RENDERER);
     info.gl_version = gl_string(GL_VERSION);

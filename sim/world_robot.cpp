@@ -2,6 +2,7 @@
 // one rigid group (Bullet needs mass on every link, and fewer links step faster); every movable joint
 // starts a new group. Arm joints get velocity-limited, torque-bounded position servos; the two fingers
 // get force-bounded servos and a gear constraint that mirrors them (Bullet ignores URDF <mimic>).
+// Then World's robot members: its state, link poses, configuration, commands and forces.
 #include <BulletDynamics/Featherstone/btMultiBodyGearConstraint.h>
 
 #include <algorithm>
@@ -197,6 +198,133 @@ std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel
   robot->qd_ref = VecX::Zero(robot->q_ref.size());
   robot->opening_cmd = config.start_opening;
   return robot;
+}
+
+// ---------------------------------------------------------------------------------------------------
+// robot
+
+bool World::has_robot() const {
+  return impl_->robot != nullptr;
+}
+
+const RobotModel& World::robot_model() const {
+  TUDP_DEMAND(has_robot(), "the world has no robot");
+  return *impl_->robot->model;
+}
+
+const RobotConfig& World::robot_config() const {
+  TUDP_DEMAND(has_robot(), "the world has no robot");
+  return impl_->robot->config;
+}
+
+const Chain& World::tcp_chain() const {
+  TUDP_DEMAND(has_robot(), "the world has no robot");
+  return *impl_->robot->tcp_chain;
+}
+
+RobotState World::robot_state() const {
+  TUDP_DEMAND(has_robot(), "the world has no robot");
+  const auto& r = *impl_->robot;
+  const btMultiBody& mb = *r.data.mb;
+  RobotState s;
+  const auto n = static_cast<Eigen::Index>(r.arm_links.size());
+  s.q.resize(n);
+  s.qd.resize(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    s.q[i] = mb.getJointPos(r.arm_links[static_cast<size_t>(i)]);
+    s.qd[i] = mb.getJointVel(r.arm_links[static_cast<size_t>(i)]);
+  }
+  for (int f = 0; f < 2; ++f) {
+    s.finger_q[f] = mb.getJointPos(r.finger_links[f]);
+    s.finger_qd[f] = mb.getJointVel(r.finger_links[f]);
+  }
+  return s;
+}
+
+Pose World::robot_link_pose(LinkIndex link) const {
+  TUDP_DEMAND(has_robot(), "the world has no robot");
+  const auto& r = *impl_->robot;
+  const auto& ref = r.links.at(static_cast<size_t>(link.value));
+  return from_bt(r.data.colliders[static_cast<size_t>(ref.mb_link + 1)]->getWorldTransform()) * ref.X_CL;
+}
+
+Pose World::tcp_pose() const {
+  return robot_link_pose(impl_->robot->tcp_link);
+}
+
+double World::gripper_opening() const {
+  const RobotState s = robot_state();
+  return s.finger_q[0] + s.finger_q[1];
+}
+
+void World::set_robot_configuration(const VecX& q, double opening) {
+  TUDP_DEMAND(has_robot(), "the world has no robot");
+  auto& r = *impl_->robot;
+  TUDP_DEMAND(q.size() == static_cast<Eigen::Index>(r.arm_links.size()),
+              "set_robot_configuration: wrong q size");
+  btMultiBody& mb = *r.data.mb;
+  for (size_t i = 0; i < r.arm_links.size(); ++i) {
+    mb.setJointPos(r.arm_links[i], btScalar(q[static_cast<Eigen::Index>(i)]));
+    mb.setJointVel(r.arm_links[i], 0.0F);
+  }
+  const double finger = std::clamp(opening / 2, 0.0, r.finger_max_q);
+  for (int f = 0; f < 2; ++f) {
+    mb.setJointPos(r.finger_links[f], btScalar(finger));
+    mb.setJointVel(r.finger_links[f], 0.0F);
+  }
+  impl_->sync_multibody(mb);
+  r.q_ref = q;
+  r.qd_ref = VecX::Zero(q.size());
+  r.opening_cmd = 2 * finger;
+  impl_->apply_robot_commands();
+}
+
+void World::command_arm(const VecX& q_ref, const VecX& qd_ref) {
+  TUDP_DEMAND(has_robot(), "the world has no robot");
+  auto& r = *impl_->robot;
+  TUDP_DEMAND(q_ref.size() == r.q_ref.size(), "command_arm: wrong q_ref size");
+  TUDP_DEMAND(qd_ref.size() == 0 || qd_ref.size() == r.q_ref.size(), "command_arm: wrong qd_ref size");
+  r.q_ref = q_ref;
+  r.qd_ref = qd_ref.size() == 0 ? VecX(VecX::Zero(q_ref.size())) : qd_ref;
+  impl_->apply_robot_commands();
+}
+
+void World::command_gripper(double opening) {
+  TUDP_DEMAND(has_robot(), "the world has no robot");
+  auto& r = *impl_->robot;
+  r.opening_cmd = std::clamp(opening, 0.0, 2 * r.finger_max_q);
+  impl_->apply_robot_commands();
+}
+
+double World::commanded_opening() const {
+  TUDP_DEMAND(has_robot(), "the world has no robot");
+  return impl_->robot->opening_cmd;
+}
+
+void World::apply_force(PartId p, const Vec3& f_W) {
+  const PartInfo& info = part(p);
+  auto& I = *impl_;
+  switch (info.kind) {
+    case PartKind::kBody:
+      I.bodies.at(static_cast<size_t>(info.body.value)).rb->applyCentralForce(to_bt(f_W));
+      break;
+    case PartKind::kArticulationLink: {
+      btMultiBody& mb = *I.articulations.at(static_cast<size_t>(info.articulation.value)).data.mb;
+      if (info.link < 0) {
+        mb.addBaseForce(to_bt(f_W));
+      } else {
+        mb.addLinkForce(info.link, to_bt(f_W));
+      }
+      break;
+    }
+    case PartKind::kRobotLink: {
+      const int mb_link = I.robot->links.at(static_cast<size_t>(info.link)).mb_link;
+      if (mb_link >= 0) I.robot->data.mb->addLinkForce(mb_link, to_bt(f_W));
+      break;
+    }
+    case PartKind::kStatic:
+      break;
+  }
 }
 
 }  // namespace tudp::sim

@@ -24,7 +24,9 @@ json pose_xyzw(const sim::Pose& X) {
 }
 
 sim::Pose pose_from(const json& j, const std::string& where) {
-  if (!j.is_array() || j.size() != 7) throw InputError(where + ": expected a pose [x, y, z, qx, qy, qz, qw]");
+  if (!j.is_array() || j.size() != 7 ||
+      !std::all_of(j.begin(), j.end(), [](const json& x) { return x.is_number(); }))
+    throw InputError(where + ": expected a pose [x, y, z, qx, qy, qz, qw]");
   return sim::make_pose(
       Vec3(j[0].get<double>(), j[1].get<double>(), j[2].get<double>()),
       sim::quat_from_xyzw({j[3].get<double>(), j[4].get<double>(), j[5].get<double>(), j[6].get<double>()}));
@@ -189,29 +191,63 @@ void write_episode(const fs::path& root, const EpisodeMeta& meta, const Demo& de
   fs::rename(tmp, final_dir);
 }
 
+namespace {
+
+// meta.json: what the episode is, refused by name unless this generator wrote it
+EpisodeMeta read_meta(const fs::path& meta_path) {
+  EpisodeMeta m;
+  const json meta = read_json(meta_path);
+  m.task = field<std::string>(meta, "task", meta_path);
+  m.split = parse_split(field<std::string>(meta, "split", meta_path));
+  m.index = field<int>(meta, "index", meta_path);
+  m.variation = field<int>(meta, "variation", meta_path);
+  m.seed = Seed{field<std::uint64_t>(meta, "seed", meta_path)};
+  m.demo_seed = Seed{field<std::uint64_t>(meta, "demo_seed", meta_path)};
+  m.tries = field<int>(meta, "tries", meta_path);
+  m.instructions = field<std::vector<std::string>>(meta, "instructions", meta_path);
+  m.image_size = field<int>(meta, "image_size", meta_path);
+  m.cameras = field<std::vector<std::string>>(meta, "cameras", meta_path);
+  m.generator = field<std::string>(meta, "generator", meta_path);
+  if (m.generator != kGeneratorVersion) {
+    throw InputError("'" + meta_path.string() + "' was written by '" + m.generator + "', expected '" +
+                     kGeneratorVersion + "'");
+  }
+  if (m.instructions.empty()) throw InputError("'" + meta_path.string() + "' has no instructions");
+  m.config = meta.value("config", json::object());
+  return m;
+}
+
+// low_dim.json's observations: each stored frame's cameras (intrinsics, pose, clip planes)
+std::vector<ObservationRecord> read_observations(const json& low, const fs::path& low_path, int image_size) {
+  std::vector<ObservationRecord> out;
+  for (const json& o : field<json>(low, "observations", low_path)) {
+    ObservationRecord r;
+    r.frame = field<int>(o, "frame", low_path);
+    for (const json& c : field<json>(o, "cameras", low_path)) {
+      CameraRecord cr;
+      cr.name = field<std::string>(c, "name", low_path);
+      cr.K.fx = field<double>(c, "fx", low_path);
+      cr.K.fy = field<double>(c, "fy", low_path);
+      cr.K.cx = field<double>(c, "cx", low_path);
+      cr.K.cy = field<double>(c, "cy", low_path);
+      cr.K.width = cr.K.height = image_size;
+      cr.X_WC = pose_from(field<json>(c, "X_WC", low_path), low_path.string() + ": X_WC");
+      cr.near_m = field<double>(c, "near_m", low_path);
+      cr.far_m = field<double>(c, "far_m", low_path);
+      r.cameras.push_back(cr);
+    }
+    out.push_back(r);
+  }
+  return out;
+}
+
+}  // namespace
+
 Episode read_episode(const fs::path& dir) {
   Episode e;
   e.dir = dir;
   const fs::path meta_path = dir / "meta.json", low_path = dir / "low_dim.json";
-  const json meta = read_json(meta_path);
-  e.meta.task = field<std::string>(meta, "task", meta_path);
-  e.meta.split = parse_split(field<std::string>(meta, "split", meta_path));
-  e.meta.index = field<int>(meta, "index", meta_path);
-  e.meta.variation = field<int>(meta, "variation", meta_path);
-  e.meta.seed = Seed{field<std::uint64_t>(meta, "seed", meta_path)};
-  e.meta.demo_seed = Seed{field<std::uint64_t>(meta, "demo_seed", meta_path)};
-  e.meta.tries = field<int>(meta, "tries", meta_path);
-  e.meta.instructions = field<std::vector<std::string>>(meta, "instructions", meta_path);
-  e.meta.image_size = field<int>(meta, "image_size", meta_path);
-  e.meta.cameras = field<std::vector<std::string>>(meta, "cameras", meta_path);
-  e.meta.generator = field<std::string>(meta, "generator", meta_path);
-  if (e.meta.generator != kGeneratorVersion) {
-    throw InputError("'" + meta_path.string() + "' was written by '" + e.meta.generator + "', expected '" +
-                     kGeneratorVersion + "'");
-  }
-  if (e.meta.instructions.empty()) throw InputError("'" + meta_path.string() + "' has no instructions");
-  e.meta.config = meta.value("config", json::object());
-
+  e.meta = read_meta(meta_path);
   const json low = read_json(low_path);
   for (const json& f : field<json>(low, "frames", low_path)) {
     sim::RobotFrame fr;
@@ -234,8 +270,10 @@ Episode read_episode(const fs::path& dir) {
   }
   e.keyframes = field<std::vector<int>>(low, "keyframes", low_path);
   for (const json& a : field<json>(low, "actions", low_path)) {
+    if (!a.is_array() || a.size() != 9 ||
+        !std::all_of(a.begin(), a.end(), [](const json& x) { return x.is_number(); }))
+      throw InputError("'" + low_path.string() + "': an action needs 9 numbers");
     const auto v = a.get<std::vector<double>>();
-    if (v.size() != 9) throw InputError("'" + low_path.string() + "': an action needs 9 numbers");
     std::array<double, 9> arr{};
     std::copy(v.begin(), v.end(), arr.begin());
     e.actions.push_back(sim::Action::from_array(arr));
@@ -248,24 +286,7 @@ Episode read_episode(const fs::path& dir) {
     if (k < 0 || k >= static_cast<int>(e.frames.size()))
       throw InputError("'" + low_path.string() + "': keyframe out of range");
   }
-  for (const json& o : field<json>(low, "observations", low_path)) {
-    ObservationRecord r;
-    r.frame = field<int>(o, "frame", low_path);
-    for (const json& c : field<json>(o, "cameras", low_path)) {
-      CameraRecord cr;
-      cr.name = field<std::string>(c, "name", low_path);
-      cr.K.fx = field<double>(c, "fx", low_path);
-      cr.K.fy = field<double>(c, "fy", low_path);
-      cr.K.cx = field<double>(c, "cx", low_path);
-      cr.K.cy = field<double>(c, "cy", low_path);
-      cr.K.width = cr.K.height = e.meta.image_size;
-      cr.X_WC = pose_from(field<json>(c, "X_WC", low_path), low_path.string() + ": X_WC");
-      cr.near_m = field<double>(c, "near_m", low_path);
-      cr.far_m = field<double>(c, "far_m", low_path);
-      r.cameras.push_back(cr);
-    }
-    e.observations.push_back(r);
-  }
+  e.observations = read_observations(low, low_path, e.meta.image_size);
   // every stored image is there and decodes at the stated size
   for (size_t i = 0; i < e.observations.size(); ++i) load_observation(e, i);
   return e;

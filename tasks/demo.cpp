@@ -25,7 +25,9 @@ Demo run_once(TaskEnv& env, int variation, Seed seed, const DemoOptions& options
   sim::ExecutionHooks hooks;
   hooks.on_control_step = record;
   const std::vector<Waypoint> waypoints = env.task().waypoints(world, env.scene());
-  Rng perturb(seed_hash(seed, "perturb"));
+  Rng perturb(options.perturb_draw == 0
+                  ? seed_hash(seed, "perturb")
+                  : seed_hash(seed, "perturb", {static_cast<std::uint64_t>(options.perturb_draw)}));
   bool open = recorder.frames().back().gripper_open;
   for (size_t i = 0; i < waypoints.size(); ++i) {
     const Waypoint& w = waypoints[i];

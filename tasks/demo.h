@@ -23,6 +23,9 @@ struct DemoOptions {
   // grasp from what it sees rather than from its last pose, which in a rollout is its own imperfect
   // approach (DART's noise injection, Laskey et al. 2017, at keyframes; our choice). 0 = off
   double perturb_m = 0.0;
+  // Which draw of the perturbation: 0 = the seed's own (what every dataset before this option holds),
+  // d > 0 another draw over the same scene, so one scene can be shown with several approaches
+  int perturb_draw = 0;
 };
 
 struct Demo {

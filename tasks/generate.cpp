@@ -42,10 +42,12 @@ void run_job(const GenerateOptions& o, const Job& job, WorkerState& w) {
   const Task& task = find_task(job.task);
   auto& env = w.envs[job.task];
   if (!env) env = std::make_unique<TaskEnv>(task, w.robot, o.env);
-  const Seed seed = episode_seed(o.base_seed, job.task, o.split, job.k);
+  const Seed seed = episode_seed(o.base_seed, job.task, o.split, job.k / o.approaches);
   const int variation = episode_variation(seed, task.variations());
+  DemoOptions demo_options = o.demo;
+  demo_options.perturb_draw = job.k % o.approaches;
   std::vector<std::string> failures;
-  const auto demo = record_demo(*env, variation, seed, o.demo, &failures);
+  const auto demo = record_demo(*env, variation, seed, demo_options, &failures);
   if (!demo) {
     write_failure(o.out, job.task, job.k,
                   {{"task", job.task},
@@ -91,16 +93,61 @@ json generation_config(const GenerateOptions& o) {
             {"generator", kGeneratorVersion}};
   // only when set, so that the datasets written before the option keep their bytes
   if (o.demo.perturb_m > 0) j["demo_perturb_m"] = o.demo.perturb_m;
+  if (o.approaches > 1) j["demo_perturb_approaches"] = o.approaches;
   return j;
 }
 
-GenerateReport generate_demos(const GenerateOptions& o) {
+namespace {
+
+// bad options fail before any work
+void check_options(const GenerateOptions& o) {
   if (o.episodes < 1) throw InputError("--episodes must be at least 1");
   if (o.workers < 1) throw InputError("--workers must be at least 1");
   if (!(o.demo.perturb_m >= 0 && o.demo.perturb_m <= 0.1))
     throw InputError("--perturb must be in [0, 0.1] m, got " + std::to_string(o.demo.perturb_m));
-  for (const auto& t : o.tasks) find_task(t);                 // unknown names fail before any work
-  sim::make_camera_rig(o.write.cameras, o.write.image_size);  // bad cameras or size too
+  if (o.approaches < 1 || o.approaches > 100)
+    throw InputError("--approaches must be in [1, 100], got " + std::to_string(o.approaches));
+  if (o.approaches > 1 && !(o.demo.perturb_m > 0))
+    throw InputError("--approaches " + std::to_string(o.approaches) +
+                     " shows each scene with several perturbed approaches: it needs --perturb M > 0");
+  for (const auto& t : o.tasks) find_task(t);                 // unknown names
+  sim::make_camera_rig(o.write.cameras, o.write.image_size);  // bad cameras or size
+}
+
+// the report of the pending jobs and of every episode on disk
+void fill_report(const GenerateOptions& o, const std::vector<Job>& pending, GenerateReport& report) {
+  for (const Job& j : pending) {
+    TaskReport& r = report.tasks[j.task];
+    if (fs::exists(failure_path(o.out, j.task, j.k))) {
+      ++r.failed;
+      std::ifstream f(failure_path(o.out, j.task, j.k));
+      r.failures.push_back("episode " + std::to_string(j.k) + ": " + json::parse(f).value("reason", "?"));
+    } else {
+      ++r.written;
+      ++report.written;
+    }
+  }
+  for (const auto& t : o.tasks) {
+    TaskReport& r = report.tasks[t];
+    double kf = 0;
+    int n = 0;
+    for (const fs::path& dir : list_episodes(o.out, t)) {
+      std::ifstream low(dir / "low_dim.json"), meta(dir / "meta.json");
+      kf += static_cast<double>(json::parse(low).at("keyframes").size());
+      const int tries = json::parse(meta).value("tries", 1);
+      r.demos_tried += tries;
+      r.first_try += tries == 1 ? 1 : 0;
+      ++n;
+    }
+    r.keyframes_mean = n > 0 ? kf / n : 0.0;
+    r.complete = n;
+  }
+}
+
+}  // namespace
+
+GenerateReport generate_demos(const GenerateOptions& o) {
+  check_options(o);
   const auto t0 = std::chrono::steady_clock::now();
   GenerateReport report;
   std::vector<Job> pending;
@@ -151,33 +198,7 @@ GenerateReport generate_demos(const GenerateOptions& o) {
   progress.update(count_done(o));
   progress.finish();
 
-  // the report, from what is on disk
-  for (const Job& j : pending) {
-    TaskReport& r = report.tasks[j.task];
-    if (fs::exists(failure_path(o.out, j.task, j.k))) {
-      ++r.failed;
-      std::ifstream f(failure_path(o.out, j.task, j.k));
-      r.failures.push_back("episode " + std::to_string(j.k) + ": " + json::parse(f).value("reason", "?"));
-    } else {
-      ++r.written;
-      ++report.written;
-    }
-  }
-  for (const auto& t : o.tasks) {
-    TaskReport& r = report.tasks[t];
-    double kf = 0;
-    int n = 0;
-    for (const fs::path& dir : list_episodes(o.out, t)) {
-      std::ifstream low(dir / "low_dim.json"), meta(dir / "meta.json");
-      kf += static_cast<double>(json::parse(low).at("keyframes").size());
-      const int tries = json::parse(meta).value("tries", 1);
-      r.demos_tried += tries;
-      r.first_try += tries == 1 ? 1 : 0;
-      ++n;
-    }
-    r.keyframes_mean = n > 0 ? kf / n : 0.0;
-    r.complete = n;
-  }
+  fill_report(o, pending, report);
   report.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   report.demos_per_min = report.wall_s > 0 ? 60.0 * report.written / report.wall_s : 0.0;
   return report;

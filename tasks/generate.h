@@ -21,6 +21,10 @@ struct GenerateOptions {
   std::vector<std::string> tasks;
   Split split = Split::kTrain;
   int episodes = 10;  // per task
+  // Perturbed approaches per scene (needs demo.perturb_m > 0): episode k shows scene k / approaches
+  // (its seed and variation those of episode k / approaches with 1) with perturbation draw
+  // k % approaches, so 50 episodes at 5 are 10 scenes with 5 approaches each; 1 = a scene per episode
+  int approaches = 1;
   int workers = 1;
   Seed base_seed{0};
   WriteOptions write;

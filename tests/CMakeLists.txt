@@ -3,6 +3,9 @@ add_subdirectory(tasks)
 add_subdirectory(policy)
 add_subdirectory(eval)
 add_subdirectory(tools)
+if(TUDP_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # the installed package: cmake --install into a scratch prefix, a project outside the tree built
 # against it (tests/consumer), and the installed binary finding the installed assets, not the tree's

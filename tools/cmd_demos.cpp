@@ -43,6 +43,7 @@ struct DemosArgs {
   std::string cameras = "front,left_shoulder,right_shoulder,wrist";
   int every_nth = 0;
   double perturb = 0.0;
+  int approaches = 1;
   bool quiet = false;
 };
 
@@ -58,6 +59,7 @@ tasks::GenerateOptions options_from(const DemosArgs& a) {
   o.write.cameras = split_list(a.cameras);
   o.write.every_nth = a.every_nth;
   o.demo.perturb_m = a.perturb;
+  o.approaches = a.approaches;
   o.urdf = assets_dir() / "panda" / "panda.urdf";
   o.progress = !a.quiet;
   return o;
@@ -172,6 +174,10 @@ void add_demo_options(CLI::App* cmd, DemosArgs& a) {
   cmd->add_option("--perturb", a.perturb,
                   "move each approach (the waypoint before a grasp or release) by up to this many m per axis")
       ->check(CLI::Range(0.0, 0.1));
+  cmd->add_option("--approaches", a.approaches,
+                  "with --perturb: episodes per scene, each with its own perturbed approaches "
+                  "(episode k shows scene k / N)")
+      ->check(CLI::Range(1, 100));
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs the Debian packages tudp-bench builds against. Idempotent: packages already present are
+# Installs the Debian packages tudp-bench builds against (with --test, also what tools/test.sh's
+# sanitizer, fuzz and format jobs need: clang, its sanitizer and libFuzzer runtimes, clang-format). Idempotent: packages already present are
 # skipped, and nothing is fetched when all are there. Needs root (or sudo) only when something is missing.
 set -euo pipefail
 
@@ -19,6 +20,13 @@ packages=(
   libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libode-dev
   libgtest-dev                             # the test suite (GTest::gtest; GMock is optional in its config)
 )
+if [ "${1:-}" = "--test" ]; then
+  packages+=(clang-14 libclang-rt-14-dev     # tools/sanitize.sh: ASan, UBSan and libFuzzer (GCC has no libFuzzer)
+             clang-format-14)                # the tree's format check
+elif [ $# -gt 0 ]; then
+  echo "setup: unknown argument '$1' (expected nothing or --test)" >&2
+  exit 2
+fi
 
 missing=()
 for p in "${packages[@]}"; do

@@ -168,6 +168,55 @@ TEST(DatasetTest, CorruptFilesAreReportedWithTheirPath) {
   fs::remove_all(root);
 }
 
+// --approaches: episodes 2k and 2k + 1 are one scene (seed, variation) with two perturbed approaches;
+// episode 2k's approach is the perturbed dataset's episode k, every other keyframe the same grasp
+TEST(DatasetTest, SeveralApproachesShowOneSceneWithDifferentApproaches) {
+  const fs::path once = scratch("approaches1"), twice = scratch("approaches2");
+  GenerateOptions o = small(once, 2);
+  o.tasks = {"open_drawer"};
+  o.episodes = 2;
+  o.write.every_nth = 0;
+  o.demo.perturb_m = 0.03;
+  generate_demos(o);
+  o.out = twice;
+  o.episodes = 4;
+  o.approaches = 2;
+  generate_demos(o);
+  const auto one = list_episodes(once, "open_drawer"), two = list_episodes(twice, "open_drawer");
+  ASSERT_EQ(one.size(), 2U);
+  ASSERT_EQ(two.size(), 4U);
+  int compared = 0;
+  for (int scene = 0; scene < 2; ++scene) {
+    const Episode base = read_episode(one[scene]);
+    const Episode a = read_episode(two[2 * scene]), b = read_episode(two[2 * scene + 1]);
+    EXPECT_EQ(a.meta.seed.value, base.meta.seed.value) << "scene " << scene;
+    EXPECT_EQ(b.meta.seed.value, base.meta.seed.value) << "scene " << scene;
+    EXPECT_EQ(b.meta.variation, base.meta.variation);
+    EXPECT_EQ(b.meta.index, 2 * scene + 1);
+    if (a.meta.tries != 1 || b.meta.tries != 1) continue;  // a retry is another scene
+    ASSERT_EQ(a.actions.size(), base.actions.size());
+    ASSERT_EQ(b.actions.size(), base.actions.size());
+    EXPECT_EQ(a.actions[0].position, base.actions[0].position) << "draw 0 is the dataset's own";
+    const sim::Vec3 d = b.actions[0].position - a.actions[0].position;
+    EXPECT_GT(d.norm(), 0.002) << "scene " << scene << ": the second approach is another";
+    EXPECT_LE(d.cwiseAbs().maxCoeff(), 2 * 0.03 + 0.01);
+    EXPECT_LT((b.actions[1].position - a.actions[1].position).norm(), 0.01) << "the same grasp";
+    ++compared;
+  }
+  EXPECT_GE(compared, 1) << "scenes whose demos succeeded on their first try";
+  o.demo.perturb_m = 0;
+  o.out = scratch("approaches_bad");
+  try {
+    generate_demos(o);
+    ADD_FAILURE() << "--approaches 2 without --perturb was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("--perturb"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(o.out)) << "nothing written for bad options";
+  fs::remove_all(once);
+  fs::remove_all(twice);
+}
+
 TEST(DatasetTest, SplitsNeverShareAnEpisodeSeed) {
   std::set<std::uint64_t> seen;
   for (Split s : {Split::kTrain, Split::kVal, Split::kTest}) {

@@ -1,0 +1,38 @@
+# The quick preset: the whole pipeline on a 2-core machine in under 30 minutes, over every registered
+# task: demos, TUDP and the baseline trained briefly, the references, both methods at their default
+# iterations and over an iteration sweep, the report. Its figures check the pipeline end to end; they
+# are not the paper's comparisons (10 demos and 2,000 steps, against 100 demos and 40K steps).
+name: quick
+seed: 0
+workers: 2
+tasks: all
+settings: [multi]
+data:
+  episodes: 10          # train demos per task
+  val_episodes: 2       # val-split demos per task: training writes their keyframe errors (probe.csv, done.json)
+  size: 128
+  cameras: [front, left_shoulder, right_shoulder, wrist]
+policy:                 # over policy/config.h's defaults
+  train:
+    steps: 2000
+    batch: 32
+    lr: 0.001
+    checkpoint_every: 500
+    probe_every: 500
+    shift_m: 0.1        # augmentation, as in results/learning's E10
+    yaw_deg: 20
+  tudp:
+    phase1_fraction: 0.2
+    iterations: 10
+eval:
+  episodes: 10          # test episodes per task
+  repeats: 1
+  max_steps: 25
+  video: 2              # the first 2 episodes per task of each main row filmed, and a success and a failure
+rows:
+  - {label: oracle, policy: oracle}
+  - {label: random, policy: random}
+  - {label: TUDP, policy: tudp}
+  - {label: DDPM, policy: ddpm}
+  - {label: TUDP, policy: tudp, group: iterations, iterations: [1, 2, 5, 10]}
+  - {label: DDPM, policy: ddpm, group: iterations, iterations: [1, 2, 5, 100]}
