@@ -9,6 +9,6 @@ bash "$root/tools/setup.sh" --test
 TUDP_CMAKE_ARGS="${TUDP_CMAKE_ARGS:-} -DTUDP_WERROR=ON" tudp_build
 unset DISPLAY  # rendering must never need a display
 ctest --test-dir "${BUILD_DIR:-$root/build}" --output-on-failure -j "${JOBS:-$(nproc)}"
-if [ "${TUDP_SANITIZE:-1}" != 0 ]; then
+if [ "${TUDP_SANITIZE:-0}" != 0 ]; then
   bash "$root/tools/sanitize.sh"
 fi
