@@ -194,6 +194,7 @@ std::unique_ptr<EvalPolicy> make_policy(const PolicySpec& spec) {
   policy::LoadOptions lo;
   lo.iterations = spec.iterations;
   lo.early_termination = spec.early_termination;
+  lo.tudp_step = spec.tudp_step;
   lo.method = spec.method;
   return std::make_unique<LearnedPolicy>(policy::load_policy(spec.policy, lo));
 }

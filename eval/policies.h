@@ -74,6 +74,7 @@ struct PolicySpec {
   std::string policy;
   int iterations = 0;             // > 0 overrides a checkpoint's N or K
   bool early_termination = true;  // TUDP only
+  std::string tudp_step;          // TUDP only: policy::LoadOptions::tudp_step ("" = the checkpoint's)
   std::string method;             // a checkpoint of another method is refused ("" = any)
 };
 

@@ -1,6 +1,7 @@
 #include "eval/records.h"
 
 #include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -204,6 +205,10 @@ void append_record(const fs::path& file, const EpisodeRecord& r) {
   const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
   if (fd < 0)
     throw InputError("cannot open record file '" + file.string() + "' for appending: " + errno_text());
+  // one writer at a time (eval's workers append to one file): without the lock a worker could read
+  // another's line half-written and take it for one cut short
+  while (::flock(fd, LOCK_EX) != 0 && errno == EINTR) {
+  }
   // a line cut short by a killed writer is closed first, so it stays one corrupt line
   struct stat st {};
   char last = '\n';

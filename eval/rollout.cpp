@@ -135,6 +135,7 @@ PolicySpec policy_spec(const EvalOptions& o) {
   p.policy = o.policy;
   p.iterations = o.iterations;
   p.early_termination = o.early_termination;
+  p.tudp_step = o.tudp_step;
   p.method = o.method;
   return p;
 }
@@ -294,6 +295,7 @@ json run_config(const EvalOptions& o, const std::string& method) {
             {"failed_step", "ends the episode"}};
   // only when set, so that the config.json of every other run keeps its bytes
   if (o.follow_expert) j["follow_expert"] = true;
+  if (!o.tudp_step.empty()) j["tudp_step"] = o.tudp_step;
   return j;
 }
 

@@ -32,6 +32,7 @@ struct EvalOptions {
   int iterations = 0;  // > 0 overrides the checkpoint's N or K
   std::string method;  // tudp or ddpm: a checkpoint of another method is refused ("" = any)
   bool early_termination = true;
+  std::string tudp_step;  // TUDP only: policy::LoadOptions::tudp_step ("" = the checkpoint's)
   // the scripted expert acts while the policy predicts; records hold the predictions (teacher
   // forcing, eval/policies.h's following_the_expert), their success the expert's
   bool follow_expert = false;

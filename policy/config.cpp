@@ -158,6 +158,7 @@ void each_field(S& t, F&& f) {
   f("start_fraction", t.start_fraction);
   f("clip_sample", t.clip_sample);
   f("score_in_phase2", t.score_in_phase2);
+  f("step", t.step);
 }
 
 template <class S, class F>
@@ -326,6 +327,9 @@ void validate_methods(const PolicyConfig& c, const Need& need) {
   need(c.tudp.score_loss == "l1" || c.tudp.score_loss == "bce", "tudp.score_loss must be l1 or bce");
   need(c.tudp.field_output == "target" || c.tudp.field_output == "direct",
        "tudp.field_output must be target or direct");
+  need(c.tudp.step == "target" || c.tudp.step == "field", "tudp.step must be target or field");
+  need(c.tudp.step == "field" || c.tudp.field_output == "target",
+       "tudp.step target needs tudp.field_output target (a point to step to)");
   need(c.tudp.iterations >= 1 && c.tudp.noisy_per_observation >= 1,
        "tudp.iterations and noisy_per_observation must be >= 1");
   need(c.tudp.near_fraction >= 0 && c.tudp.near_fraction <= 1 && c.tudp.field_near_fraction >= 0 &&

@@ -188,6 +188,13 @@ struct TudpConfig {
   // open_drawer checkpoint s(x, y) was 0.03-0.12 over the whole plane through the label (tudp-bench
   // field), so lambda was 0.9-1.1 where it should be 2 at the label (our choice; off = the paper's)
   bool score_in_phase2 = false;
+  // How an inference iteration moves (field_output "target"): "target", y_{t+1} = D(x, y_t), the
+  // point the field leads to, at once; or "field", the paper's y_{t+1} = y_t - eps(x, y_t), at most v
+  // per step, so from y_0 about 3.3 away at least 7 steps are needed. On open_drawer (E39, three
+  // seeds, results/learning round 10) the paper's step ended 0 / 0 / 9 / 83 % of test episodes at
+  // N = 1, 2, 5, 10, the step to D 67 / 86 / 87 / 87 %, on val 85 % (field) and 88 % (target) at
+  // N = 10 (our choice; "field" = the paper's; checkpoints from before the setting keep "field")
+  std::string step = "target";
 };
 
 struct DdpmConfig {

@@ -66,6 +66,10 @@ struct LoadOptions {
   std::string method;
   bool early_termination = true;  // TUDP only: stop when a step is below delta
   double delta = -1;              // TUDP only: overrides the checkpoint's delta when >= 0
+  // TUDP only, overrides the checkpoint's tudp.step when not empty: "field" (the paper's
+  // y <- y - eps(y), each step at most the velocity limit v) or "target" (y <- D(y), the point the
+  // field leads to, at once; needs a checkpoint with tudp.field_output target)
+  std::string tudp_step;
 };
 std::unique_ptr<Policy> load_policy(const std::filesystem::path& checkpoint, const LoadOptions& options = {});
 

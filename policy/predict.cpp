@@ -6,6 +6,7 @@ namespace tudp::policy {
 
 Predicted predict_tudp(nn::TudpNet& net, const TudpConfig& c, const nn::Encoded& e, int iterations,
                        bool early, double delta, at::Generator& gen, const torch::Device& device) {
+  const bool target_step = c.step == "target";
   const int64_t B = e.scene.size(0);
   torch::Tensor y = c.init_normal ? torch::randn({B, 1, nn::kActionDim}, gen)
                                   : torch::rand({B, 1, nn::kActionDim}, gen) * 2 - 1;
@@ -16,7 +17,8 @@ Predicted predict_tudp(nn::TudpNet& net, const TudpConfig& c, const nn::Encoded&
   std::vector<torch::Tensor> steps;
   for (int t = 0; t < iterations; ++t) {
     auto [out, g] = net->field(e, y);
-    const torch::Tensor eps = alg::field_from_output(y, out, c);
+    // target_step: the whole way to the field's point D(y) (= out) at once
+    const torch::Tensor eps = target_step ? y - out : alg::field_from_output(y, out, c);
     const torch::Tensor on = active.view({B, 1, 1});
     // a stopped sample keeps its action and its gripper logits
     y = torch::where(on, c.clip_sample ? torch::clamp(y - eps, -1.0, 1.0) : y - eps, y);

@@ -20,7 +20,8 @@ struct Predicted {
 
 // TUDP: y_0 ~ N(0, I) (or uniform in [-1, 1]), y_{t+1} = y_t - eps(x, y_t), at most `iterations`
 // times; with `early` each sample stops at its first step shorter than `delta` (the batch runs until
-// every sample has stopped). One draw of the start per sample from `gen`.
+// every sample has stopped). One draw of the start per sample from `gen`. With c.step "target" an
+// iteration goes to the field's point, y_{t+1} = D(x, y_t), not at most v towards it.
 Predicted predict_tudp(nn::TudpNet& net, const TudpConfig& c, const nn::Encoded& e, int iterations,
                        bool early, double delta, at::Generator& gen, const torch::Device& device);
 

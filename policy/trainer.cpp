@@ -370,6 +370,7 @@ json checkpoint_config(const json& meta) {
   default_to("tudp", "target_loss", 0.0);
   default_to("tudp", "clip_sample", false);
   default_to("tudp", "score_in_phase2", false);
+  default_to("tudp", "step", "field");
   default_to("model", "anchor_target", "keyframe");
   default_to("model", "history_order", false);
   return c;

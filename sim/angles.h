@@ -1,11 +1,10 @@
 // Angles: pi, degrees, and wrapping an angle into one period. One copy for every layer.
 #pragma once
 
-#include <numbers>
-
 namespace tudp::sim {
 
-inline constexpr double kPi = std::numbers::pi;
+// std::numbers::pi's value, written out: LibTorch's users build as C++17 under clang (policy/CMakeLists.txt)
+inline constexpr double kPi = 3.141592653589793238462643383279502884;
 
 inline constexpr double deg_to_rad(double deg) {
   return deg * kPi / 180.0;

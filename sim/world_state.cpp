@@ -54,7 +54,6 @@ void restore_multibody(const std::vector<double>& in, size_t& k, btMultiBody& mb
   mb.clearConstraintForces();
 }
 
-
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------------

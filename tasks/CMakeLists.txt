@@ -1,7 +1,7 @@
 tudp_add_library(tudp_tasks
   SOURCES
     task.cpp colors.cpp spawn.cpp env.cpp keyframes.cpp demo.cpp registry.cpp image_io.cpp dataset.cpp robomimic.cpp
-    generate.cpp
+    generate.cpp polygon.cpp
     open_drawer.cpp turn_tap.cpp push_buttons.cpp slide_block_to_color_target.cpp
     stack_blocks.cpp close_jar.cpp
     reach_and_drag.cpp sweep_to_dustpan_of_size.cpp

@@ -17,7 +17,8 @@ namespace tudp::tools {
 namespace {
 
 struct EvalArgs {
-  std::string checkpoint, policy, method, tasks = "all", setting = "multi", out, label, group, split = "test";
+  std::string checkpoint, policy, method, tasks = "all", setting = "multi", out, label, group, split = "test",
+                                          tudp_step;
   int episodes = 25, repeats = 1, iterations = 0, workers = 1, max_steps = 25;
   eval::VideoOptions video;
   std::uint64_t seed = 0;
@@ -43,6 +44,7 @@ int run_eval(const EvalArgs& a) {
   o.repeats = a.repeats;
   o.iterations = a.iterations;
   o.early_termination = !a.no_early_termination;
+  o.tudp_step = a.tudp_step;
   o.follow_expert = a.follow_expert;
   o.workers = a.workers;
   o.max_steps = a.max_steps;
@@ -164,6 +166,11 @@ void add_eval_command(CLI::App& app, Action& action) {
   cmd->add_option("--iterations", a->iterations, "denoising iterations (N or K; 0 = the checkpoint's)")
       ->check(CLI::Range(0, 100000));
   cmd->add_flag("--no-early-termination", a->no_early_termination, "TUDP: always run N iterations");
+  cmd->add_option(
+         "--tudp-step", a->tudp_step,
+         "TUDP: field (the paper's step, at most the velocity limit) or target (to the field's point "
+         "D(y) at once); default: the checkpoint's tudp.step")
+      ->check(CLI::IsMember({"field", "target"}));
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
   cmd->add_flag("--follow-expert", a->follow_expert,
                 "the scripted expert acts while the policy predicts; records hold the predictions (read them "

@@ -1,9 +1,12 @@
 #include "eval/records.h"
 
 #include <gtest/gtest.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <fstream>
+#include <string>
+#include <vector>
 
 #include "sim/error.h"
 #include "tests/eval/fixtures/fixture_runs.h"
@@ -109,6 +112,44 @@ TEST(RecordsTest, ALineCutShortByAKilledWriterStaysOneCorruptLine) {
   EXPECT_EQ(f.lines, (std::vector<int>{1, 3}));
   ASSERT_EQ(f.problems.size(), 1u);
   EXPECT_EQ(f.problems[0].line, 2);
+}
+
+// eval's workers append to one file at once: every record is one whole line, and no writer takes
+// another's line in progress for one cut short (a blank line was found in a round-10 run's records)
+TEST(RecordsTest, WritersAppendingAtOnceLeaveOneWholeLinePerRecord) {
+  const fs::path file = scratch("concurrent") / "episodes.jsonl";
+  constexpr int kWriters = 4, kEach = 150;
+  std::vector<pid_t> pids;
+  for (int w = 0; w < kWriters; ++w) {
+    const pid_t pid = fork();
+    ASSERT_GE(pid, 0);
+    if (pid == 0) {
+      for (int k = 0; k < kEach; ++k) {
+        EpisodeRecord r = sample();
+        r.episode = w * kEach + k;
+        append_record(file, r);
+      }
+      _exit(0);
+    }
+    pids.push_back(pid);
+  }
+  for (const pid_t pid : pids) {
+    int status = 0;
+    waitpid(pid, &status, 0);
+    EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  }
+  std::ifstream in(file);
+  std::string line;
+  int lines = 0, blank = 0;
+  while (std::getline(in, line)) {
+    ++lines;
+    blank += line.empty() ? 1 : 0;
+  }
+  EXPECT_EQ(blank, 0);
+  EXPECT_EQ(lines, kWriters * kEach);
+  const RecordFile f = read_records(file);
+  EXPECT_EQ(f.records.size(), static_cast<size_t>(kWriters * kEach));
+  EXPECT_TRUE(f.problems.empty());
 }
 
 TEST(RecordsTest, InvalidRecordsNameTheKeyAndTheExpectation) {

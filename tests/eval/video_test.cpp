@@ -34,7 +34,12 @@ fs::path scratch(const std::string& name) {
 // the records
 class OddSeedsExpert : public EvalPolicy {
  public:
-  OddSeedsExpert() : expert_(make_policy(PolicySpec{"oracle", 0, true, ""})) {}
+  OddSeedsExpert()
+      : expert_(make_policy([] {
+          PolicySpec spec;
+          spec.policy = "oracle";
+          return spec;
+        }())) {}
   std::string method() const override { return "odd_seeds_expert"; }
   void begin(tasks::TaskEnv& env, Seed seed, int repeat) override {
     plays_ = seed.value % 2 == 1;

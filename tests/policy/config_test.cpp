@@ -89,7 +89,7 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   ASSERT_EQ(j.size(), 4u);
   EXPECT_EQ(j.begin().key(), "ddpm");  // nlohmann's object keeps its keys sorted
   EXPECT_EQ(j["model"].size(), 26u);
-  EXPECT_EQ(j["tudp"].size(), 24u);
+  EXPECT_EQ(j["tudp"].size(), 25u);
   EXPECT_EQ(j["ddpm"].size(), 7u);
   EXPECT_EQ(j["train"].size(), 21u);
   const PolicyConfig back = config_from_json(j, "test");
@@ -143,6 +143,21 @@ TEST(ConfigYamlTest, ATargetLossNeedsTheTargetOutput) {
   c.tudp.target_loss = -1;
   c.tudp.field_output = "target";
   EXPECT_THROW(validate(c, "test"), InputError);
+}
+
+TEST(ConfigYamlTest, TheStepIsTargetOrTheFieldAndTheTargetNeedsAPoint) {
+  PolicyConfig c;
+  EXPECT_EQ(c.tudp.step, "target") << "the default since round 10 of the study";
+  EXPECT_NO_THROW(validate(c, "test"));
+  c.tudp.field_output = "direct";
+  expect_refused(c, "tudp.step target needs tudp.field_output target");
+  c.tudp.step = "field";
+  c.model.position_readout = "absolute";  // the direct output cannot feed the anchored readout
+  EXPECT_NO_THROW(validate(c, "test")) << "the paper's step reads any output";
+  c.tudp.step = "jump";
+  expect_refused(c, "tudp.step must be target or field");
+  EXPECT_EQ(config_from_json(nlohmann::json::parse(R"({"tudp": {"step": "field"}})"), "t").tudp.step,
+            "field");
 }
 
 TEST(ConfigYamlTest, TheAverageAndTheProprioceptionNoiseAreBounded) {

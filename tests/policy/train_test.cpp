@@ -254,6 +254,7 @@ TEST(TrainTest, OlderCheckpointsKeepTheSettingsTheyWereTrainedWith) {
   EXPECT_TRUE(c.model.history_anchors);
   EXPECT_FALSE(c.model.anchor_features);
   EXPECT_EQ(c.tudp.field_output, "direct");
+  EXPECT_EQ(c.tudp.step, "field") << "checkpoints from before tudp.step iterate as they did";
   EXPECT_EQ(c.ddpm.prediction, "epsilon");
   // what a checkpoint records is kept
   nlohmann::json now = meta;
@@ -432,6 +433,7 @@ TEST(TrainTest, BadInputIsRefusedWithTheShapes) {
   // resuming it with the position or the unified branch's output read another way
   PolicyConfig direct = small_config("tudp", 4);
   direct.tudp.field_output = "direct";
+  direct.tudp.step = "field";  // a direct output has no point to step to
   TrainOptions resume = o;
   resume.resume = true;
   EXPECT_THROW(train_policy(data, eval::task_vocabulary(), direct, resume), InputError)
@@ -453,6 +455,7 @@ TEST(TrainTest, BadInputIsRefusedWithTheShapes) {
     return t;
   }());
   absolute.tudp.field_output = "direct";
+  absolute.tudp.step = "field";
   TrainOptions resume2;
   resume2.out = r2.checkpoint.parent_path();
   resume2.progress = false;

@@ -1,3 +1,3 @@
 # M9: M0 with a direct loss on the field's point (tudp.target_loss 1.0)
 train: {steps: 1000, batch: 32, lr: 0.001, probe_every: 500, checkpoint_every: 1000, shift_m: 0.1, yaw_deg: 20}
-tudp: {phase1_fraction: 0.2, iterations: 10, target_loss: 1.0}
+tudp: {phase1_fraction: 0.2, iterations: 10, target_loss: 1.0, step: field}
