@@ -101,9 +101,13 @@ function(tudp_add_test name)
   if(NOT ARG_LABELS)
     set(ARG_LABELS unit)
   endif()
+  # one value per property: CMake 3.25 writes a list value's items as separate arguments into the
+  # generated set_tests_properties, which then reads them as property names (a four-item ENVIRONMENT
+  # here once left every unit test without its label and timeout); OPENBLAS_NUM_THREADS is the only
+  # variable the tests need set, tools/test.sh unsets DISPLAY and the tests find the assets from
+  # TUDP_SOURCE_DIR
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;DISPLAY=;TUDP_ASSETS=${PROJECT_SOURCE_DIR}/assets"
-               LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
+    PROPERTIES ENVIRONMENT "OPENBLAS_NUM_THREADS=1" LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
 endfunction()
 
 add_subdirectory(sim)

@@ -144,6 +144,11 @@ Jobs expand(const Plan& plan) {
           json overlay = plan.policy;
           overlay.merge_patch(row.config);
           if (!value.is_null()) overlay[pointer_of(row.vary_key)] = value;
+          for (const auto& [section, v] : overlay.items()) {
+            if (!v.is_object())
+              throw InputError(where + ": policy section '" + section +
+                               "' must be a mapping (policy/config.h), got " + v.type_name());
+          }
           overlay["model"]["cameras"] = setting_cameras(setting);
           overlay["model"]["image_size"] = plan.data_size;
           overlay["train"]["method"] = row.policy;

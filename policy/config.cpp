@@ -216,14 +216,26 @@ json field_json(const T& v) {
   return json(v);
 }
 
+// j as T, or an InputError naming the field and what it holds (a list of numbers with a string in it
+// passes the overlay's type check, which compares the list, not its items: the fuzzer found it)
+template <class T>
+T field_value(const json& j, const std::string& where) {
+  try {
+    return j.get<T>();
+  } catch (const json::exception&) {
+    throw InputError(where +
+                     " has the wrong type: " + j.dump(-1, ' ', false, json::error_handler_t::replace));
+  }
+}
+
 void read_field(const json& j, sim::Vec3& v, const std::string& where) {
-  const auto n = j.get<std::vector<double>>();
+  const auto n = field_value<std::vector<double>>(j, where);
   if (n.size() != 3) throw InputError(where + " needs 3 numbers");
   v = sim::Vec3(n[0], n[1], n[2]);
 }
 template <class T>
-void read_field(const json& j, T& v, const std::string&) {
-  v = j.get<T>();
+void read_field(const json& j, T& v, const std::string& where) {
+  v = field_value<T>(j, where);
 }
 
 }  // namespace

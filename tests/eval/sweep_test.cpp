@@ -42,6 +42,13 @@ data: {episodes: 2, size: 64}
 eval: {episodes: 1}
 )";
 
+// found by tests/fuzz's plan target: a policy section that YAML reads as a string, not a mapping
+TEST(SweepTest, APolicySectionThatIsNoMappingIsANamedError) {
+  const std::string msg = error_of(
+      std::string(kHead) + "policy:\n  model:\n    encoder_size:i 32\nrows: [{label: T, policy: tudp}]\n");
+  EXPECT_NE(msg.find("policy section 'model' must be a mapping"), std::string::npos) << msg;
+}
+
 TEST(SweepTest, ThePaperPresetTrainsOncePerDistinctConfig) {
   const Plan plan = load_plan_file(kSource / "eval" / "presets" / "paper.yaml");
   const Jobs jobs = expand(plan);

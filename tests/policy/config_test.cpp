@@ -145,6 +145,17 @@ TEST(ConfigYamlTest, ATargetLossNeedsTheTargetOutput) {
   EXPECT_THROW(validate(c, "test"), InputError);
 }
 
+// found by tests/fuzz's policy_config target: a list of numbers with a string in it
+TEST(ConfigYamlTest, AListWithAStringInItIsANamedError) {
+  try {
+    config_from_json(yaml_text_to_json("model: {rotary_wavelengths: [2.0, p.1]}", "t"), "config 't'");
+    ADD_FAILURE() << "taken";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("'model.rotary_wavelengths' has the wrong type"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ConfigYamlTest, TheStepIsTargetOrTheFieldAndTheTargetNeedsAPoint) {
   PolicyConfig c;
   EXPECT_EQ(c.tudp.step, "target") << "the default since round 10 of the study";

@@ -1,4 +1,4 @@
-// Where the tests find the project's assets: $TUDP_ASSETS (set by ctest), else the source tree.
+// Where the tests find the project's assets: $TUDP_ASSETS when set, else the source tree.
 #pragma once
 
 #include <cstdlib>
