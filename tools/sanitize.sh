@@ -4,6 +4,9 @@
 # into SANITIZE_BUILD_DIR (default build-sanitize); its unit tests run but the trainings named in
 # `skip` (LibTorch's numerics, minutes each when sanitized, the Release suite runs them); then every
 # libFuzzer target of tests/fuzz for TUDP_FUZZ_SECONDS (default 30). Any sanitizer finding fails.
+# -ffp-contract=off: clang fuses a * b + c into one rounding by default where GCC (ISO C++) does not,
+# which moved physics and training enough to fail thresholds measured with GCC (a first run: 3 task
+# demos' keyframe checks and 2 toy tests, no sanitizer finding).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 root=$(repo_root)
@@ -12,7 +15,7 @@ jobs=${JOBS:-$(nproc)}
 bash "$root/tools/setup.sh" --test
 t0=$(date +%s)
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Debug -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 \
-  -DCMAKE_C_FLAGS_DEBUG="-O1 -g" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DTUDP_SANITIZE=ON -DTUDP_FUZZ=ON \
+  -DCMAKE_C_FLAGS_DEBUG="-O1 -g -ffp-contract=off" -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g -ffp-contract=off" -DTUDP_SANITIZE=ON -DTUDP_FUZZ=ON \
   -DTUDP_FUZZ_SECONDS="${TUDP_FUZZ_SECONDS:-30}" >/dev/null
 # the unit tests' and the fuzzers' executables only (not the binary the CLI tests run)
 mapfile -t targets < <(cmake --build "$build" --target help | sed -n 's/^\.\.\. \([a-z_]*_\(test\|fuzz\)\)$/\1/p')
