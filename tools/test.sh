@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The whole test suite from a fresh Debian 12 machine: installs what is missing, builds, runs ctest,
 # then, with TUDP_SANITIZE=1, the sanitizer and fuzz jobs (tools/sanitize.sh: another build of the
-# tree, about 25 min more on a 2-core machine, so CI leaves them out).
+# tree, over 20 min more on a 2-core machine, so CI leaves them out).
 set -euo pipefail
 source "$(dirname "$0")/common.sh"
 root=$(repo_root)
