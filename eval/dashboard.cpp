@@ -225,6 +225,32 @@ json stat_json(const std::optional<SuccessStat>& s) {
       {"mean", s->mean}, {"ci95", {ci.low, ci.high}}, {"successes", s->successes}, {"episodes", s->episodes}};
 }
 
+// dashboard.json: the points, and per board each row's average and tasks at each point
+json summary_json(const std::vector<Point>& points, const std::vector<Board>& boards,
+                  const DashboardOptions& o, int regressions) {
+  json jp = json::array();
+  for (const Point& p : points) jp.push_back({{"name", p.name}, {"dir", p.dir.string()}});
+  json jb = json::array();
+  for (const Board& b : boards) {
+    json rows = json::array();
+    for (const RowSeries& s : b.series) {
+      json at = json::array();
+      for (std::size_t k = 0; k < points.size(); ++k) {
+        json tasks = json::object();
+        for (const auto& [task, stat] : s.tasks[k]) tasks[task] = stat_json(stat);
+        at.push_back({{"average", stat_json(s.average[k])},
+                      {"tasks", tasks},
+                      {"regression", s.regressed[k] || !s.regressed_tasks[k].empty()},
+                      {"flagged", s.notes[k]}});
+      }
+      rows.push_back({{"label", s.label}, {"reference", s.reference}, {"points", at}});
+    }
+    jb.push_back({{"setting", b.setting}, {"tasks", b.tasks}, {"rows", rows}});
+  }
+  return {{"title", o.title}, {"margin_pp", o.compare.margin_pp}, {"alpha", o.compare.alpha}, {"points", jp},
+          {"boards", jb},     {"regressions", regressions}};
+}
+
 }  // namespace
 
 DashboardResult write_dashboard(const std::vector<fs::path>& dirs, const fs::path& out,
@@ -248,29 +274,7 @@ DashboardResult write_dashboard(const std::vector<fs::path>& dirs, const fs::pat
     if (any) boards.push_back(board_of(points, setting, o, result.regressions));
   }
   if (boards.empty()) throw InputError("dashboard: no point has a main table (rows of group main)");
-  // dashboard.json
-  json jp = json::array();
-  for (const Point& p : points) jp.push_back({{"name", p.name}, {"dir", p.dir.string()}});
-  json jb = json::array();
-  for (const Board& b : boards) {
-    json rows = json::array();
-    for (const RowSeries& s : b.series) {
-      json at = json::array();
-      for (std::size_t k = 0; k < points.size(); ++k) {
-        json tasks = json::object();
-        for (const auto& [task, stat] : s.tasks[k]) tasks[task] = stat_json(stat);
-        at.push_back({{"average", stat_json(s.average[k])},
-                      {"tasks", tasks},
-                      {"regression", s.regressed[k] || !s.regressed_tasks[k].empty()},
-                      {"flagged", s.notes[k]}});
-      }
-      rows.push_back({{"label", s.label}, {"reference", s.reference}, {"points", at}});
-    }
-    jb.push_back({{"setting", b.setting}, {"tasks", b.tasks}, {"rows", rows}});
-  }
-  result.summary = {
-      {"title", o.title}, {"margin_pp", o.compare.margin_pp}, {"alpha", o.compare.alpha}, {"points", jp},
-      {"boards", jb},     {"regressions", result.regressions}};
+  result.summary = summary_json(points, boards, o, result.regressions);
   // index.html
   std::string h =
       "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>" + escape_html(o.title) +

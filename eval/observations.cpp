@@ -1,6 +1,8 @@
 #include "eval/observations.h"
 
 #include <algorithm>
+#include <optional>
+#include <vector>
 
 #include "sim/camera.h"
 #include "sim/error.h"
@@ -35,6 +37,79 @@ policy::CameraObservation camera_from_disk(const tasks::CameraRecord& rec,
   return c;
 }
 
+// Proprioception: the TCP at the episode's start and at the keyframes up to `frame`, the last
+// `history` of them, oldest first: what a rollout feeds the policy (the start pose, then the pose
+// after each action). Before, the start was left out past frame 0, so a rollout's second step saw
+// [start, start, approach] where training had shown [approach x 3]
+std::vector<sim::Pose> past_poses(const tasks::Episode& e, int frame, int history) {
+  std::vector<sim::Pose> poses;
+  std::vector<int> past = {0};
+  for (int k : e.keyframes) {
+    if (k > 0 && k < frame) past.push_back(k);
+  }
+  if (frame > 0) past.push_back(frame);
+  const size_t first =
+      past.size() > static_cast<size_t>(history) ? past.size() - static_cast<size_t>(history) : 0;
+  for (size_t i = first; i < past.size(); ++i) {
+    poses.push_back(e.frames[static_cast<size_t>(past[i])].X_WT);
+  }
+  return poses;
+}
+
+// The point a free-space target (action k0) prepares for: the first keyframe after it where the
+// gripper closes or opens, if the target itself does neither
+std::optional<sim::Vec3> focus_after(const tasks::Episode& e, size_t k0, bool gripper_open) {
+  bool open = gripper_open;
+  for (size_t k = k0; k < e.actions.size(); ++k) {
+    if (e.actions[k].open() != open) {
+      if (k > k0) return e.actions[k].pose().translation();
+      break;
+    }
+    open = e.actions[k].open();
+  }
+  return std::nullopt;
+}
+
+// the training samples of one episode (one per observation before its last keyframe), appended
+void append_episode_samples(const tasks::Episode& e, const fs::path& dir, const SampleOptions& o,
+                            std::vector<policy::Sample>& out) {
+  if (e.meta.image_size != o.image_size) {
+    throw InputError("episode '" + dir.string() + "' has images of " + std::to_string(e.meta.image_size) +
+                     " px, the policy expects " + std::to_string(o.image_size));
+  }
+  // the cameras the policy wants, in its order
+  std::vector<size_t> order;
+  for (const auto& cam : o.cameras) {
+    const auto it = std::find(e.meta.cameras.begin(), e.meta.cameras.end(), cam);
+    if (it == e.meta.cameras.end())
+      throw InputError("episode '" + dir.string() + "' has no camera '" + cam + "'");
+    order.push_back(static_cast<size_t>(it - e.meta.cameras.begin()));
+  }
+  for (size_t oi = 0; oi < e.observations.size(); ++oi) {
+    const int frame = e.observations[oi].frame;
+    // the next keyframe after this frame is the target
+    const auto next = std::upper_bound(e.keyframes.begin(), e.keyframes.end(), frame);
+    if (next == e.keyframes.end()) continue;
+    tasks::ObservationImages images = tasks::load_observation(e, oi);
+    policy::Sample s;
+    s.episode = e.meta.index;
+    s.target = e.actions[static_cast<size_t>(next - e.keyframes.begin())];
+    for (size_t ci : order) {
+      s.observation.cameras.push_back(
+          camera_from_disk(e.observations[oi].cameras[ci], images.cameras[ci], o.image_size));
+    }
+    s.observation.gripper_history = past_poses(e, frame, o.history);
+    s.observation.gripper_open = e.frames[static_cast<size_t>(frame)].gripper_open;
+    s.focus = focus_after(e, static_cast<size_t>(next - e.keyframes.begin()), s.observation.gripper_open);
+    Rng r(seed_hash(e.meta.seed, "instruction", {static_cast<std::uint64_t>(frame)}));
+    s.observation.instruction = e.meta.instructions[static_cast<size_t>(r.below(e.meta.instructions.size()))];
+    s.paraphrases = e.meta.instructions;
+    s.observation.task = e.meta.task;
+    s.observation.variation = e.meta.variation;
+    out.push_back(std::move(s));
+  }
+}
+
 }  // namespace
 
 std::vector<policy::Sample> load_training_samples(const fs::path& data, const SampleOptions& o,
@@ -59,66 +134,7 @@ std::vector<policy::Sample> load_training_samples(const fs::path& data, const Sa
       if (o.max_episodes >= 0 && used >= o.max_episodes) break;
       ++used;
       ++read;
-      const tasks::Episode e = tasks::read_episode(dir);
-      if (e.meta.image_size != o.image_size) {
-        throw InputError("episode '" + dir.string() + "' has images of " + std::to_string(e.meta.image_size) +
-                         " px, the policy expects " + std::to_string(o.image_size));
-      }
-      // the cameras the policy wants, in its order
-      std::vector<size_t> order;
-      for (const auto& cam : o.cameras) {
-        const auto it = std::find(e.meta.cameras.begin(), e.meta.cameras.end(), cam);
-        if (it == e.meta.cameras.end())
-          throw InputError("episode '" + dir.string() + "' has no camera '" + cam + "'");
-        order.push_back(static_cast<size_t>(it - e.meta.cameras.begin()));
-      }
-      for (size_t oi = 0; oi < e.observations.size(); ++oi) {
-        const int frame = e.observations[oi].frame;
-        // the next keyframe after this frame is the target
-        const auto next = std::upper_bound(e.keyframes.begin(), e.keyframes.end(), frame);
-        if (next == e.keyframes.end()) continue;
-        tasks::ObservationImages images = tasks::load_observation(e, oi);
-        policy::Sample s;
-        s.episode = e.meta.index;
-        s.target = e.actions[static_cast<size_t>(next - e.keyframes.begin())];
-        for (size_t ci : order) {
-          s.observation.cameras.push_back(
-              camera_from_disk(e.observations[oi].cameras[ci], images.cameras[ci], o.image_size));
-        }
-        // proprioception: the TCP at the episode's start and at the keyframes up to this frame, the
-        // last `history` of them, oldest first: what a rollout feeds the policy (the start pose, then
-        // the pose after each action). Before, the start was left out past frame 0, so a rollout's
-        // second step saw [start, start, approach] where training had shown [approach x 3]
-        std::vector<int> past = {0};
-        for (int k : e.keyframes) {
-          if (k > 0 && k < frame) past.push_back(k);
-        }
-        if (frame > 0) past.push_back(frame);
-        const size_t first =
-            past.size() > static_cast<size_t>(o.history) ? past.size() - static_cast<size_t>(o.history) : 0;
-        for (size_t i = first; i < past.size(); ++i) {
-          s.observation.gripper_history.push_back(e.frames[static_cast<size_t>(past[i])].X_WT);
-        }
-        s.observation.gripper_open = e.frames[static_cast<size_t>(frame)].gripper_open;
-        // the point a free-space target prepares for: the first keyframe after the target where the
-        // gripper closes or opens, if the target itself does neither
-        const size_t k0 = static_cast<size_t>(next - e.keyframes.begin());
-        bool open = s.observation.gripper_open;
-        for (size_t k = k0; k < e.actions.size(); ++k) {
-          if (e.actions[k].open() != open) {
-            if (k > k0) s.focus = e.actions[k].pose().translation();
-            break;
-          }
-          open = e.actions[k].open();
-        }
-        Rng r(seed_hash(e.meta.seed, "instruction", {static_cast<std::uint64_t>(frame)}));
-        s.observation.instruction =
-            e.meta.instructions[static_cast<size_t>(r.below(e.meta.instructions.size()))];
-        s.paraphrases = e.meta.instructions;
-        s.observation.task = e.meta.task;
-        s.observation.variation = e.meta.variation;
-        out.push_back(std::move(s));
-      }
+      append_episode_samples(tasks::read_episode(dir), dir, o, out);
     }
   }
   if (episodes_read) *episodes_read = read;

@@ -122,6 +122,76 @@ int Jobs::count(Stage s) const {
   return static_cast<int>(s == Stage::kTrain ? train.size() : eval.size());
 }
 
+namespace {
+
+// The training job of a row's setting and value (one per distinct resolved config: rows that train the
+// same policy share it), its index in `train`; returns the resolved config
+policy::PolicyConfig add_training_job(const Plan& plan, const PlanRow& row, const std::string& setting,
+                                      const std::vector<std::string>& tasks, const json& value,
+                                      const std::string& where, Jobs& jobs,
+                                      std::map<std::string, int>& train_index, int& train) {
+  json overlay = plan.policy;
+  overlay.merge_patch(row.config);
+  if (!value.is_null()) overlay[pointer_of(row.vary_key)] = value;
+  for (const auto& [section, v] : overlay.items()) {
+    if (!v.is_object())
+      throw InputError(where + ": policy section '" + section +
+                       "' must be a mapping (policy/config.h), got " + v.type_name());
+  }
+  overlay["model"]["cameras"] = setting_cameras(setting);
+  overlay["model"]["image_size"] = plan.data_size;
+  overlay["train"]["method"] = row.policy;
+  overlay["train"]["seed"] = plan.seed;
+  const policy::PolicyConfig c = policy::config_from_json(overlay, where);
+  policy::validate(c, where);
+  const json resolved = policy::to_json(c);
+  const std::string id = training_job_id(row.policy, setting, resolved, tasks);
+  auto it = train_index.find(id);
+  if (it == train_index.end()) {
+    it = train_index.emplace(id, static_cast<int>(jobs.train.size())).first;
+    jobs.train.push_back({id, setting, tasks, resolved});
+  }
+  train = it->second;
+  return c;
+}
+
+// One evaluation job of a row: its label (the family's value, the iterations), params and unique id
+EvalJob eval_job(const PlanRow& row, const std::string& setting, const std::vector<std::string>& tasks,
+                 const json& value, const json& params, int train, int n, std::set<std::string>& eval_ids) {
+  EvalJob e;
+  // each row of a family gets its value in its label: rows are keyed by label in the tables
+  e.label = row.label;
+  if (!value.is_null()) e.label += " " + row.vary_symbol + "=" + value_text(value);
+  if (n > 0) e.label += std::string(row.policy == "ddpm" ? " K=" : " N=") + std::to_string(n);
+  e.group = row.group;
+  e.policy = row.policy;
+  e.setting = setting;
+  e.train = train;
+  e.tasks = tasks;
+  e.iterations = n;
+  e.early_termination = row.early_termination;
+  e.params = params;
+  if (n > 0) e.params["iterations"] = n;
+  // appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on "_" + std::string here
+  std::string id = slug(row.label);
+  for (const std::string& part :
+       {setting, row.group == "main" ? std::string() : row.group,
+        value.is_null() ? std::string() : slug(row.vary_param + "=" + value_text(value)),
+        n > 0 ? std::string(1, 'n').append(std::to_string(n)) : std::string()}) {
+    if (part.empty()) continue;
+    id += '_';
+    id += part;
+  }
+  if (!row.early_termination) id += "_no_et";
+  const std::string base = id;
+  for (int k = 2; eval_ids.count(id); ++k) id = base + "_" + std::to_string(k);
+  eval_ids.insert(id);
+  e.id = id;
+  return e;
+}
+
+}  // namespace
+
 Jobs expand(const Plan& plan) {
   Jobs jobs;
   std::map<std::string, int> train_index;  // id -> index
@@ -141,66 +211,16 @@ Jobs expand(const Plan& plan) {
         json params = row.params;
         if (!value.is_null()) params[row.vary_param] = value;
         if (trained) {
-          json overlay = plan.policy;
-          overlay.merge_patch(row.config);
-          if (!value.is_null()) overlay[pointer_of(row.vary_key)] = value;
-          for (const auto& [section, v] : overlay.items()) {
-            if (!v.is_object())
-              throw InputError(where + ": policy section '" + section +
-                               "' must be a mapping (policy/config.h), got " + v.type_name());
-          }
-          overlay["model"]["cameras"] = setting_cameras(setting);
-          overlay["model"]["image_size"] = plan.data_size;
-          overlay["train"]["method"] = row.policy;
-          overlay["train"]["seed"] = plan.seed;
-          const policy::PolicyConfig c = policy::config_from_json(overlay, where);
-          policy::validate(c, where);
-          const json resolved = policy::to_json(c);
-          const std::string id = training_job_id(row.policy, setting, resolved, tasks);
-          auto it = train_index.find(id);
-          if (it == train_index.end()) {
-            it = train_index.emplace(id, static_cast<int>(jobs.train.size())).first;
-            jobs.train.push_back({id, setting, tasks, resolved});
-          }
-          train = it->second;
+          const policy::PolicyConfig c =
+              add_training_job(plan, row, setting, tasks, value, where, jobs, train_index, train);
           if (row.group == "components" && row.policy == "tudp") {
             params["action_wise"] = c.tudp.action_wise;
             params["velocity_limit"] = c.tudp.velocity_limited;
             params["early_termination"] = row.early_termination;
           }
         }
-        for (int n : iterations) {
-          EvalJob e;
-          // each row of a family gets its value in its label: rows are keyed by label in the tables
-          e.label = row.label;
-          if (!value.is_null()) e.label += " " + row.vary_symbol + "=" + value_text(value);
-          if (n > 0) e.label += std::string(row.policy == "ddpm" ? " K=" : " N=") + std::to_string(n);
-          e.group = row.group;
-          e.policy = row.policy;
-          e.setting = setting;
-          e.train = train;
-          e.tasks = tasks;
-          e.iterations = n;
-          e.early_termination = row.early_termination;
-          e.params = params;
-          if (n > 0) e.params["iterations"] = n;
-          // appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on "_" + std::string here
-          std::string id = slug(row.label);
-          for (const std::string& part :
-               {setting, row.group == "main" ? std::string() : row.group,
-                value.is_null() ? std::string() : slug(row.vary_param + "=" + value_text(value)),
-                n > 0 ? std::string(1, 'n').append(std::to_string(n)) : std::string()}) {
-            if (part.empty()) continue;
-            id += '_';
-            id += part;
-          }
-          if (!row.early_termination) id += "_no_et";
-          const std::string base = id;
-          for (int k = 2; eval_ids.count(id); ++k) id = base + "_" + std::to_string(k);
-          eval_ids.insert(id);
-          e.id = id;
-          jobs.eval.push_back(std::move(e));
-        }
+        for (int n : iterations)
+          jobs.eval.push_back(eval_job(row, setting, tasks, value, params, train, n, eval_ids));
       }
     }
   }
@@ -220,75 +240,75 @@ fs::path eval_dir(const fs::path& out, const EvalJob& job) {
   return out / "eval" / job.id;
 }
 
-void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::path& urdf, Stage stage,
-             int index, bool progress) {
-  if (index < 0 || index >= jobs.count(stage))
-    throw InputError(std::string("job ") + std::to_string(index) + " of stage " + stage_name(stage) +
-                     " does not exist (the plan has " + std::to_string(jobs.count(stage)) + ")");
-  if (stage == Stage::kData) {
-    tasks::GenerateOptions g;
-    g.out = data_dir(out);
-    g.progress = progress;
-    g.urdf = urdf;
-    g.tasks = plan.tasks;
-    g.episodes = plan.data_episodes;
-    g.workers = plan.workers;
-    g.base_seed = Seed{plan.seed};
-    g.write.image_size = plan.data_size;
-    g.write.cameras = plan.data_cameras;
-    int failed = 0;
+namespace {
+
+// the demos of the plan's tasks, and its val-split demos
+void run_data_job(const Plan& plan, const fs::path& out, const fs::path& urdf, bool progress) {
+  tasks::GenerateOptions g;
+  g.out = data_dir(out);
+  g.progress = progress;
+  g.urdf = urdf;
+  g.tasks = plan.tasks;
+  g.episodes = plan.data_episodes;
+  g.workers = plan.workers;
+  g.base_seed = Seed{plan.seed};
+  g.write.image_size = plan.data_size;
+  g.write.cameras = plan.data_cameras;
+  int failed = 0;
+  for (const auto& [task, tr] : tasks::generate_demos(g).tasks) failed += tr.failed;
+  if (plan.data_val_episodes > 0) {
+    // the validation split, for the keyframe errors training writes (never the test split)
+    g.out = val_data_dir(out);
+    g.split = tasks::Split::kVal;
+    g.episodes = plan.data_val_episodes;
     for (const auto& [task, tr] : tasks::generate_demos(g).tasks) failed += tr.failed;
-    if (plan.data_val_episodes > 0) {
-      // the validation split, for the keyframe errors training writes (never the test split)
-      g.out = val_data_dir(out);
-      g.split = tasks::Split::kVal;
-      g.episodes = plan.data_val_episodes;
-      for (const auto& [task, tr] : tasks::generate_demos(g).tasks) failed += tr.failed;
-    }
-    if (failed > 0) throw InputError(std::to_string(failed) + " demo episode(s) failed; rerun to retry them");
-    return;
   }
-  if (stage == Stage::kTrain) {
-    const TrainJob& job = jobs.train[index];
-    if (fs::exists(report_file(out, job))) return;  // finished (the run directory holds one plan)
-    const policy::PolicyConfig c = policy::config_from_json(job.config, "training job " + job.id);
-    const SampleOptions so = sample_options(c.model, job.tasks);
-    if (!fs::exists(data_dir(out)))
-      throw InputError("training job " + job.id + " needs the data of " + data_dir(out).string() +
-                       " (stage data)");
-    const auto samples = load_training_samples(data_dir(out), so);
-    policy::TrainOptions to;
-    to.out = out / "train" / job.id;
-    to.progress = progress;
-    to.resume = true;
-    if (plan.data_val_episodes > 0) to.validation = load_training_samples(val_data_dir(out), so);
-    const policy::TrainReport r = policy::train_policy(samples, task_vocabulary(), c, to);
-    write_training_plots(to.out);
-    // the field figure of the checkpoint on the first validation sample (else the first training one)
-    const std::vector<policy::Sample>& shown = to.validation.empty() ? samples : to.validation;
-    if (!shown.empty())
-      write_field_files(policy::velocity_field(r.checkpoint, shown.front(), 0), to.out / "field");
-    json done = {{"job", job.id},
-                 {"setting", job.setting},
-                 {"steps", c.train.steps},
-                 {"samples", samples.size()},
-                 {"wall_s", r.wall_s},
-                 {"ms_per_step", r.ms_per_step},
-                 {"first_loss", r.first_loss},
-                 {"last_loss", r.last_loss},
-                 {"device", r.device}};
-    // the last probe's keyframe errors per task, training and validation samples
-    auto errors = [](const std::vector<policy::KeyframeErrors>& list) {
-      json j = json::object();
-      for (const auto& e : list) j[e.task] = policy::to_json(e);
-      return j;
-    };
-    if (!r.train_errors.empty()) done["train_errors"] = errors(r.train_errors);
-    if (!r.validation_errors.empty()) done["validation_errors"] = errors(r.validation_errors);
-    write_file_atomic(report_file(out, job), done.dump(2) + "\n");
-    return;
-  }
-  const EvalJob& job = jobs.eval[index];
+  if (failed > 0) throw InputError(std::to_string(failed) + " demo episode(s) failed; rerun to retry them");
+}
+
+// one training, resumed from its last checkpoint; its done.json, figures and field figure
+void run_train_job(const Plan& plan, const TrainJob& job, const fs::path& out, bool progress) {
+  if (fs::exists(report_file(out, job))) return;  // finished (the run directory holds one plan)
+  const policy::PolicyConfig c = policy::config_from_json(job.config, "training job " + job.id);
+  const SampleOptions so = sample_options(c.model, job.tasks);
+  if (!fs::exists(data_dir(out)))
+    throw InputError("training job " + job.id + " needs the data of " + data_dir(out).string() +
+                     " (stage data)");
+  const auto samples = load_training_samples(data_dir(out), so);
+  policy::TrainOptions to;
+  to.out = out / "train" / job.id;
+  to.progress = progress;
+  to.resume = true;
+  if (plan.data_val_episodes > 0) to.validation = load_training_samples(val_data_dir(out), so);
+  const policy::TrainReport r = policy::train_policy(samples, task_vocabulary(), c, to);
+  write_training_plots(to.out);
+  // the field figure of the checkpoint on the first validation sample (else the first training one)
+  const std::vector<policy::Sample>& shown = to.validation.empty() ? samples : to.validation;
+  if (!shown.empty())
+    write_field_files(policy::velocity_field(r.checkpoint, shown.front(), 0), to.out / "field");
+  json done = {{"job", job.id},
+               {"setting", job.setting},
+               {"steps", c.train.steps},
+               {"samples", samples.size()},
+               {"wall_s", r.wall_s},
+               {"ms_per_step", r.ms_per_step},
+               {"first_loss", r.first_loss},
+               {"last_loss", r.last_loss},
+               {"device", r.device}};
+  // the last probe's keyframe errors per task, training and validation samples
+  auto errors = [](const std::vector<policy::KeyframeErrors>& list) {
+    json j = json::object();
+    for (const auto& e : list) j[e.task] = policy::to_json(e);
+    return j;
+  };
+  if (!r.train_errors.empty()) done["train_errors"] = errors(r.train_errors);
+  if (!r.validation_errors.empty()) done["validation_errors"] = errors(r.validation_errors);
+  write_file_atomic(report_file(out, job), done.dump(2) + "\n");
+}
+
+// one evaluation (resumed: recorded episodes are kept), from its training's checkpoint if it has one
+void run_eval_job(const Plan& plan, const Jobs& jobs, const EvalJob& job, const fs::path& out,
+                  const fs::path& urdf, bool progress) {
   EvalOptions o;
   o.policy = job.policy;
   if (job.train >= 0) {
@@ -316,6 +336,22 @@ void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::
   o.params = job.params;
   if (job.group == "main") o.video.episodes = plan.eval_video;
   run_evaluation(o);
+}
+
+}  // namespace
+
+void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::path& urdf, Stage stage,
+             int index, bool progress) {
+  if (index < 0 || index >= jobs.count(stage))
+    throw InputError(std::string("job ") + std::to_string(index) + " of stage " + stage_name(stage) +
+                     " does not exist (the plan has " + std::to_string(jobs.count(stage)) + ")");
+  if (stage == Stage::kData) {
+    run_data_job(plan, out, urdf, progress);
+  } else if (stage == Stage::kTrain) {
+    run_train_job(plan, jobs.train[static_cast<size_t>(index)], out, progress);
+  } else {
+    run_eval_job(plan, jobs, jobs.eval[static_cast<size_t>(index)], out, urdf, progress);
+  }
 }
 
 std::vector<fs::path> eval_runs(const fs::path& out, const Jobs& jobs) {

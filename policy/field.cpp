@@ -29,6 +29,77 @@ void add_field(FieldPanel& p, const torch::Tensor& v) {
   append(p.move_y, values(-v.select(2, 1)));
 }
 
+constexpr int64_t kChunk = 256;  // grid points per forward pass
+
+// The field's grid in normalised units: its n x n points over the plane of f, row-major from the
+// lowest y, every other dimension the label's [1, 1, 9]
+torch::Tensor plane_grid(const VelocityField& f, const torch::Tensor& label_t, const sim::Vec3& lo,
+                         const sim::Vec3& hi) {
+  const int n = f.resolution;
+  const int64_t points = static_cast<int64_t>(n) * n;
+  torch::Tensor grid = label_t.repeat({1, points, 1}).cpu().contiguous();
+  {
+    auto g = grid.accessor<float, 3>();
+    for (int r = 0; r < n; ++r)
+      for (int k = 0; k < n; ++k) {
+        const double x = f.x_lo + (f.x_hi - f.x_lo) * k / (n - 1);
+        const double y = f.y_lo + (f.y_hi - f.y_lo) * r / (n - 1);
+        g[0][r * n + k][0] = static_cast<float>(2 * (x - lo.x()) / (hi.x() - lo.x()) - 1);
+        g[0][r * n + k][1] = static_cast<float>(2 * (y - lo.y()) / (hi.y() - lo.y()) - 1);
+      }
+  }
+  return grid;
+}
+
+// TUDP's panels: the ideal field towards the label, the learned one, and the score branch's reading
+std::vector<FieldPanel> tudp_panels(Trainer& trainer, const PolicyConfig& c, const nn::Batch& b,
+                                    const torch::Tensor& grid, const torch::Tensor& label_t) {
+  const int64_t points = grid.size(1);
+  nn::TudpNet& net = trainer.tudp_net;
+  net->eval();
+  const nn::Encoded e = net->encoder(b);
+  FieldPanel ideal{"TUDP: ideal eps(y | label)", "|eps|", -1, {}, {}, {}};
+  FieldPanel learned{"TUDP: learned eps(x, y)", "|eps|", -1, {}, {}, {}};
+  FieldPanel score{"TUDP: score s(x, y)", "score s", -1, {}, {}, {}};
+  for (int64_t first = 0; first < points; first += kChunk) {
+    const torch::Tensor y = grid.narrow(1, first, std::min(kChunk, points - first));
+    add_field(ideal, alg::conditional_field(y, label_t, c.tudp));
+    add_field(learned, alg::field_from_output(y, net->field(e, y).first, c.tudp));
+    append(score.magnitude, values(torch::sigmoid(net->score_logits(e, y))));
+  }
+  score.move_x.assign(score.magnitude.size(), 0.0);
+  score.move_y.assign(score.magnitude.size(), 0.0);
+  std::vector<FieldPanel> panels{std::move(ideal), std::move(learned)};
+  // without phase 1 the score branch is never trained: no panel for it
+  if (c.tudp.action_wise) panels.push_back(std::move(score));
+  return panels;
+}
+
+// the baseline's panels: its noise at the first and the last timestep
+std::vector<FieldPanel> ddpm_panels(Trainer& trainer, const PolicyConfig& c, const nn::Batch& b,
+                                    const torch::Tensor& grid) {
+  const int64_t points = grid.size(1);
+  const auto long_opts = torch::TensorOptions().dtype(torch::kLong).device(grid.device());
+  std::vector<FieldPanel> panels;
+  nn::DdpmNet& net = trainer.ddpm_net;
+  net->eval();
+  const nn::Encoded e = net->encoder(b);
+  for (const int t : {c.ddpm.train_timesteps - 1, 0}) {
+    FieldPanel p{"baseline: eps(x, y, t = " + std::to_string(t) + ")", "|eps|", t, {}, {}, {}};
+    const torch::Tensor ab = trainer.table[t].to(grid.device());
+    for (int64_t first = 0; first < points; first += kChunk) {
+      const int64_t m = std::min(kChunk, points - first);
+      const torch::Tensor y = grid.narrow(1, first, m);
+      torch::Tensor out = net->forward(e, y, torch::full({1, m}, t, long_opts)).first;
+      // the noise that takes the predicted x0 to y (as the sampler reads it)
+      if (c.ddpm.prediction == "sample") out = (y - torch::sqrt(ab) * out) / torch::sqrt(1.0 - ab);
+      add_field(p, out);
+    }
+    panels.push_back(std::move(p));
+  }
+  return panels;
+}
+
 }  // namespace
 
 VelocityField velocity_field(const std::filesystem::path& checkpoint, const Sample& sample, int index,
@@ -75,64 +146,18 @@ VelocityField velocity_field(const std::filesystem::path& checkpoint, const Samp
     f.y_hi = hi.y();
   }
   // the grid in normalised units, row-major from the lowest y; every other dimension the label's
-  const int n = o.resolution;
-  const int64_t points = static_cast<int64_t>(n) * n;
   const std::array<float, 9> y_hat = normalize_pose(sample.target.pose(), c.model);
   const torch::Tensor label_t =
       torch::from_blob(const_cast<float*>(y_hat.data()), {1, 1, nn::kActionDim}, torch::kFloat)
           .clone()
           .to(device);
-  torch::Tensor grid = label_t.repeat({1, points, 1}).cpu().contiguous();
-  {
-    auto g = grid.accessor<float, 3>();
-    for (int r = 0; r < n; ++r)
-      for (int k = 0; k < n; ++k) {
-        const double x = f.x_lo + (f.x_hi - f.x_lo) * k / (n - 1);
-        const double y = f.y_lo + (f.y_hi - f.y_lo) * r / (n - 1);
-        g[0][r * n + k][0] = static_cast<float>(2 * (x - lo.x()) / (hi.x() - lo.x()) - 1);
-        g[0][r * n + k][1] = static_cast<float>(2 * (y - lo.y()) / (hi.y() - lo.y()) - 1);
-      }
-  }
-  grid = grid.to(device);
+  const torch::Tensor grid = plane_grid(f, label_t, lo, hi).to(device);
   const nn::Batch cpu_batch = make_batch({&sample.observation}, {}, vocabulary, c.model);
   const nn::Batch b = cpu_batch.to(device);
-  constexpr int64_t kChunk = 256;  // grid points per forward pass
-  const auto long_opts = torch::TensorOptions().dtype(torch::kLong).device(device);
   if (f.method == "tudp") {
-    nn::TudpNet& net = trainer.tudp_net;
-    net->eval();
-    const nn::Encoded e = net->encoder(b);
-    FieldPanel ideal{"TUDP: ideal eps(y | label)", "|eps|", -1, {}, {}, {}};
-    FieldPanel learned{"TUDP: learned eps(x, y)", "|eps|", -1, {}, {}, {}};
-    FieldPanel score{"TUDP: score s(x, y)", "score s", -1, {}, {}, {}};
-    for (int64_t first = 0; first < points; first += kChunk) {
-      const torch::Tensor y = grid.narrow(1, first, std::min(kChunk, points - first));
-      add_field(ideal, alg::conditional_field(y, label_t, c.tudp));
-      add_field(learned, alg::field_from_output(y, net->field(e, y).first, c.tudp));
-      append(score.magnitude, values(torch::sigmoid(net->score_logits(e, y))));
-    }
-    score.move_x.assign(score.magnitude.size(), 0.0);
-    score.move_y.assign(score.magnitude.size(), 0.0);
-    f.panels = {std::move(ideal), std::move(learned)};
-    // without phase 1 the score branch is never trained: no panel for it
-    if (c.tudp.action_wise) f.panels.push_back(std::move(score));
+    f.panels = tudp_panels(trainer, c, b, grid, label_t);
   } else {
-    nn::DdpmNet& net = trainer.ddpm_net;
-    net->eval();
-    const nn::Encoded e = net->encoder(b);
-    for (const int t : {c.ddpm.train_timesteps - 1, 0}) {
-      FieldPanel p{"baseline: eps(x, y, t = " + std::to_string(t) + ")", "|eps|", t, {}, {}, {}};
-      const torch::Tensor ab = trainer.table[t].to(device);
-      for (int64_t first = 0; first < points; first += kChunk) {
-        const int64_t m = std::min(kChunk, points - first);
-        const torch::Tensor y = grid.narrow(1, first, m);
-        torch::Tensor out = net->forward(e, y, torch::full({1, m}, t, long_opts)).first;
-        // the noise that takes the predicted x0 to y (as the sampler reads it)
-        if (c.ddpm.prediction == "sample") out = (y - torch::sqrt(ab) * out) / torch::sqrt(1.0 - ab);
-        add_field(p, out);
-      }
-      f.panels.push_back(std::move(p));
-    }
+    f.panels = ddpm_panels(trainer, c, b, grid);
   }
   // where the checkpoint's own denoising takes this observation (its N or K, one noise draw)
   LoadOptions load;

@@ -21,14 +21,9 @@ class TorchPolicy : public Policy {
       : c_(std::move(config)), vocab_(std::move(vocabulary)), device_(choose_device(c_.train.device)) {
     early_ = o.early_termination && c_.tudp.early_termination;
     if (o.delta >= 0) c_.tudp.delta = o.delta;
-    if (!o.tudp_step.empty()) {
-      if (o.tudp_step != "field" && o.tudp_step != "target")
-        throw InputError("--tudp-step must be field or target, got '" + o.tudp_step + "'");
-      if (o.tudp_step == "target" && c_.train.method == "tudp" && c_.tudp.field_output != "target")
-        throw InputError(
-            "--tudp-step target needs a checkpoint with tudp.field_output target, this one has '" +
-            c_.tudp.field_output + "'");
+    if (!o.tudp_step.empty()) {  // checked as any config is (a step to D needs a point to step to)
       c_.tudp.step = o.tudp_step;
+      validate(c_, "the checkpoint with --tudp-step " + o.tudp_step);
     }
     iterations_ = o.iterations > 0
                       ? o.iterations

@@ -153,9 +153,16 @@ std::vector<Logged> keep_curve_until(const fs::path& curve_path, int start) {
   return logged;
 }
 
-// the report's first and last loss: the means over the first and the last tenth of the logged
-// steps of the last phase
-void summarise_losses(const std::vector<Logged>& logged, TrainReport& report) {
+// The report's time per step (of the steps run, else of the logged ones: a finished run resumed), and
+// its first and last loss: the means over the first and the last tenth of the logged steps of the
+// last phase
+void summarise(const std::vector<Logged>& logged, double wall_s, TrainReport& report) {
+  report.wall_s = wall_s;
+  if (report.steps > 0) {
+    report.ms_per_step = 1000.0 * report.wall_s / report.steps;
+  } else if (!logged.empty()) {
+    for (const Logged& l : logged) report.ms_per_step += l.ms / static_cast<double>(logged.size());
+  }
   std::vector<double> last_phase;
   for (const Logged& l : logged) {
     if (l.phase == logged.back().phase) last_phase.push_back(l.loss);
@@ -167,6 +174,46 @@ void summarise_losses(const std::vector<Logged>& logged, TrainReport& report) {
       report.last_loss += last_phase[last_phase.size() - 1 - i] / static_cast<double>(k);
     }
   }
+}
+
+// Where a run starts: from its last checkpoint when resumed (the curve kept up to it, the probes
+// before it), else from step 0 with the curve's and probes' headers written. A finished run resumed
+// probes its last step again, so that its report carries the figures (`finished`).
+struct RunStart {
+  int start = 0;
+  bool finished = false;
+  std::vector<Logged> logged;
+};
+RunStart begin_run(Trainer& trainer, const PolicyConfig& config, const TrainOptions& options) {
+  const fs::path last = options.out / "last.ckpt", curve_path = options.out / "curve.csv",
+                 probe_path = options.out / "probe.csv";
+  RunStart r;
+  if (options.resume && fs::exists(last)) {
+    r.start = trainer.load(last).value("step", 0);
+    r.finished = r.start >= config.train.steps && config.train.probe_every > 0;
+    r.logged = keep_curve_until(curve_path, r.start);
+    truncate_csv(probe_path, r.finished ? r.start - 1 : r.start);
+  } else {
+    write_file_atomic(curve_path, "step,phase,loss,score,noise,gripper,ms,train_pos_cm,val_pos_cm\n");
+    write_file_atomic(probe_path,
+                      "step,split,task,samples,position_median_cm,position_p90_cm,rotation_median_deg,"
+                      "open_accuracy,collide_accuracy,iterations_mean\n");
+  }
+  return r;
+}
+
+// one row of curve.csv: the step's losses and time, and the probe's median position errors when the
+// step was probed (`probed`)
+void append_curve_row(std::ofstream& curve, int done, const StepLosses& l, double ms,
+                      const TrainReport* probed) {
+  curve << done << "," << l.phase << "," << l.total << "," << l.score << "," << l.noise << "," << l.gripper
+        << "," << ms << ",";
+  if (probed) curve << probed->train_errors.back().position_median_cm;
+  curve << ",";
+  if (probed && !probed->validation_errors.empty())
+    curve << probed->validation_errors.back().position_median_cm;
+  curve << "\n";
+  curve.flush();
 }
 
 }  // namespace
@@ -181,27 +228,13 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   const nn::Batch data = whole_dataset(samples, vocabulary, config.model);
 
   Trainer trainer(config, vocabulary.size(), device);
-  int start = 0;
-  std::vector<Logged> logged;
   const fs::path last = options.out / "last.ckpt";
-  const fs::path curve_path = options.out / "curve.csv";
-  const fs::path probe_path = options.out / "probe.csv";
-  // a finished run resumed probes its last step again (below), so that its report carries the figures
-  bool finished = false;
-  if (options.resume && fs::exists(last)) {
-    start = trainer.load(last).value("step", 0);
-    finished = start >= config.train.steps && config.train.probe_every > 0;
-    logged = keep_curve_until(curve_path, start);
-    truncate_csv(probe_path, finished ? start - 1 : start);
-  } else {
-    write_file_atomic(curve_path, "step,phase,loss,score,noise,gripper,ms,train_pos_cm,val_pos_cm\n");
-    write_file_atomic(probe_path,
-                      "step,split,task,samples,position_median_cm,position_p90_cm,rotation_median_deg,"
-                      "open_accuracy,collide_accuracy,iterations_mean\n");
-  }
+  RunStart begun = begin_run(trainer, config, options);
+  const int start = begun.start;
+  std::vector<Logged>& logged = begun.logged;
   write_file_atomic(options.out / "config.json", to_json(config).dump(2) + "\n");
-  std::ofstream curve(curve_path, std::ios::app);
-  std::ofstream probe_csv(probe_path, std::ios::app);
+  std::ofstream curve(options.out / "curve.csv", std::ios::app);
+  std::ofstream probe_csv(options.out / "probe.csv", std::ios::app);
 
   // the probes: a fixed subset of the training samples and every validation sample
   const std::vector<size_t> train_rows = probe_rows(samples.size(), config.train.probe_samples);
@@ -229,7 +262,7 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   };
 
   report.device = device.str();
-  if (finished) run_probe(start);  // the same figures as the first time: the same weights and samples
+  if (begun.finished) run_probe(start);  // the same figures as the first time: the same weights and samples
   const auto t0 = Clock::now();
   Progress progress("train", "steps", config.train.steps, start, progress_options(options.progress));
   for (int step = start; step < config.train.steps; ++step) {
@@ -242,14 +275,7 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
         config.train.probe_every > 0 && (done % config.train.probe_every == 0 || done == config.train.steps);
     if (probe_now) run_probe(done);
     if (done % config.train.log_every == 0 || done == config.train.steps || probe_now) {
-      curve << done << "," << l.phase << "," << l.total << "," << l.score << "," << l.noise << ","
-            << l.gripper << "," << ms << ",";
-      if (probe_now) curve << report.train_errors.back().position_median_cm;
-      curve << ",";
-      if (probe_now && !report.validation_errors.empty())
-        curve << report.validation_errors.back().position_median_cm;
-      curve << "\n";
-      curve.flush();
+      append_curve_row(curve, done, l, ms, probe_now ? &report : nullptr);
       logged.push_back({l.phase, l.total, ms});
     }
     if (done % config.train.checkpoint_every == 0 || done == config.train.steps) {
@@ -264,13 +290,7 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
     if (options.stop_after >= 0 && report.steps >= options.stop_after) break;
   }
   progress.finish();
-  report.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  if (report.steps > 0) {
-    report.ms_per_step = 1000.0 * report.wall_s / report.steps;
-  } else if (!logged.empty()) {
-    for (const Logged& l : logged) report.ms_per_step += l.ms / static_cast<double>(logged.size());
-  }
-  summarise_losses(logged, report);
+  summarise(logged, std::chrono::duration<double>(Clock::now() - t0).count(), report);
   report.checkpoint = last;
   return report;
 }

@@ -183,39 +183,32 @@ struct CollisionChecker::Impl {
     return "?";
   }
   std::string describe(const FirstHit& h) const { return name_of(h.a) + " / " + name_of(h.b); }
+
+  // the constructor's stages: the robot's shapes, the held parts', the scene's, the self pairs
+  void add_robot_shapes(double padding_m);
+  void add_attached(const World& world);
+  void add_scene(const World& world, const std::vector<PartId>& ignored);
+  void choose_self_pairs(const Chain& chain);
 };
 
-CollisionChecker::CollisionChecker(const World& world, const std::vector<PartId>& ignored,
-                                   const CollisionOptions& options)
-    : impl_(std::make_unique<Impl>()) {
-  TUDP_DEMAND(world.has_robot(), "collision checking needs a robot");
-  Impl& I = *impl_;
-  I.model = &world.robot_model();
-  I.X_WB = world.robot_config().X_WB;
-  I.hand = I.model->find_link(world.robot_config().hand_link);
-  I.self_collision = options.self_collision;
-  const Chain& chain = world.tcp_chain();
-  for (const ChainJoint& cj : chain.joints()) I.chain_joint.push_back(cj.joint.value);
-  for (size_t j = 0; j < I.model->joints().size(); ++j) {
-    const Joint& joint = I.model->joints()[j];
-    const bool on_chain =
-        std::find(I.chain_joint.begin(), I.chain_joint.end(), static_cast<int>(j)) != I.chain_joint.end();
-    if (joint.type == JointType::kPrismatic && !on_chain && !joint.mimic)
-      I.finger_joint.push_back(static_cast<int>(j));
-  }
-
-  // robot shapes: every link but the root (the fixed base never moves and rests on the table)
+// the robot's shapes: every link but the root (the fixed base never moves and rests on the table)
+void CollisionChecker::Impl::add_robot_shapes(double padding_m) {
+  Impl& I = *this;
   const auto& links = I.model->links();
   for (size_t l = 1; l < links.size(); ++l) {
     for (const auto& s : links[l].collision) {
       RobotShape r;
       r.link = static_cast<int>(l);
       r.X_LS = s.X_PS;
-      r.object = std::make_unique<fcl::CollisionObjectd>(make_geometry(s.shape, options.padding_m));
+      r.object = std::make_unique<fcl::CollisionObjectd>(make_geometry(s.shape, padding_m));
       I.robot.push_back(std::move(r));
     }
   }
-  // held parts move with the hand
+}
+
+// held parts: they move with the hand
+void CollisionChecker::Impl::add_attached(const World& world) {
+  Impl& I = *this;
   const auto attachments = world.attachments();
   for (const Attachment& a : attachments) {
     for (const auto& s : world.part(a.part).shapes) {
@@ -226,7 +219,11 @@ CollisionChecker::CollisionChecker(const World& world, const std::vector<PartId>
       I.attached.push_back(std::move(h));
     }
   }
-  // the scene: every other part where it is now
+}
+
+// the scene: every other part where it is now
+void CollisionChecker::Impl::add_scene(const World& world, const std::vector<PartId>& ignored) {
+  Impl& I = *this;
   I.scene = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
   std::vector<fcl::CollisionObjectd*> objects;
   for (int p = 0; p < world.num_parts(); ++p) {
@@ -245,8 +242,12 @@ CollisionChecker::CollisionChecker(const World& world, const std::vector<PartId>
   }
   I.scene->registerObjects(objects);
   I.scene->setup();
+}
 
-  // self-collision pairs: not adjacent (one joint apart), not both fingers, not touching when ready
+// Self-collision pairs: not adjacent (one joint apart), not both fingers, not touching when ready
+void CollisionChecker::Impl::choose_self_pairs(const Chain& chain) {
+  Impl& I = *this;
+  const auto& links = I.model->links();
   auto adjacent = [&](int a, int b) {
     const auto& la = links[static_cast<size_t>(a)];
     const auto& lb = links[static_cast<size_t>(b)];
@@ -292,6 +293,31 @@ CollisionChecker::CollisionChecker(const World& world, const std::vector<PartId>
     }
   }
   I.self_pairs = kept;
+}
+
+CollisionChecker::CollisionChecker(const World& world, const std::vector<PartId>& ignored,
+                                   const CollisionOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  TUDP_DEMAND(world.has_robot(), "collision checking needs a robot");
+  Impl& I = *impl_;
+  I.model = &world.robot_model();
+  I.X_WB = world.robot_config().X_WB;
+  I.hand = I.model->find_link(world.robot_config().hand_link);
+  I.self_collision = options.self_collision;
+  const Chain& chain = world.tcp_chain();
+  for (const ChainJoint& cj : chain.joints()) I.chain_joint.push_back(cj.joint.value);
+  for (size_t j = 0; j < I.model->joints().size(); ++j) {
+    const Joint& joint = I.model->joints()[j];
+    const bool on_chain =
+        std::find(I.chain_joint.begin(), I.chain_joint.end(), static_cast<int>(j)) != I.chain_joint.end();
+    if (joint.type == JointType::kPrismatic && !on_chain && !joint.mimic)
+      I.finger_joint.push_back(static_cast<int>(j));
+  }
+
+  I.add_robot_shapes(options.padding_m);
+  I.add_attached(world);
+  I.add_scene(world, ignored);
+  I.choose_self_pairs(chain);
 }
 
 CollisionChecker::~CollisionChecker() = default;

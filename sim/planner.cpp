@@ -52,6 +52,31 @@ void quiet_ompl() {
   std::call_once(once, [] { ompl::msg::setLogLevel(ompl::msg::LOG_NONE); });
 }
 
+// the arm's joint space within the chain's limits, its sampler seeded
+std::shared_ptr<ob::RealVectorStateSpace> joint_space(const Chain& chain, Seed seed) {
+  const int n = chain.dof();
+  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
+  ob::RealVectorBounds bounds(static_cast<unsigned>(n));
+  for (int i = 0; i < n; ++i) {
+    bounds.setLow(static_cast<unsigned>(i), chain.lower()[i]);
+    bounds.setHigh(static_cast<unsigned>(i), chain.upper()[i]);
+  }
+  space->setBounds(bounds);
+  const auto sampler_seed = seed32(seed, 1);
+  space->setStateSamplerAllocator(
+      [sampler_seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, sampler_seed); });
+  return space;
+}
+
+// is every segment of the path free, checked every `resolution` rad?
+bool path_free(const CollisionChecker& checker, const std::vector<VecX>& path, double opening,
+               double resolution) {
+  for (size_t i = 1; i < path.size(); ++i) {
+    if (!checker.segment_free(path[i - 1], path[i], opening, resolution)) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 PlanResult plan_path(const CollisionChecker* checker, const Chain& chain, const VecX& start, const VecX& goal,
@@ -68,27 +93,16 @@ PlanResult plan_path(const CollisionChecker* checker, const Chain& chain, const 
     r.path = {start, goal};
     return finish(r);
   }
-  if (auto hit = checker->first_collision(start, opening)) {
-    r.detail = "the start configuration is in collision: " + *hit;
-    return finish(r);
-  }
-  if (auto hit = checker->first_collision(goal, opening)) {
-    r.detail = "the goal configuration is in collision: " + *hit;
-    return finish(r);
+  for (const auto& [q, name] : {std::pair<const VecX*, const char*>{&start, "start"}, {&goal, "goal"}}) {
+    if (auto hit = checker->first_collision(*q, opening)) {
+      r.detail = std::string("the ") + name + " configuration is in collision: " + *hit;
+      return finish(r);
+    }
   }
 
   quiet_ompl();
   const int n = chain.dof();
-  auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(n));
-  ob::RealVectorBounds bounds(static_cast<unsigned>(n));
-  for (int i = 0; i < n; ++i) {
-    bounds.setLow(static_cast<unsigned>(i), chain.lower()[i]);
-    bounds.setHigh(static_cast<unsigned>(i), chain.upper()[i]);
-  }
-  space->setBounds(bounds);
-  const auto sampler_seed = seed32(options.seed, 1);
-  space->setStateSamplerAllocator(
-      [sampler_seed](const ob::StateSpace* s) { return std::make_shared<SeededSampler>(s, sampler_seed); });
+  const auto space = joint_space(chain, options.seed);
   auto si = std::make_shared<ob::SpaceInformation>(space);
   auto to_vec = [n](const ob::State* s) {
     const auto* v = s->as<ob::RealVectorStateSpace::StateType>();
@@ -139,11 +153,7 @@ PlanResult plan_path(const CollisionChecker* checker, const Chain& chain, const 
   simplifier.smoothBSpline(smooth, static_cast<unsigned>(options.smooth_passes));
   smooth.interpolate();
   std::vector<VecX> dense = states(smooth);
-  bool free = true;
-  for (size_t i = 1; free && i < dense.size(); ++i) {
-    free = checker->segment_free(dense[i - 1], dense[i], opening, options.resolution_rad / 2);
-  }
-  if (free) {
+  if (path_free(*checker, dense, opening, options.resolution_rad / 2)) {
     r.path = std::move(dense);
     r.dense = true;
   }

@@ -57,6 +57,54 @@ void Renderer::load(const World& world) {
   impl_->upload_geometry(world);
 }
 
+namespace {
+
+// what one pass read back: the cameras' images side by side, rows top first, `stride` pixels apart
+struct Strip {
+  const std::uint8_t* rgba;
+  const std::int32_t* mask;
+  const float* depth;
+  size_t stride;
+};
+
+// camera k's images (s x s) out of the strip, into its frame: colour, mask, linear depth, points
+void copy_from_strip(const Strip& strip, int k, int s, const RenderOutputs& outputs, CameraFrame& f) {
+  const size_t stride = strip.stride;
+  const size_t pixels = static_cast<size_t>(s) * static_cast<size_t>(s);
+  const bool want_depth = outputs.depth || outputs.points;
+  const size_t x0 = static_cast<size_t>(k) * static_cast<size_t>(s);
+  if (outputs.rgb) {
+    f.rgb.resize(3 * pixels);
+    for (int v = 0; v < s; ++v) {
+      const std::uint8_t* src = strip.rgba + 4 * (static_cast<size_t>(v) * stride + x0);
+      std::uint8_t* dst = f.rgb.data() + 3 * static_cast<size_t>(v) * static_cast<size_t>(s);
+      for (int u = 0; u < s; ++u) {
+        dst[3 * u + 0] = src[4 * u + 0];
+        dst[3 * u + 1] = src[4 * u + 1];
+        dst[3 * u + 2] = src[4 * u + 2];
+      }
+    }
+  }
+  if (outputs.mask) {
+    f.mask.resize(pixels);
+    for (int v = 0; v < s; ++v) {
+      std::memcpy(f.mask.data() + static_cast<size_t>(v) * static_cast<size_t>(s),
+                  strip.mask + static_cast<size_t>(v) * stride + x0,
+                  static_cast<size_t>(s) * sizeof(std::int32_t));
+    }
+  }
+  if (want_depth) {
+    f.depth.resize(pixels);
+    for (int v = 0; v < s; ++v) {
+      linearize_depth(strip.depth + static_cast<size_t>(v) * stride + x0, s, f.near_m, f.far_m,
+                      f.depth.data() + static_cast<size_t>(v) * static_cast<size_t>(s));
+    }
+  }
+  if (outputs.points) depth_to_points(f.K, f.X_WC, f.depth, f.points_W);
+}
+
+}  // namespace
+
 void Renderer::render(const World& world, const CameraRig& rig, std::vector<CameraFrame>& frames,
                       const RenderOutputs& outputs) {
   Impl& I = *impl_;
@@ -108,39 +156,9 @@ void Renderer::render(const World& world, const CameraRig& rig, std::vector<Came
     glPixelStorei(GL_PACK_ROW_LENGTH, 0);
     // split the strip into the cameras' images (its rows are already top first)
     const auto stride = static_cast<size_t>(I.fb.width);
-    const size_t pixels = static_cast<size_t>(s) * static_cast<size_t>(s);
-    for (int k = 0; k < count; ++k) {
-      CameraFrame& f = frames[static_cast<size_t>(first + k)];
-      const size_t x0 = static_cast<size_t>(k) * static_cast<size_t>(s);
-      if (outputs.rgb) {
-        f.rgb.resize(3 * pixels);
-        for (int v = 0; v < s; ++v) {
-          const std::uint8_t* src = I.rgba.data() + 4 * (static_cast<size_t>(v) * stride + x0);
-          std::uint8_t* dst = f.rgb.data() + 3 * static_cast<size_t>(v) * static_cast<size_t>(s);
-          for (int u = 0; u < s; ++u) {
-            dst[3 * u + 0] = src[4 * u + 0];
-            dst[3 * u + 1] = src[4 * u + 1];
-            dst[3 * u + 2] = src[4 * u + 2];
-          }
-        }
-      }
-      if (outputs.mask) {
-        f.mask.resize(pixels);
-        for (int v = 0; v < s; ++v) {
-          std::memcpy(f.mask.data() + static_cast<size_t>(v) * static_cast<size_t>(s),
-                      I.mask_raw.data() + static_cast<size_t>(v) * stride + x0,
-                      static_cast<size_t>(s) * sizeof(std::int32_t));
-        }
-      }
-      if (want_depth) {
-        f.depth.resize(pixels);
-        for (int v = 0; v < s; ++v) {
-          linearize_depth(I.depth_raw.data() + static_cast<size_t>(v) * stride + x0, s, f.near_m, f.far_m,
-                          f.depth.data() + static_cast<size_t>(v) * static_cast<size_t>(s));
-        }
-      }
-      if (outputs.points) depth_to_points(f.K, f.X_WC, f.depth, f.points_W);
-    }
+    const Strip strip{I.rgba.data(), I.mask_raw.data(), I.depth_raw.data(), stride};
+    for (int k = 0; k < count; ++k)
+      copy_from_strip(strip, k, s, outputs, frames[static_cast<size_t>(first + k)]);
   }
   TUDP_DEMAND(glGetError() == GL_NO_ERROR, "rendering raised a GL error");
 }

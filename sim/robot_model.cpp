@@ -87,6 +87,97 @@ bool finite(double x) {
   return std::isfinite(x);
 }
 
+// urdfdom's parse of a URDF text, its console messages captured into the error
+urdf::ModelInterfaceSharedPtr parse_urdf(const std::string& xml, const std::string& source) {
+  // console_bridge's handler is process-wide: serialise parses that capture it
+  static std::mutex mutex;
+  const std::lock_guard lock(mutex);
+  CaptureHandler capture;
+  console_bridge::useOutputHandler(&capture);
+  urdf::ModelInterfaceSharedPtr urdf_model = urdf::parseURDF(xml);
+  console_bridge::restorePreviousOutputHandler();
+  if (!urdf_model) {
+    throw InputError("URDF '" + source + "' is malformed: " +
+                     (capture.messages.empty() ? std::string("urdfdom rejected it") : capture.messages));
+  }
+  return urdf_model;
+}
+
+// a link's name, inertial (checked) and shapes
+Link link_from_urdf(const urdf::Link& ul, const std::string& source, const std::filesystem::path& base_dir) {
+  Link link;
+  link.name = ul.name;
+  if (ul.inertial) {
+    const auto& in = *ul.inertial;
+    const Pose X_LI = to_pose(in.origin);
+    if (!finite(in.mass) || in.mass < 0) {
+      throw InputError("URDF '" + source + "': link '" + ul.name + "' has a negative or non-finite mass");
+    }
+    link.inertial.mass = in.mass;
+    link.inertial.com = X_LI.translation();
+    link.inertial.inertia = X_LI.linear() * inertia_matrix(in) * X_LI.linear().transpose();
+  }
+  for (const auto& c : ul.collision_array) {
+    auto shapes = to_shapes(c->geometry, to_pose(c->origin), Rgba{}, source, base_dir,
+                            "collision of link '" + ul.name + "'");
+    link.collision.insert(link.collision.end(), shapes.begin(), shapes.end());
+  }
+  for (const auto& v : ul.visual_array) {
+    Rgba color;  // urdfdom resolves named materials into v->material
+    if (v->material) {
+      color = Rgba{v->material->color.r, v->material->color.g, v->material->color.b, v->material->color.a};
+    }
+    auto shapes = to_shapes(v->geometry, to_pose(v->origin), color, source, base_dir,
+                            "visual of link '" + ul.name + "'");
+    link.visual.insert(link.visual.end(), shapes.begin(), shapes.end());
+  }
+  return link;
+}
+
+// a joint's type, frame, axis and limits (checked), its parent link `parent`
+Joint joint_from_urdf(const urdf::Joint& uj, LinkIndex parent, const std::string& source) {
+  Joint j;
+  j.name = uj.name;
+  j.parent = parent;
+  j.X_PJ = to_pose(uj.parent_to_joint_origin_transform);
+  const std::string where = "URDF '" + source + "': joint '" + uj.name + "'";
+  switch (uj.type) {
+    case urdf::Joint::FIXED:
+      j.type = JointType::kFixed;
+      break;
+    case urdf::Joint::REVOLUTE:
+      j.type = JointType::kRevolute;
+      break;
+    case urdf::Joint::PRISMATIC:
+      j.type = JointType::kPrismatic;
+      break;
+    default:
+      throw InputError(where + " has an unsupported type (expected revolute, prismatic or fixed)");
+  }
+  if (j.type != JointType::kFixed) {
+    const Vec3 axis(uj.axis.x, uj.axis.y, uj.axis.z);
+    if (!(axis.norm() > 1e-9)) throw InputError(where + " has a zero axis");
+    j.axis = axis.normalized();
+    if (!uj.limits)
+      throw InputError(where + " has no <limit> (lower, upper, velocity and effort are needed)");
+    const auto& lim = *uj.limits;
+    j.limits = JointLimits{lim.lower, lim.upper, lim.velocity, lim.effort};
+    if (!(finite(lim.lower) && finite(lim.upper) && lim.lower < lim.upper)) {
+      throw InputError(where + " has limits lower=" + std::to_string(lim.lower) +
+                       " upper=" + std::to_string(lim.upper) + " (expected finite lower < upper)");
+    }
+    if (!(lim.velocity > 0 && lim.effort > 0)) {
+      throw InputError(where + " has velocity=" + std::to_string(lim.velocity) +
+                       " effort=" + std::to_string(lim.effort) + " in <limit> (expected both > 0)");
+    }
+    if (uj.dynamics) {
+      j.damping = uj.dynamics->damping;
+      j.friction = uj.dynamics->friction;
+    }
+  }
+  return j;
+}
+
 }  // namespace
 
 RobotModel RobotModel::from_urdf_file(const std::filesystem::path& path) {
@@ -99,20 +190,7 @@ RobotModel RobotModel::from_urdf_file(const std::filesystem::path& path) {
 
 RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::string& source,
                                         const std::filesystem::path& base_dir) {
-  urdf::ModelInterfaceSharedPtr urdf_model;
-  {
-    // console_bridge's handler is process-wide: serialise parses that capture it
-    static std::mutex mutex;
-    const std::lock_guard lock(mutex);
-    CaptureHandler capture;
-    console_bridge::useOutputHandler(&capture);
-    urdf_model = urdf::parseURDF(xml);
-    console_bridge::restorePreviousOutputHandler();
-    if (!urdf_model) {
-      throw InputError("URDF '" + source + "' is malformed: " +
-                       (capture.messages.empty() ? std::string("urdfdom rejected it") : capture.messages));
-    }
-  }
+  const urdf::ModelInterfaceSharedPtr urdf_model = parse_urdf(xml, source);
 
   RobotModel model;
   model.name_ = urdf_model->getName();
@@ -123,76 +201,13 @@ RobotModel RobotModel::from_urdf_string(const std::string& xml, const std::strin
                       auto&& self) -> void {
     const LinkIndex li{static_cast<int>(model.links_.size())};
     link_index[ul->name] = li;
-    Link link;
-    link.name = ul->name;
+    Link link = link_from_urdf(*ul, source, base_dir);
     link.parent_joint = parent_joint;
-    if (ul->inertial) {
-      const auto& in = *ul->inertial;
-      const Pose X_LI = to_pose(in.origin);
-      if (!finite(in.mass) || in.mass < 0) {
-        throw InputError("URDF '" + source + "': link '" + ul->name + "' has a negative or non-finite mass");
-      }
-      link.inertial.mass = in.mass;
-      link.inertial.com = X_LI.translation();
-      link.inertial.inertia = X_LI.linear() * inertia_matrix(in) * X_LI.linear().transpose();
-    }
-    for (const auto& c : ul->collision_array) {
-      auto shapes = to_shapes(c->geometry, to_pose(c->origin), Rgba{}, source, base_dir,
-                              "collision of link '" + ul->name + "'");
-      link.collision.insert(link.collision.end(), shapes.begin(), shapes.end());
-    }
-    for (const auto& v : ul->visual_array) {
-      Rgba color;  // urdfdom resolves named materials into v->material
-      if (v->material) {
-        color = Rgba{v->material->color.r, v->material->color.g, v->material->color.b, v->material->color.a};
-      }
-      auto shapes = to_shapes(v->geometry, to_pose(v->origin), color, source, base_dir,
-                              "visual of link '" + ul->name + "'");
-      link.visual.insert(link.visual.end(), shapes.begin(), shapes.end());
-    }
     model.links_.push_back(std::move(link));
 
     for (const auto& uj : ul->child_joints) {
       const JointIndex ji{static_cast<int>(model.joints_.size())};
-      Joint j;
-      j.name = uj->name;
-      j.parent = li;
-      j.X_PJ = to_pose(uj->parent_to_joint_origin_transform);
-      const std::string where = "URDF '" + source + "': joint '" + uj->name + "'";
-      switch (uj->type) {
-        case urdf::Joint::FIXED:
-          j.type = JointType::kFixed;
-          break;
-        case urdf::Joint::REVOLUTE:
-          j.type = JointType::kRevolute;
-          break;
-        case urdf::Joint::PRISMATIC:
-          j.type = JointType::kPrismatic;
-          break;
-        default:
-          throw InputError(where + " has an unsupported type (expected revolute, prismatic or fixed)");
-      }
-      if (j.type != JointType::kFixed) {
-        const Vec3 axis(uj->axis.x, uj->axis.y, uj->axis.z);
-        if (!(axis.norm() > 1e-9)) throw InputError(where + " has a zero axis");
-        j.axis = axis.normalized();
-        if (!uj->limits)
-          throw InputError(where + " has no <limit> (lower, upper, velocity and effort are needed)");
-        const auto& lim = *uj->limits;
-        j.limits = JointLimits{lim.lower, lim.upper, lim.velocity, lim.effort};
-        if (!(finite(lim.lower) && finite(lim.upper) && lim.lower < lim.upper)) {
-          throw InputError(where + " has limits lower=" + std::to_string(lim.lower) +
-                           " upper=" + std::to_string(lim.upper) + " (expected finite lower < upper)");
-        }
-        if (!(lim.velocity > 0 && lim.effort > 0)) {
-          throw InputError(where + " has velocity=" + std::to_string(lim.velocity) +
-                           " effort=" + std::to_string(lim.effort) + " in <limit> (expected both > 0)");
-        }
-        if (uj->dynamics) {
-          j.damping = uj->dynamics->damping;
-          j.friction = uj->dynamics->friction;
-        }
-      }
+      const Joint j = joint_from_urdf(*uj, li, source);
       model.joints_.push_back(j);
       model.links_[static_cast<size_t>(li.value)].child_joints.push_back(ji);
       const auto child = urdf_model->getLink(uj->child_link_name);

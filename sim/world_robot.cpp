@@ -37,36 +37,26 @@ MassProperties group_mass(const Group& g) {
   return principal_mass_properties(g.mass, com, I);
 }
 
-}  // namespace
-
-VecX panda_ready_pose() {
-  VecX q(7);
-  q << 0, -kPi / 4, 0, -3 * kPi / 4, 0, kPi / 2, kPi / 4;
-  return q;
-}
-
-std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel> model,
-                                                const RobotConfig& config, const PhysicsConfig& physics,
-                                                ShapeStore& shapes) {
-  auto robot = std::make_unique<World::Impl::Robot>();
-  robot->model = model;
-  robot->config = config;
-  robot->tcp_link = model->find_link(config.tcp_link);
-  robot->hand_link = model->find_link(config.hand_link);
-  robot->tcp_chain = std::make_unique<Chain>(*model, robot->tcp_link);
-  const auto& links = model->links();
-  const auto& joints = model->joints();
-
-  // group every link; links are in depth-first order, so parents come first
-  std::vector<Group> groups;
-  std::vector<int> group_of(links.size(), -1);
-  std::vector<Pose> X_G_link(links.size(), Pose::Identity());
+// The model's links in rigid groups: links are in depth-first order, so parents come first
+struct Grouping {
+  std::vector<Group> groups;   // groups[0] is the base; multibody link = group index - 1
+  std::vector<int> group_of;   // per model link
+  std::vector<Pose> X_G_link;  // per model link: its frame in its group's frame
+};
+Grouping group_links(const RobotModel& model) {
+  const auto& links = model.links();
+  Grouping r;
+  std::vector<Group>& groups = r.groups;
+  std::vector<int>& group_of = r.group_of;
+  std::vector<Pose>& X_G_link = r.X_G_link;
+  group_of.assign(links.size(), -1);
+  X_G_link.assign(links.size(), Pose::Identity());
   Group base;
-  base.root = model->root();
+  base.root = model.root();
   groups.push_back(base);  // groups[0] is the base; multibody link = group index - 1
   group_of[0] = 0;
   for (size_t l = 1; l < links.size(); ++l) {
-    const Joint& j = model->joint(*links[l].parent_joint);
+    const Joint& j = model.joint(*links[l].parent_joint);
     const int pg = group_of[static_cast<size_t>(j.parent.value)];
     const Pose X_Gp_J = X_G_link[static_cast<size_t>(j.parent.value)] * j.X_PJ;
     if (j.type == JointType::kFixed) {
@@ -95,6 +85,12 @@ std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel
       g.collision.push_back(ShapeInstance{s.shape, X * s.X_PS, s.color});
   }
 
+  return r;
+}
+
+// the multibody of the groups: the base fixed at X_WB, one link per movable joint
+MbDesc multibody_desc(const RobotModel& model, const std::vector<Group>& groups, const RobotConfig& config) {
+  const auto& links = model.links();
   MbDesc desc;
   desc.fixed_base = true;
   desc.X_WL = config.X_WB;
@@ -103,9 +99,9 @@ std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel
   desc.base_friction = config.link_friction;
   for (size_t gi = 1; gi < groups.size(); ++gi) {
     const Group& g = groups[gi];
-    const Joint& j = model->joint(g.joint);
+    const Joint& j = model.joint(g.joint);
     if (g.mass <= 0) {
-      throw InputError("URDF '" + model->source() + "': link '" +
+      throw InputError("URDF '" + model.source() + "': link '" +
                        links[static_cast<size_t>(g.root.value)].name + "' is moved by joint '" + j.name +
                        "' but has no mass (Bullet needs mass on moving links)");
     }
@@ -128,8 +124,92 @@ std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel
     ld.surface_friction = finger ? config.finger_friction : config.link_friction;
     desc.links.push_back(ld);
   }
-  robot->data = build_multibody(desc, shapes);
-  btMultiBody* mb = robot->data.mb.get();
+  return desc;
+}
+
+// arm servos on the TCP chain's joints
+void add_arm_motors(World::Impl::Robot& robot, const std::vector<int>& group_of, double dt) {
+  const RobotModel& model = *robot.model;
+  btMultiBody* mb = robot.data.mb.get();
+  for (const ChainJoint& cj : robot.tcp_chain->joints()) {
+    const Joint& j = model.joint(cj.joint);
+    const int mb_link = group_of[static_cast<size_t>(j.child.value)] - 1;
+    robot.arm_links.push_back(mb_link);
+    auto motor = std::make_unique<btMultiBodyJointMotor>(mb, mb_link, 0.0F, btScalar(j.limits.effort * dt));
+    motor->setRhsClamp(btScalar(j.limits.velocity));
+    robot.arm_motors.push_back(motor.get());
+    robot.data.constraints.push_back(std::move(motor));
+  }
+}
+
+// The gripper: the prismatic joints off the TCP chain, the mimic one second: force-bounded servos,
+// soft pad contacts, and a gear constraint that mirrors them
+void add_gripper(World::Impl::Robot& robot, const std::vector<int>& group_of, const RobotConfig& config,
+                 double dt) {
+  const RobotModel& model = *robot.model;
+  const auto& joints = model.joints();
+  btMultiBody* mb = robot.data.mb.get();
+  std::vector<JointIndex> fingers;
+  for (size_t ji = 0; ji < joints.size(); ++ji) {
+    const Joint& j = joints[ji];
+    if (j.type != JointType::kPrismatic) continue;
+    bool on_chain = false;
+    for (const ChainJoint& cj : robot.tcp_chain->joints()) on_chain |= cj.joint.value == static_cast<int>(ji);
+    if (!on_chain) fingers.push_back(JointIndex{static_cast<int>(ji)});
+  }
+  if (fingers.size() != 2) {
+    throw InputError("URDF '" + model.source() + "': expected 2 prismatic finger joints off the arm, found " +
+                     std::to_string(fingers.size()));
+  }
+  if (model.joint(fingers[0]).mimic) std::swap(fingers[0], fingers[1]);
+  robot.finger_max_q = model.joint(fingers[0]).limits.upper;
+  for (int f = 0; f < 2; ++f) {
+    const Joint& j = model.joint(fingers[static_cast<size_t>(f)]);
+    const int mb_link = group_of[static_cast<size_t>(j.child.value)] - 1;
+    robot.finger_links[f] = mb_link;
+    // soft pad contacts: a rigid squeeze between light links makes the solver creep or eject
+    robot.data.colliders[static_cast<size_t>(mb_link + 1)]->setContactStiffnessAndDamping(
+        btScalar(config.finger_contact_stiffness), btScalar(config.finger_contact_damping));
+    const double force = std::min(config.grasp_force_n, j.limits.effort);
+    auto motor = std::make_unique<btMultiBodyJointMotor>(mb, mb_link, 0.0F, btScalar(force * dt));
+    motor->setRhsClamp(btScalar(j.limits.velocity));
+    robot.finger_motors[f] = motor.get();
+    robot.data.constraints.push_back(std::move(motor));
+  }
+  const Joint& f2 = model.joint(fingers[1]);
+  const double multiplier = f2.mimic ? f2.mimic->multiplier : 1.0;
+  auto gear = std::make_unique<btMultiBodyGearConstraint>(
+      mb, robot.finger_links[0], mb, robot.finger_links[1], btVector3(0, 0, 0), btVector3(0, 0, 0),
+      btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
+  gear->setGearRatio(btScalar(-multiplier));
+  gear->setErp(1.0F);  // full position correction: anything less lets the fingers drift apart
+  gear->setMaxAppliedImpulse(btScalar(200.0 * dt));
+  robot.data.constraints.push_back(std::move(gear));
+}
+
+}  // namespace
+
+VecX panda_ready_pose() {
+  VecX q(7);
+  q << 0, -kPi / 4, 0, -3 * kPi / 4, 0, kPi / 2, kPi / 4;
+  return q;
+}
+
+std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel> model,
+                                                const RobotConfig& config, const PhysicsConfig& physics,
+                                                ShapeStore& shapes) {
+  auto robot = std::make_unique<World::Impl::Robot>();
+  robot->model = model;
+  robot->config = config;
+  robot->tcp_link = model->find_link(config.tcp_link);
+  robot->hand_link = model->find_link(config.hand_link);
+  robot->tcp_chain = std::make_unique<Chain>(*model, robot->tcp_link);
+  const auto& links = model->links();
+
+  const Grouping grouped = group_links(*model);
+  const std::vector<int>& group_of = grouped.group_of;
+  const std::vector<Pose>& X_G_link = grouped.X_G_link;
+  robot->data = build_multibody(multibody_desc(*model, grouped.groups, config), shapes);
 
   // where each model link sits in its group's collider
   robot->links.resize(links.size());
@@ -139,56 +219,8 @@ std::unique_ptr<World::Impl::Robot> build_robot(std::shared_ptr<const RobotModel
     robot->links[l].X_CL = robot->data.X_CL[static_cast<size_t>(mb_link + 1)] * X_G_link[l];
   }
 
-  // arm servos on the TCP chain's joints
-  const double dt = physics.time_step_s;
-  for (const ChainJoint& cj : robot->tcp_chain->joints()) {
-    const Joint& j = model->joint(cj.joint);
-    const int mb_link = group_of[static_cast<size_t>(j.child.value)] - 1;
-    robot->arm_links.push_back(mb_link);
-    auto motor = std::make_unique<btMultiBodyJointMotor>(mb, mb_link, 0.0F, btScalar(j.limits.effort * dt));
-    motor->setRhsClamp(btScalar(j.limits.velocity));
-    robot->arm_motors.push_back(motor.get());
-    robot->data.constraints.push_back(std::move(motor));
-  }
-  // the gripper: the prismatic joints off the TCP chain, the mimic one second
-  std::vector<JointIndex> fingers;
-  for (size_t ji = 0; ji < joints.size(); ++ji) {
-    const Joint& j = joints[ji];
-    if (j.type != JointType::kPrismatic) continue;
-    bool on_chain = false;
-    for (const ChainJoint& cj : robot->tcp_chain->joints())
-      on_chain |= cj.joint.value == static_cast<int>(ji);
-    if (!on_chain) fingers.push_back(JointIndex{static_cast<int>(ji)});
-  }
-  if (fingers.size() != 2) {
-    throw InputError("URDF '" + model->source() +
-                     "': expected 2 prismatic finger joints off the arm, found " +
-                     std::to_string(fingers.size()));
-  }
-  if (model->joint(fingers[0]).mimic) std::swap(fingers[0], fingers[1]);
-  robot->finger_max_q = model->joint(fingers[0]).limits.upper;
-  for (int f = 0; f < 2; ++f) {
-    const Joint& j = model->joint(fingers[static_cast<size_t>(f)]);
-    const int mb_link = group_of[static_cast<size_t>(j.child.value)] - 1;
-    robot->finger_links[f] = mb_link;
-    // soft pad contacts: a rigid squeeze between light links makes the solver creep or eject
-    robot->data.colliders[static_cast<size_t>(mb_link + 1)]->setContactStiffnessAndDamping(
-        btScalar(config.finger_contact_stiffness), btScalar(config.finger_contact_damping));
-    const double force = std::min(config.grasp_force_n, j.limits.effort);
-    auto motor = std::make_unique<btMultiBodyJointMotor>(mb, mb_link, 0.0F, btScalar(force * dt));
-    motor->setRhsClamp(btScalar(j.limits.velocity));
-    robot->finger_motors[f] = motor.get();
-    robot->data.constraints.push_back(std::move(motor));
-  }
-  const Joint& f2 = model->joint(fingers[1]);
-  const double multiplier = f2.mimic ? f2.mimic->multiplier : 1.0;
-  auto gear = std::make_unique<btMultiBodyGearConstraint>(
-      mb, robot->finger_links[0], mb, robot->finger_links[1], btVector3(0, 0, 0), btVector3(0, 0, 0),
-      btMatrix3x3::getIdentity(), btMatrix3x3::getIdentity());
-  gear->setGearRatio(btScalar(-multiplier));
-  gear->setErp(1.0F);  // full position correction: anything less lets the fingers drift apart
-  gear->setMaxAppliedImpulse(btScalar(200.0 * dt));
-  robot->data.constraints.push_back(std::move(gear));
+  add_arm_motors(*robot, group_of, physics.time_step_s);
+  add_gripper(*robot, group_of, config, physics.time_step_s);
 
   robot->q_ref = config.start_q.size() == robot->tcp_chain->dof() ? config.start_q : panda_ready_pose();
   if (robot->q_ref.size() != robot->tcp_chain->dof()) {

@@ -123,11 +123,17 @@ struct PlaceCupsScene : TaskScene {
   int count = 1;  // N
 };
 
-// the distance from point p to the segment a-b (in the plane)
-double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
-  const Vec3 ab = b - a;
-  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (a + t * ab - p).norm();
+// Of the spokes' hanging places `spots`, the nearest in the plane to a mug at c that is not taken
+// yet, now taken: where the next mug goes (the arm does not reach round the tree)
+int take_nearest_spoke(const std::array<Vec3, 3>& spots, const Vec3& c, std::array<bool, 3>& taken) {
+  int k = -1;
+  double nearest = 1e9;
+  for (int j = 0; j < 3; ++j) {
+    const double d = (spots[static_cast<size_t>(j)] - c).head<2>().norm();
+    if (!taken[static_cast<size_t>(j)] && d < nearest) nearest = d, k = j;
+  }
+  taken[static_cast<size_t>(k)] = true;
+  return k;
 }
 
 class PlaceCups : public Task {
@@ -219,85 +225,14 @@ class PlaceCups : public Task {
     const PlaceCupsParams& p = params_;
     std::vector<Waypoint> out;
     std::array<bool, 3> taken = {false, false, false};
+    std::array<Vec3, 3> spots;
+    for (int j = 0; j < 3; ++j)
+      spots[static_cast<size_t>(j)] = spoke_pose(world, s.tree, j) * Vec3(p.hang_at, 0, 0);
     for (int i = 0; i < s.count; ++i) {
-      const sim::BodyId mug = s.mugs[static_cast<size_t>(i)], tree = s.tree;
-      // mug i goes to the free spoke whose hanging place is nearest to it (the arm does not reach
-      // round the tree)
-      int k = -1;
-      double nearest = 1e9;
-      for (int j = 0; j < 3; ++j) {
-        const double d =
-            (Vec3(spoke_pose(world, tree, j) * Vec3(p.hang_at, 0, 0)) - world.body_pose(mug).translation())
-                .head<2>()
-                .norm();
-        if (!taken[static_cast<size_t>(j)] && d < nearest) nearest = d, k = j;
-      }
-      taken[static_cast<size_t>(k)] = true;
-      const std::string n = " mug " + std::to_string(i + 1);
-      auto at_grasp = [this, mug, tree, k](double dz) {
-        return [this, mug, tree, k, dz](const sim::World& w) { return grasp_pose(w, mug, tree, k, dz); };
-      };
-      // the TCP `dz` over where it is now, the hand as it is (not held, the placement check at
-      // reset: over the grasp)
-      auto lift = [this, mug, tree, k](double dz) {
-        return [this, mug, tree, k, dz](const sim::World& w) {
-          if (!w.is_attached(w.body_part(mug))) return grasp_pose(w, mug, tree, k, dz);
-          Pose X_WT = w.tcp_pose();
-          X_WT.translation().z() += dz;
-          return X_WT;
-        };
-      };
-      // the TCP that puts the held mug upright, its handle's hole on spoke k's axis `along` from the
-      // trunk, the spoke's top `hang_gap` under the top arm, the mug on the counter-clockwise side of
-      // the spoke (its x axis along -y of the spoke's frame). Not held: the mug as the grasp would hold it
-      auto on_spoke = [this, mug, tree, k](double along) {
-        return [this, mug, tree, k, along](const sim::World& w) {
-          const Pose X_WM = w.body_pose(mug);
-          const Pose X_MT = w.is_attached(w.body_part(mug))
-                                ? Pose(X_WM.inverse() * w.tcp_pose())
-                                : Pose(X_WM.inverse() * grasp_pose(w, mug, tree, k, 0.0));
-          return Pose(hung_pose(w, tree, k, along) * X_MT);
-        };
-      };
-      // the TCP backed out `dist` along its pointing axis from where it is (the fingers leave the
-      // hanging mug's rim along their length) and `back_up` up. With the mug still on the table (the
-      // placement check at reset): from the TCP that would hang it
-      auto back_out = [this, mug, tree, on_spoke](double dist) {
-        return [this, mug, tree, on_spoke, dist](const sim::World& w) {
-          const bool on_table =
-              w.body_pose(mug).translation().z() < w.body_pose(tree).translation().z() + params_.table_clear;
-          const Pose X_WT = on_table ? on_spoke(params_.hang_at)(w) : w.tcp_pose();
-          Pose X = X_WT * sim::make_pose(Vec3(0, 0, -dist));
-          X.translation().z() += params_.back_up;
-          return X;
-        };
-      };
-      // "above" and "line up": straight where the line is free (no corners to stop at), else planned
-      out.push_back({"above" + n, Pose::Identity(), true, false, true, at_grasp(p.approach)});
-      out.push_back({"grasp" + n, Pose::Identity(), false, true, true, at_grasp(0.0)});
-      out.push_back({"lift" + n, Pose::Identity(), false, true, true, lift(p.lift)});
-      out.push_back({"line" + n + " up with spoke " + std::to_string(k + 1), Pose::Identity(), false, false,
-                     true, on_spoke(p.align_at)});
-      out.push_back({"slide" + n + " onto spoke " + std::to_string(k + 1) + " and release", Pose::Identity(),
-                     true, true, true, on_spoke(p.hang_at)});
-      out.push_back({"back out of" + n, Pose::Identity(), true, true, true, back_out(p.back_out)});
-      // before the next mug: the hand turned to point down (the arm, folded at the release, unfolds)
-      // and up, so that the way down to the next grasp starts from a clean pose
-      if (i + 1 < s.count) {
-        auto retreat = [this, mug, tree, back_out](const sim::World& w) {
-          const bool on_table =
-              w.body_pose(mug).translation().z() < w.body_pose(tree).translation().z() + params_.table_clear;
-          Pose X = on_table ? back_out(params_.back_out)(w) : w.tcp_pose();
-          // the hand turned about the TCP to point straight down: the wrist (behind the TCP, towards
-          // the robot's base) swings out over it, unfolding the arm (the elbow, folded to reach the
-          // spoke, comes away from the arm's base)
-          const sim::Quat turn = sim::Quat::FromTwoVectors(X.linear().col(2), -Vec3::UnitZ());
-          X.linear() = (turn.toRotationMatrix() * X.linear()).eval();
-          X.translation().z() += params_.retreat_up;
-          return X;
-        };
-        out.push_back({"retreat from" + n, Pose::Identity(), true, true, true, retreat});
-      }
+      const sim::BodyId mug = s.mugs[static_cast<size_t>(i)];
+      // mug i goes to the free spoke whose hanging place is nearest to it
+      const int k = take_nearest_spoke(spots, world.body_pose(mug).translation(), taken);
+      for (Waypoint& w : mug_waypoints(s, i, k)) out.push_back(std::move(w));
     }
     return out;
   }
@@ -322,6 +257,80 @@ class PlaceCups : public Task {
   }
 
  private:
+  // mug i's waypoints, to spoke k: above it, grasp, lift, line up, slide on and release, back out, and
+  // a retreat before the next mug
+  std::vector<Waypoint> mug_waypoints(const PlaceCupsScene& s, int i, int k) const {
+    const PlaceCupsParams& p = params_;
+    const sim::BodyId mug = s.mugs[static_cast<size_t>(i)], tree = s.tree;
+    std::vector<Waypoint> out;
+    const std::string n = " mug " + std::to_string(i + 1);
+    auto at_grasp = [this, mug, tree, k](double dz) {
+      return [this, mug, tree, k, dz](const sim::World& w) { return grasp_pose(w, mug, tree, k, dz); };
+    };
+    // the TCP `dz` over where it is now, the hand as it is (not held, the placement check at
+    // reset: over the grasp)
+    auto lift = [this, mug, tree, k](double dz) {
+      return [this, mug, tree, k, dz](const sim::World& w) {
+        if (!w.is_attached(w.body_part(mug))) return grasp_pose(w, mug, tree, k, dz);
+        Pose X_WT = w.tcp_pose();
+        X_WT.translation().z() += dz;
+        return X_WT;
+      };
+    };
+    // the TCP that puts the held mug upright, its handle's hole on spoke k's axis `along` from the
+    // trunk, the spoke's top `hang_gap` under the top arm, the mug on the counter-clockwise side of
+    // the spoke (its x axis along -y of the spoke's frame). Not held: the mug as the grasp would hold it
+    auto on_spoke = [this, mug, tree, k](double along) {
+      return [this, mug, tree, k, along](const sim::World& w) {
+        const Pose X_WM = w.body_pose(mug);
+        const Pose X_MT = w.is_attached(w.body_part(mug))
+                              ? Pose(X_WM.inverse() * w.tcp_pose())
+                              : Pose(X_WM.inverse() * grasp_pose(w, mug, tree, k, 0.0));
+        return Pose(hung_pose(w, tree, k, along) * X_MT);
+      };
+    };
+    // the TCP backed out `dist` along its pointing axis from where it is (the fingers leave the
+    // hanging mug's rim along their length) and `back_up` up. With the mug still on the table (the
+    // placement check at reset): from the TCP that would hang it
+    auto back_out = [this, mug, tree, on_spoke](double dist) {
+      return [this, mug, tree, on_spoke, dist](const sim::World& w) {
+        const bool on_table =
+            w.body_pose(mug).translation().z() < w.body_pose(tree).translation().z() + params_.table_clear;
+        const Pose X_WT = on_table ? on_spoke(params_.hang_at)(w) : w.tcp_pose();
+        Pose X = X_WT * sim::make_pose(Vec3(0, 0, -dist));
+        X.translation().z() += params_.back_up;
+        return X;
+      };
+    };
+    // "above" and "line up": straight where the line is free (no corners to stop at), else planned
+    out.push_back({"above" + n, Pose::Identity(), true, false, true, at_grasp(p.approach)});
+    out.push_back({"grasp" + n, Pose::Identity(), false, true, true, at_grasp(0.0)});
+    out.push_back({"lift" + n, Pose::Identity(), false, true, true, lift(p.lift)});
+    out.push_back({"line" + n + " up with spoke " + std::to_string(k + 1), Pose::Identity(), false, false,
+                   true, on_spoke(p.align_at)});
+    out.push_back({"slide" + n + " onto spoke " + std::to_string(k + 1) + " and release", Pose::Identity(),
+                   true, true, true, on_spoke(p.hang_at)});
+    out.push_back({"back out of" + n, Pose::Identity(), true, true, true, back_out(p.back_out)});
+    // before the next mug: the hand turned to point down (the arm, folded at the release, unfolds)
+    // and up, so that the way down to the next grasp starts from a clean pose
+    if (i + 1 < s.count) {
+      auto retreat = [this, mug, tree, back_out](const sim::World& w) {
+        const bool on_table =
+            w.body_pose(mug).translation().z() < w.body_pose(tree).translation().z() + params_.table_clear;
+        Pose X = on_table ? back_out(params_.back_out)(w) : w.tcp_pose();
+        // the hand turned about the TCP to point straight down: the wrist (behind the TCP, towards
+        // the robot's base) swings out over it, unfolding the arm (the elbow, folded to reach the
+        // spoke, comes away from the arm's base)
+        const sim::Quat turn = sim::Quat::FromTwoVectors(X.linear().col(2), -Vec3::UnitZ());
+        X.linear() = (turn.toRotationMatrix() * X.linear()).eval();
+        X.translation().z() += params_.retreat_up;
+        return X;
+      };
+      out.push_back({"retreat from" + n, Pose::Identity(), true, true, true, retreat});
+    }
+    return out;
+  }
+
   // spoke k's frame S in the tree's frame: at the trunk's axis at the spoke's height, x along the spoke
   Pose spoke_frame(int k) const {
     const PlaceCupsParams& p = params_;
@@ -367,18 +376,6 @@ class PlaceCups : public Task {
     return b;
   }
 
-  Vec3 mug_com() const {
-    double volume = 0;
-    Vec3 moment = Vec3::Zero();
-    for (const sim::ShapeInstance& sh : mug_spec(0).shapes) {
-      const auto [lo, hi] = sim::shape_bounds(sh);  // each shape is symmetric about its bounds' centre
-      const double v = sim::shape_volume(sh.shape);
-      volume += v;
-      moment += v * (lo + hi) / 2;
-    }
-    return moment / volume;
-  }
-
   // Is a sampled layout (in F) clean to grasp from? The outer finger of each grasp clear of the other
   // mugs, the hand over each grasp clear of the trunk, each grasp within reach of F
   bool layout_ok(const std::vector<Placement>& placed, const Vec3& robot_F, int count) const {
@@ -388,6 +385,9 @@ class PlaceCups : public Task {
     // the hanging places of the first `count` mugs, in turn, each to the free spoke nearest to it (as
     // the waypoints choose); a later grasp is clear of the places taken before it
     std::array<bool, 3> taken = {false, false, false};
+    std::array<Vec3, 3> spoke_spots;
+    for (int j = 0; j < 3; ++j)
+      spoke_spots[static_cast<size_t>(j)] = p.tree_at + Vec3(spoke_frame(j).linear() * Vec3(p.hang_at, 0, 0));
     std::vector<Vec3> spots;
     for (size_t i = 0; i < placed.size() && static_cast<int>(i) < count; ++i) {
       const Vec3 c = placed[i].position;
@@ -396,15 +396,7 @@ class PlaceCups : public Task {
       for (const Vec3& spot : spots) {
         if ((tcp - spot).head<2>().norm() < p.hung_clear) return false;
       }
-      int k = -1;
-      double nearest = 1e9;
-      for (int j = 0; j < 3; ++j) {
-        const Vec3 spot = p.tree_at + Vec3(spoke_frame(j).linear() * Vec3(p.hang_at, 0, 0));
-        const double d = (spot - c).head<2>().norm();
-        if (!taken[static_cast<size_t>(j)] && d < nearest) nearest = d, k = j;
-      }
-      taken[static_cast<size_t>(k)] = true;
-      spots.push_back(p.tree_at + Vec3(spoke_frame(k).linear() * Vec3(p.hang_at, 0, 0)));
+      spots.push_back(spoke_spots[static_cast<size_t>(take_nearest_spoke(spoke_spots, c, taken))]);
     }
     for (size_t i = 0; i < placed.size(); ++i) {
       const Vec3 c = placed[i].position;
@@ -491,21 +483,11 @@ class PlaceCups : public Task {
 
   // is the mug's lowest point (of its shapes' bounds) `table_clear` over the table (the tree's foot)?
   bool clear_of_table(const sim::World& w, sim::BodyId tree, sim::BodyId mug) const {
-    const sim::PartId part = w.body_part(mug);
-    const Pose X_WP = w.part_pose(part);
-    double lowest = 1e9;
-    for (const sim::ShapeInstance& sh : w.part(part).shapes) {
-      const auto [lo, hi] = sim::shape_bounds(sh);
-      for (int c = 0; c < 8; ++c) {
-        const Vec3 corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
-        lowest = std::min(lowest, (X_WP * corner).z());
-      }
-    }
-    return lowest > w.body_pose(tree).translation().z() + params_.table_clear;
+    return lowest_point(w, w.body_part(mug)) > w.body_pose(tree).translation().z() + params_.table_clear;
   }
 
   PlaceCupsParams params_;
-  Vec3 mug_com_ = mug_com();  // the mug's centre of mass in its frame (its shapes of uniform density)
+  Vec3 mug_com_ = centre_of_mass(mug_spec(0));  // the mug's, in its frame
 };
 
 }  // namespace

@@ -37,15 +37,12 @@ namespace tudp::tasks {
 namespace {
 
 using geom2::circle_outside;
-using geom2::clip;
-using geom2::cross2;
 using geom2::hull;
 using geom2::offset;
 using geom2::Poly;
-using geom2::prism_mesh;
+using geom2::prism_piece;
 using geom2::rect_distance;
 using geom2::regular;
-using geom2::signed_area;
 using geom2::transformed;
 using geom2::Vec2;
 
@@ -122,12 +119,6 @@ struct ShapeSorterScene : TaskScene {
   sim::BodyId sorter;
 };
 
-sim::ShapeInstance piece(const Poly& poly, double z0, double z1, const sim::Rgba& color,
-                         const std::string& src) {
-  return sim::ShapeInstance{sim::Mesh{prism_mesh(poly, z0, z1, src), sim::MeshCollision::kConvexHull},
-                            Pose::Identity(), color};
-}
-
 // A grasp of a shape: the TCP over `centre` (in the shape frame), the fingers closing along the
 // direction of angle `angle` (in the shape frame)
 struct GraspOption {
@@ -144,24 +135,9 @@ class PlaceShapeInShapeSorter : public Task {
     outline_[kCube] = {{-hs, -hs}, {hs, -hs}, {hs, hs}, {-hs, hs}};
     outline_[kCylinder] = circle_outside(p.cylinder_r, p.circle_sides);
     outline_[kPrism] = regular(3, p.prism_side / std::sqrt(3.0), kPi / 2);
-    for (int k = 0; k < 5; ++k) {
-      const double a = kPi / 2 + 2 * kPi * k / 5;
-      outline_[kStar].push_back(p.star_outer * Vec2(std::cos(a), std::sin(a)));
-      outline_[kStar].push_back(p.star_inner * Vec2(std::cos(a + kPi / 5), std::sin(a + kPi / 5)));
-    }
-    // the moon: the outer arc from horn to horn through -x, then the bite's arc back
-    const double hx = (p.moon_r * p.moon_r - p.bite_r * p.bite_r + p.bite_x * p.bite_x) / (2 * p.bite_x);
-    const double hy = std::sqrt(p.moon_r * p.moon_r - hx * hx);
-    const double a_out = std::atan2(hy, hx), a_in = std::atan2(hy, hx - p.bite_x);
-    const int n = moon_segments_;
-    for (int k = 0; k <= n; ++k) {
-      const double a = a_out + (2 * kPi - 2 * a_out) * k / n;
-      moon_outer_.push_back(p.moon_r * Vec2(std::cos(a), std::sin(a)));
-      const double b = a_in + (2 * kPi - 2 * a_in) * k / n;  // from the upper horn round through -x
-      moon_inner_.push_back(Vec2(p.bite_x, 0) + p.bite_r * Vec2(std::cos(b), std::sin(b)));
-    }
-    outline_[kMoon] = moon_outer_;
-    for (int k = n - 1; k >= 1; --k) outline_[kMoon].push_back(moon_inner_[static_cast<size_t>(k)]);
+    outline_[kStar] = geom2::star(5, p.star_outer, p.star_inner, kPi / 2);
+    moon_ = geom2::crescent(p.moon_r, p.bite_x, p.bite_r, moon_segments_);
+    outline_[kMoon] = moon_.outline();
     for (int s = 0; s < kShapes; ++s) {
       double r = 0;
       for (const Vec2& v : outline_[s]) r = std::max(r, v.norm());
@@ -169,7 +145,7 @@ class PlaceShapeInShapeSorter : public Task {
     }
     // the grasp directions (in the shape frame) and their centres
     auto add = [this](int s, double angle, const Vec2& through) {
-      grasps_[s].push_back({grasp_centre(outline_[s], angle, through), angle});
+      grasps_[s].push_back({geom2::extent_midpoint(outline_[s], angle, through, params_.pad_half_w), angle});
     };
     add(kCube, 0, Vec2::Zero());
     add(kCube, kPi / 2, Vec2::Zero());
@@ -197,105 +173,9 @@ class PlaceShapeInShapeSorter : public Task {
   SpawnSpec spawn() const override { return params_.spawn; }
 
   std::unique_ptr<TaskScene> build(sim::World& world) const override {
-    const ShapeSorterParams& p = params_;
     auto s = std::make_unique<ShapeSorterScene>();
-    const double h2 = p.height / 2;
-    for (int k = 0; k < kShapes; ++k) {
-      sim::BodySpec b;
-      b.name = std::string("shape_") + (k == kPrism ? "triangular_prism" : kShapeNames[k]);
-      const sim::Rgba c = p.shape_colors[static_cast<size_t>(k)];
-      const std::string src = "place_shape_in_shape_sorter: " + b.name;
-      switch (k) {
-        case kCube:
-          b.shapes = {box(Vec3(p.cube_side / 2, p.cube_side / 2, h2), Vec3::Zero(), c)};
-          break;
-        case kCylinder:
-          b.shapes = {cylinder(p.cylinder_r, p.height, Pose::Identity(), c)};
-          break;
-        case kPrism:
-          b.shapes = {piece(outline_[kPrism], -h2, h2, c, src)};
-          break;
-        case kStar:  // five kites: the centre, a notch, a tip, the next notch
-          for (int t = 0; t < 5; ++t) {
-            const Poly& o = outline_[kStar];
-            b.shapes.push_back(
-                piece(hull({Vec2::Zero(), o[(2 * t + 9) % 10], o[2 * t], o[2 * t + 1]}), -h2, h2, c, src));
-          }
-          break;
-        case kMoon:  // slices between the outer arc and the bite's arc
-          for (int t = 0; t < moon_segments_; ++t) {
-            const auto i = static_cast<size_t>(t);
-            b.shapes.push_back(
-                piece(hull({moon_outer_[i], moon_outer_[i + 1], moon_inner_[i + 1], moon_inner_[i]}), -h2, h2,
-                      c, src));
-          }
-          break;
-        default:
-          break;
-      }
-      b.mass_kg = p.shape_mass;
-      b.friction = p.shape_friction;
-      b.graspable = true;
-      b.X_W = sim::make_pose(Vec3(0.1 * k, 0.5, 0.2));  // parked under the table until an episode places it
-      s->shapes[static_cast<size_t>(k)] = world.add_body(b);
-    }
-
-    sim::BodySpec sorter;
-    sorter.name = "shape_sorter";
-    sorter.friction = p.box_friction;
-    const double wall_h = p.box_height - p.plate_thickness - p.floor_thickness;
-    const double wz = p.floor_thickness + wall_h / 2;
-    sorter.shapes = {
-        box(Vec3(p.box_half_x, p.box_half_y, p.floor_thickness / 2), Vec3(0, 0, p.floor_thickness / 2),
-            p.wall_color),
-        box(Vec3(p.box_half_x, p.wall / 2, wall_h / 2), Vec3(0, p.box_half_y - p.wall / 2, wz), p.wall_color),
-        box(Vec3(p.box_half_x, p.wall / 2, wall_h / 2), Vec3(0, -p.box_half_y + p.wall / 2, wz),
-            p.wall_color),
-        box(Vec3(p.wall / 2, p.box_half_y - p.wall, wall_h / 2), Vec3(p.box_half_x - p.wall / 2, 0, wz),
-            p.wall_color),
-        box(Vec3(p.wall / 2, p.box_half_y - p.wall, wall_h / 2), Vec3(-p.box_half_x + p.wall / 2, 0, wz),
-            p.wall_color)};
-    // the plate: each cell minus its hole, as convex pieces
-    const double z0 = p.box_height - p.plate_thickness, z1 = p.box_height;
-    const std::string src = "place_shape_in_shape_sorter: plate";
-    for (int k = 0; k < kShapes; ++k) {
-      const Vec2 c = hole_centre(k), h = cell_half(k), cc = cell_centre(k);
-      const Poly cell = {cc + Vec2(-h.x(), -h.y()), cc + Vec2(h.x(), -h.y()), cc + Vec2(h.x(), h.y()),
-                         cc + Vec2(-h.x(), h.y())};
-      const double yaw = p.hole_yaw[static_cast<size_t>(k)];
-      const bool mesh_shape = k == kPrism || k == kStar || k == kMoon;
-      const double clear = (k == kStar || k == kMoon) ? p.wide_clearance : p.clearance;
-      const double gap = clear + p.hull_margin + (mesh_shape ? p.hull_margin : 0.0);
-      Poly hole;
-      if (k == kCylinder) {
-        hole = circle_outside(p.cylinder_r + gap, p.circle_sides);
-      } else if (k == kMoon) {
-        hole = circle_outside(p.moon_r + gap, p.circle_sides);
-      } else {
-        hole = offset(outline_[k], gap);
-      }
-      hole = transformed(hole, yaw, c);
-      // one wedge per edge (a, b): right of the ray c->a ... left of c->b, outside the edge
-      for (size_t i = 0; i < hole.size(); ++i) {
-        const Vec2 a = hole[i] - c, b = hole[(i + 1) % hole.size()] - c, e = b - a;
-        Poly w = clip(cell, Vec2(a.y(), -a.x()), Vec2(a.y(), -a.x()).dot(c));
-        w = clip(w, Vec2(-b.y(), b.x()), Vec2(-b.y(), b.x()).dot(c));
-        const Vec2 m(e.y(), -e.x());  // the edge's outward normal
-        w = clip(w, -m, -m.dot(a + c));
-        if (w.size() >= 3 && std::abs(signed_area(w)) > 1e-7)
-          sorter.shapes.push_back(piece(w, z0, z1, p.plate_color, src));
-      }
-      if (k == kMoon) {
-        // the bite: a disc inside the moon's circle, shrunk by the clearance, clipped to the hole
-        Poly lens = transformed(regular(p.circle_sides, p.bite_r - gap, 0.0, Vec2(p.bite_x, 0)), yaw, c);
-        for (size_t i = 0; i < hole.size(); ++i) {
-          const Vec2 a = hole[i], e = hole[(i + 1) % hole.size()] - a;
-          const Vec2 m(e.y(), -e.x());
-          lens = clip(lens, m, m.dot(a));
-        }
-        sorter.shapes.push_back(piece(lens, z0, z1, p.plate_color, src));
-      }
-    }
+    for (int k = 0; k < kShapes; ++k) s->shapes[static_cast<size_t>(k)] = world.add_body(shape_body(k));
+    sim::BodySpec sorter = sorter_body();
     sorter.X_W = sim::make_pose(Vec3(0, -0.5, -1.0));
     s->sorter = world.add_body(sorter);
     return s;
@@ -382,6 +262,100 @@ class PlaceShapeInShapeSorter : public Task {
   }
 
  private:
+  // shape k: a box, a cylinder, or convex pieces of its outline (the star's five kites, the moon's
+  // slices between its arcs)
+  sim::BodySpec shape_body(int k) const {
+    const ShapeSorterParams& p = params_;
+    const double h2 = p.height / 2;
+    sim::BodySpec b;
+    b.name = std::string("shape_") + (k == kPrism ? "triangular_prism" : kShapeNames[k]);
+    const sim::Rgba c = p.shape_colors[static_cast<size_t>(k)];
+    const std::string src = "place_shape_in_shape_sorter: " + b.name;
+    switch (k) {
+      case kCube:
+        b.shapes = {box(Vec3(p.cube_side / 2, p.cube_side / 2, h2), Vec3::Zero(), c)};
+        break;
+      case kCylinder:
+        b.shapes = {cylinder(p.cylinder_r, p.height, Pose::Identity(), c)};
+        break;
+      case kPrism:
+        b.shapes = {prism_piece(outline_[kPrism], -h2, h2, c, src)};
+        break;
+      case kStar:  // five kites: the centre, a notch, a tip, the next notch
+        for (int t = 0; t < 5; ++t) {
+          const Poly& o = outline_[kStar];
+          b.shapes.push_back(prism_piece(hull({Vec2::Zero(), o[(2 * t + 9) % 10], o[2 * t], o[2 * t + 1]}),
+                                         -h2, h2, c, src));
+        }
+        break;
+      case kMoon:  // slices between the outer arc and the bite's arc
+        for (int t = 0; t < moon_segments_; ++t) {
+          const auto i = static_cast<size_t>(t);
+          b.shapes.push_back(
+              prism_piece(hull({moon_.outer[i], moon_.outer[i + 1], moon_.inner[i + 1], moon_.inner[i]}), -h2,
+                          h2, c, src));
+        }
+        break;
+      default:
+        break;
+    }
+    b.mass_kg = p.shape_mass;
+    b.friction = p.shape_friction;
+    b.graspable = true;
+    b.X_W = sim::make_pose(Vec3(0.1 * k, 0.5, 0.2));  // parked under the table until an episode places it
+    return b;
+  }
+
+  // the sorter: floor, walls, and the plate as each cell minus its hole in convex pieces
+  sim::BodySpec sorter_body() const {
+    const ShapeSorterParams& p = params_;
+    sim::BodySpec sorter;
+    sorter.name = "shape_sorter";
+    sorter.friction = p.box_friction;
+    const double wall_h = p.box_height - p.plate_thickness - p.floor_thickness;
+    const double wz = p.floor_thickness + wall_h / 2;
+    sorter.shapes = {
+        box(Vec3(p.box_half_x, p.box_half_y, p.floor_thickness / 2), Vec3(0, 0, p.floor_thickness / 2),
+            p.wall_color),
+        box(Vec3(p.box_half_x, p.wall / 2, wall_h / 2), Vec3(0, p.box_half_y - p.wall / 2, wz), p.wall_color),
+        box(Vec3(p.box_half_x, p.wall / 2, wall_h / 2), Vec3(0, -p.box_half_y + p.wall / 2, wz),
+            p.wall_color),
+        box(Vec3(p.wall / 2, p.box_half_y - p.wall, wall_h / 2), Vec3(p.box_half_x - p.wall / 2, 0, wz),
+            p.wall_color),
+        box(Vec3(p.wall / 2, p.box_half_y - p.wall, wall_h / 2), Vec3(-p.box_half_x + p.wall / 2, 0, wz),
+            p.wall_color)};
+    // the plate: each cell minus its hole, as convex pieces
+    const double z0 = p.box_height - p.plate_thickness, z1 = p.box_height;
+    const std::string src = "place_shape_in_shape_sorter: plate";
+    for (int k = 0; k < kShapes; ++k) {
+      const Vec2 c = hole_centre(k), h = cell_half(k), cc = cell_centre(k);
+      const Poly cell = {cc + Vec2(-h.x(), -h.y()), cc + Vec2(h.x(), -h.y()), cc + Vec2(h.x(), h.y()),
+                         cc + Vec2(-h.x(), h.y())};
+      const double yaw = p.hole_yaw[static_cast<size_t>(k)];
+      const bool mesh_shape = k == kPrism || k == kStar || k == kMoon;
+      const double clear = (k == kStar || k == kMoon) ? p.wide_clearance : p.clearance;
+      const double gap = clear + p.hull_margin + (mesh_shape ? p.hull_margin : 0.0);
+      Poly hole;
+      if (k == kCylinder) {
+        hole = circle_outside(p.cylinder_r + gap, p.circle_sides);
+      } else if (k == kMoon) {
+        hole = circle_outside(p.moon_r + gap, p.circle_sides);
+      } else {
+        hole = offset(outline_[k], gap);
+      }
+      hole = transformed(hole, yaw, c);
+      for (const Poly& w : geom2::cell_outside_hole(cell, hole, c, 1e-7))
+        sorter.shapes.push_back(prism_piece(w, z0, z1, p.plate_color, src));
+      if (k == kMoon) {
+        // the bite: a disc inside the moon's circle, shrunk by the clearance, clipped to the hole
+        const Poly lens =
+            transformed(regular(p.circle_sides, p.bite_r - gap, 0.0, Vec2(p.bite_x, 0)), yaw, c);
+        sorter.shapes.push_back(prism_piece(geom2::clip_to(lens, hole), z0, z1, p.plate_color, src));
+      }
+    }
+    return sorter;
+  }
+
   // the hole's centre in F: the row at +y holds the cube, cylinder and prism, the row at -y the star
   // and the moon
   Vec2 hole_centre(int k) const {
@@ -400,36 +374,6 @@ class PlaceShapeInShapeSorter : public Task {
   Vec2 cell_centre(int k) const {
     const Vec2 hc = hole_centre(k);
     return {hc.x(), (k < 3 ? 1 : -1) * params_.box_half_y / 2};
-  }
-
-  // the midpoint of the outline's extent along the direction of `angle`, on the line through
-  // `through`, over the band the pads cover
-  Vec2 grasp_centre(const Poly& o, double angle, const Vec2& through) const {
-    const Vec2 u(std::cos(angle), std::sin(angle)), v(-u.y(), u.x());
-    const double band = params_.pad_half_w;
-    const double v0 = v.dot(through);
-    double lo = 1e9, hi = -1e9;
-    for (size_t i = 0; i < o.size(); ++i) {
-      const Vec2 a = o[i], b = o[(i + 1) % o.size()];
-      // the part of the edge with |v . q - v0| <= band
-      double t0 = 0, t1 = 1;
-      const double va = v.dot(a) - v0, vb = v.dot(b) - v0;
-      if (std::abs(vb - va) < 1e-12) {
-        if (std::abs(va) > band) continue;
-      } else {
-        double ta = (-band - va) / (vb - va), tb = (band - va) / (vb - va);
-        if (ta > tb) std::swap(ta, tb);
-        t0 = std::max(t0, ta);
-        t1 = std::min(t1, tb);
-        if (t0 > t1) continue;
-      }
-      for (double t : {t0, t1}) {
-        const double x = u.dot(a + t * (b - a));
-        lo = std::min(lo, x);
-        hi = std::max(hi, x);
-      }
-    }
-    return through - u * u.dot(through) + u * ((lo + hi) / 2);
   }
 
   // the hand yaw that closes the fingers along the world direction of angle a: fingers close along
@@ -483,18 +427,8 @@ class PlaceShapeInShapeSorter : public Task {
       const double a = shape_yaw + g.angle;  // the closing direction in the world
       const Vec2 u(std::cos(a), std::sin(a)), v(-u.y(), u.x());
       // clearance: the hand from the box, the fingers from the other shapes
-      double clear = 1e9;
-      const Eigen::Rotation2Dd to_box(-box_yaw);
-      for (int i = -4; i <= 4; ++i) {
-        for (int j : {-1, 1}) {
-          for (int swap : {0, 1}) {
-            const double along = swap ? j * p.hand_half_len : i / 4.0 * p.hand_half_len;
-            const double across = swap ? i / 4.0 * p.hand_half_w : j * p.hand_half_w;
-            const Vec2 q = c.head<2>() + along * u + across * v;
-            clear = std::min(clear, rect_distance(to_box * (q - box_c), Vec2(p.box_half_x, p.box_half_y)));
-          }
-        }
-      }
+      double clear = geom2::outline_to_rect_distance(c.head<2>(), a, Vec2(p.hand_half_len, p.hand_half_w),
+                                                     box_c, box_yaw, Vec2(p.box_half_x, p.box_half_y));
       for (int o = 0; o < kShapes; ++o) {
         if (o == k) continue;
         const Vec2 q = w.body_pose(s.shapes[static_cast<size_t>(o)]).translation().head<2>() - c.head<2>();
@@ -545,7 +479,7 @@ class PlaceShapeInShapeSorter : public Task {
   ShapeSorterParams params_;
   static constexpr int moon_segments_ = 12;
   std::array<Poly, kShapes> outline_;
-  Poly moon_outer_, moon_inner_;
+  geom2::Crescent moon_;  // the moon's two arcs
   std::array<double, kShapes> radius_{};
   std::array<std::vector<GraspOption>, kShapes> grasps_;
   std::array<double, kShapes> symmetry_{};

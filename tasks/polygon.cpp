@@ -113,11 +113,116 @@ std::shared_ptr<const sim::TriMesh> prism_mesh(Poly poly, double z0, double z1, 
   return m;
 }
 
+sim::ShapeInstance prism_piece(const Poly& poly, double z0, double z1, const sim::Rgba& color,
+                               const std::string& source) {
+  return sim::ShapeInstance{sim::Mesh{prism_mesh(poly, z0, z1, source), sim::MeshCollision::kConvexHull},
+                            sim::Pose::Identity(), color};
+}
+
 // the signed distance from a point to a rectangle of half size h centred at the origin
 double rect_distance(const Vec2& q, const Vec2& h) {
   const Vec2 d = q.cwiseAbs() - h;
   if (d.x() <= 0 && d.y() <= 0) return std::max(d.x(), d.y());
   return d.cwiseMax(0.0).norm();
+}
+
+double outline_to_rect_distance(const Vec2& c, double angle, const Vec2& h, const Vec2& rect_c,
+                                double rect_yaw, const Vec2& rect_half) {
+  const Vec2 u(std::cos(angle), std::sin(angle)), v(-u.y(), u.x());
+  const Eigen::Rotation2Dd to_rect(-rect_yaw);
+  double d = 1e9;
+  for (int i = -4; i <= 4; ++i) {
+    for (int j : {-1, 1}) {
+      for (int swap : {0, 1}) {
+        const double along = swap ? j * h.x() : i / 4.0 * h.x();
+        const double across = swap ? i / 4.0 * h.y() : j * h.y();
+        const Vec2 q = c + along * u + across * v;
+        d = std::min(d, rect_distance(to_rect * (q - rect_c), rect_half));
+      }
+    }
+  }
+  return d;
+}
+
+Poly clip_to(const Poly& poly, const Poly& convex) {
+  Poly out = poly;
+  for (size_t i = 0; i < convex.size(); ++i) {
+    const Vec2 a = convex[i], e = convex[(i + 1) % convex.size()] - a;
+    const Vec2 m(e.y(), -e.x());  // the edge's outward normal
+    out = clip(out, m, m.dot(a));
+  }
+  return out;
+}
+
+std::vector<Poly> cell_outside_hole(const Poly& cell, const Poly& hole, const Vec2& c, double min_area) {
+  std::vector<Poly> pieces;
+  for (size_t i = 0; i < hole.size(); ++i) {
+    const Vec2 a = hole[i] - c, b = hole[(i + 1) % hole.size()] - c, e = b - a;
+    Poly w = clip(cell, Vec2(a.y(), -a.x()), Vec2(a.y(), -a.x()).dot(c));  // right of the ray c->a
+    w = clip(w, Vec2(-b.y(), b.x()), Vec2(-b.y(), b.x()).dot(c));          // left of the ray c->b
+    const Vec2 m(e.y(), -e.x());                                           // the edge's outward normal
+    w = clip(w, -m, -m.dot(a + c));
+    if (w.size() >= 3 && std::abs(signed_area(w)) > min_area) pieces.push_back(std::move(w));
+  }
+  return pieces;
+}
+
+Poly star(int n, double outer, double inner, double a0) {
+  Poly p;
+  for (int k = 0; k < n; ++k) {
+    const double a = a0 + 2 * kPi * k / n, b = a + kPi / n;
+    p.push_back(outer * Vec2(std::cos(a), std::sin(a)));
+    p.push_back(inner * Vec2(std::cos(b), std::sin(b)));
+  }
+  return p;
+}
+
+Poly Crescent::outline() const {
+  Poly p = outer;
+  for (size_t k = inner.size() - 2; k >= 1; --k) p.push_back(inner[k]);
+  return p;
+}
+
+Crescent crescent(double r, double bite_x, double bite_r, int segments) {
+  // the horns: where the two circles meet
+  const double hx = (r * r - bite_r * bite_r + bite_x * bite_x) / (2 * bite_x);
+  const double hy = std::sqrt(r * r - hx * hx);
+  const double a_out = std::atan2(hy, hx), a_in = std::atan2(hy, hx - bite_x);
+  Crescent c;
+  for (int k = 0; k <= segments; ++k) {
+    const double a = a_out + (2 * kPi - 2 * a_out) * k / segments;
+    c.outer.push_back(r * Vec2(std::cos(a), std::sin(a)));
+    const double b = a_in + (2 * kPi - 2 * a_in) * k / segments;
+    c.inner.push_back(Vec2(bite_x, 0) + bite_r * Vec2(std::cos(b), std::sin(b)));
+  }
+  return c;
+}
+
+Vec2 extent_midpoint(const Poly& o, double angle, const Vec2& through, double band) {
+  const Vec2 u(std::cos(angle), std::sin(angle)), v(-u.y(), u.x());
+  const double v0 = v.dot(through);
+  double lo = 1e9, hi = -1e9;
+  for (size_t i = 0; i < o.size(); ++i) {
+    const Vec2 a = o[i], b = o[(i + 1) % o.size()];
+    // the part of the edge with |v . q - v0| <= band
+    double t0 = 0, t1 = 1;
+    const double va = v.dot(a) - v0, vb = v.dot(b) - v0;
+    if (std::abs(vb - va) < 1e-12) {
+      if (std::abs(va) > band) continue;
+    } else {
+      double ta = (-band - va) / (vb - va), tb = (band - va) / (vb - va);
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+      if (t0 > t1) continue;
+    }
+    for (double t : {t0, t1}) {
+      const double x = u.dot(a + t * (b - a));
+      lo = std::min(lo, x);
+      hi = std::max(hi, x);
+    }
+  }
+  return through - u * u.dot(through) + u * ((lo + hi) / 2);
 }
 
 }  // namespace tudp::tasks::geom2

@@ -324,16 +324,7 @@ class PutGroceriesInCupboard : public Task {
     };
     // the approach: `approach` over the grasp, and clear of the tops of the items around it
     auto above_item = [this, items = s.items, v, over_item](const sim::World& w) {
-      const PutGroceriesInCupboardParams& q = params_;
-      Pose X = over_item(q.approach)(w);
-      for (size_t j = 0; j < items.size(); ++j) {
-        if (static_cast<int>(j) == v) continue;
-        const Vec3 c = w.body_pose(items[j]).translation();
-        if ((c - X.translation()).head<2>().norm() > q.neighbour_radius) continue;
-        const double top = c.z() + q.items[j].height / 2 + q.items[j].cap_height;
-        X.translation().z() = std::max(X.translation().z(), top + q.approach_clear);
-      }
-      return X;
+      return clear_of_neighbours(w, items, v, over_item(params_.approach)(w));
     };
     // the held item straight up until its bottom is `shelf_clear` over the shelf, the TCP at least
     // `min_lift` higher than at the grasp, the hand as it is. Not held (the placement check at
@@ -394,6 +385,20 @@ class PutGroceriesInCupboard : public Task {
   }
 
  private:
+  // X raised to `approach_clear` over the tops of the items (but v) within `neighbour_radius` of it
+  template <typename Items>
+  Pose clear_of_neighbours(const sim::World& w, const Items& items, int v, Pose X) const {
+    const PutGroceriesInCupboardParams& q = params_;
+    for (size_t j = 0; j < items.size(); ++j) {
+      if (static_cast<int>(j) == v) continue;
+      const Vec3 c = w.body_pose(items[j]).translation();
+      if ((c - X.translation()).head<2>().norm() > q.neighbour_radius) continue;
+      const double top = c.z() + q.items[j].height / 2 + q.items[j].cap_height;
+      X.translation().z() = std::max(X.translation().z(), top + q.approach_clear);
+    }
+    return X;
+  }
+
   // the grasp yaw of the named can (in (-pi/2, pi/2] about the bearing from the robot's base) that
   // keeps the open fingers and, under taller neighbours, the palm (each a rectangle in the hand's
   // footprint) furthest from the neighbours' footprint discs; ties go to the bearing

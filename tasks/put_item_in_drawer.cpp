@@ -118,7 +118,6 @@ class PutItemInDrawer : public Task {
     const int v = s.variation;
     const sim::ArticulationId chest = s.chest;
     const sim::BodyId item = s.item;
-    const double t = p.chest.wall;
 
     // opening the drawer: as open_drawer, from the drawer's pose at the start of the demo
     const Pose X_WD = world.part_pose(world.articulation_part(chest, v));  // its front face
@@ -144,22 +143,8 @@ class PutItemInDrawer : public Task {
     // little in the hand: the hand goes where that puts it level). Not held (the
     // placement check at reset): the item at its nominal place in the hand, the drawer pulled out
     // by `pull`.
-    auto over_tray = [this, item, chest, v, t](double dz) {
-      return [this, item, chest, v, t, dz](const sim::World& w) {
-        const PutItemInDrawerParams& q = params_;
-        const Pose X_WB = w.part_pose(w.articulation_part(chest, -1));
-        const bool held = w.is_attached(w.body_part(item));
-        const double open = held ? w.joint_position(chest, v) : q.pull;
-        // in the drawer's frame at q = 0 (the carcass's face): the tray's floor and the drop point
-        const double x = std::max(-q.drop_x, -open + t + q.item_half + 0.01);
-        const double z = q.chest.plinth + (v + 0.5) * q.chest.drawer_h + floor() + q.item_half + dz;
-        const Vec3 c = X_WB * Vec3(x, q.item_y, z);
-        if (!held) {
-          return sim::make_pose(c + Vec3(0, 0, q.grasp_dz), sim::Quat(tcp_down(yaw_of(X_WB))));
-        }
-        const Pose X_WI = w.body_pose(item);
-        return sim::yaw_pose(c, yaw_of(X_WI)) * X_WI.inverse() * w.tcp_pose();
-      };
+    auto over_tray = [this, item, chest, v](double dz) {
+      return [this, item, chest, v, dz](const sim::World& w) { return tray_pose(w, item, chest, v, dz); };
     };
 
     std::vector<Waypoint> wps;
@@ -205,6 +190,25 @@ class PutItemInDrawer : public Task {
   }
 
  private:
+  // over_tray's TCP: the held item's bottom `dz` above drawer v's floor, `drop_x` in front of the
+  // carcass's face, level at its own yaw
+  Pose tray_pose(const sim::World& w, sim::BodyId item, sim::ArticulationId chest, int v, double dz) const {
+    const PutItemInDrawerParams& q = params_;
+    const double t = q.chest.wall;
+    const Pose X_WB = w.part_pose(w.articulation_part(chest, -1));
+    const bool held = w.is_attached(w.body_part(item));
+    const double open = held ? w.joint_position(chest, v) : q.pull;
+    // in the drawer's frame at q = 0 (the carcass's face): the tray's floor and the drop point
+    const double x = std::max(-q.drop_x, -open + t + q.item_half + 0.01);
+    const double z = q.chest.plinth + (v + 0.5) * q.chest.drawer_h + floor() + q.item_half + dz;
+    const Vec3 c = X_WB * Vec3(x, q.item_y, z);
+    if (!held) {
+      return sim::make_pose(c + Vec3(0, 0, q.grasp_dz), sim::Quat(tcp_down(yaw_of(X_WB))));
+    }
+    const Pose X_WI = w.body_pose(item);
+    return sim::yaw_pose(c, yaw_of(X_WI)) * X_WI.inverse() * w.tcp_pose();
+  }
+
   // the chest's top in F
   double top() const {
     const ChestParams& c = params_.chest;

@@ -1,6 +1,7 @@
 // Small helpers the task files share: shapes, colours, and TCP orientations.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -41,6 +42,40 @@ inline sim::Mat3 tcp_horizontal(const Vec3& approach) {
 // the yaw of a frame's x axis about world z
 inline double yaw_of(const Pose& X) {
   return std::atan2(X.linear()(1, 0), X.linear()(0, 0));
+}
+
+// the centre of mass of a body's shapes, each of uniform density and symmetric about its bounds' centre
+inline Vec3 centre_of_mass(const sim::BodySpec& b) {
+  double volume = 0;
+  Vec3 moment = Vec3::Zero();
+  for (const sim::ShapeInstance& sh : b.shapes) {
+    const auto [lo, hi] = sim::shape_bounds(sh);
+    const double v = sim::shape_volume(sh.shape);
+    volume += v;
+    moment += v * (lo + hi) / 2;
+  }
+  return moment / volume;
+}
+
+// the lowest world z of a part's shapes' bounds (their corners, posed)
+inline double lowest_point(const sim::World& w, sim::PartId part) {
+  const Pose X_WP = w.part_pose(part);
+  double lowest = 1e9;
+  for (const sim::ShapeInstance& sh : w.part(part).shapes) {
+    const auto [lo, hi] = sim::shape_bounds(sh);
+    for (int c = 0; c < 8; ++c) {
+      const Vec3 corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(), (c & 4) ? hi.z() : lo.z());
+      lowest = std::min(lowest, (X_WP * corner).z());
+    }
+  }
+  return lowest;
+}
+
+// the distance from point p to the segment a-b
+inline double segment_distance(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (a + t * ab - p).norm();
 }
 
 // Do two oriented boxes (half extents a at X_WA, b at X_WB) overlap? The separating-axis test

@@ -1,13 +1,10 @@
 // `tudp-bench run [--preset quick|paper|FILE] [--out DIR]`, the main job, and
 // `tudp-bench sweep PLAN.yaml --out DIR`: both execute a plan (eval/sweep.h): the scripted demos,
-// one training per distinct training config, the evaluations, the report. Each job runs in a child
-// process of this binary (`sweep PLAN --stage S --job I`, the command a Slurm array task runs too), so
-// a crash costs one job, and this process never starts torch's thread pools before it forks. Every
+// one training per distinct training config, the evaluations, the report. Each job runs in a process
+// of its own through the worker pool (sim/worker_pool.h): this binary again, as `sweep PLAN --stage S
+// --job I` (the command a Slurm array task runs too), so a crash costs one job, and this process never
+// starts torch's thread pools before it forks. Every
 // stage is resumable: running the same command again continues where a killed run stopped.
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -16,6 +13,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <utility>
 
 #include "eval/machine.h"
 #include "eval/report.h"
@@ -24,6 +22,7 @@
 #include "sim/error.h"
 #include "sim/files.h"
 #include "sim/progress.h"
+#include "sim/worker_pool.h"
 #include "tools/commands.h"
 
 namespace tudp::tools {
@@ -69,32 +68,6 @@ fs::path claim_run_dir(const eval::Plan& plan, const fs::path& out) {
   return file;
 }
 
-// runs `this-binary sweep PLAN --out OUT --stage S --job I` and returns its exit status
-int run_child(const fs::path& plan_file, const fs::path& out, eval::Stage stage, int index, bool quiet) {
-  const std::string self = fs::read_symlink("/proc/self/exe").string();
-  const std::string plan = plan_file.string(), dir = out.string(), st = eval::stage_name(stage);
-  const std::string job = std::to_string(index);
-  std::fflush(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw InputError("cannot start a job process (fork failed)");
-  if (pid == 0) {
-    prctl(PR_SET_PDEATHSIG, SIGTERM);  // a killed sweep takes its job with it
-    const char* argv[] = {self.c_str(), "sweep",    plan.c_str(), "--out",     dir.c_str(),
-                          "--stage",    st.c_str(), "--job",      job.c_str(), quiet ? "--quiet" : nullptr,
-                          nullptr};
-    // through the kernel's link to the running file, not its path: a binary rebuilt (replaced) while a
-    // run goes on still runs every job, the same code from the first job to the last
-    execv("/proc/self/exe", const_cast<char* const*>(argv));
-    std::perror("exec tudp-bench");
-    _exit(127);
-  }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-  }
-  if (WIFEXITED(status)) return WEXITSTATUS(status);
-  return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
-}
-
 std::string job_name(const eval::Jobs& jobs, eval::Stage s, int i) {
   if (s == eval::Stage::kData) return "demos";
   if (s == eval::Stage::kTrain) return jobs.train[i].id;
@@ -129,52 +102,96 @@ void write_plan_report(const fs::path& out, const eval::Jobs& jobs, const fs::pa
   eval::write_report(report, report_out);
 }
 
+// What a plan's run has done so far, for its job lines and summary: jobs started, the time each stage's
+// finished jobs took, which trainings failed, the jobs that failed
+struct PlanRun {
+  PlanRun(const eval::Plan& p, const eval::Jobs& j, fs::path file, fs::path dir, bool q)
+      : plan(p),
+        jobs(j),
+        plan_file(std::move(file)),
+        out(std::move(dir)),
+        quiet(q),
+        total(1 + static_cast<int>(j.train.size() + j.eval.size())),
+        train_ok(j.train.size(), true) {}
+  const eval::Plan& plan;
+  const eval::Jobs& jobs;
+  fs::path plan_file, out;
+  bool quiet = false;
+  Clock::time_point t0 = Clock::now();
+  int step = 0, total = 0;
+  std::map<eval::Stage, std::pair<double, int>> spent;  // per stage: seconds and jobs finished
+  std::vector<bool> train_ok;
+  json failed = json::array();
+};
+
+// Runs one stage's jobs, each in a process of its own through the worker pool: `sweep PLAN --stage S
+// --job I`, the command a Slurm array task runs too, so a crash costs that job, and this process never
+// starts torch's thread pools. An evaluation whose training failed is skipped. Returns each job's time.
+json run_stage(PlanRun& run, eval::Stage s) {
+  const eval::Jobs& jobs = run.jobs;
+  json per_job = json::object();
+  std::vector<int> runnable;  // the stage's jobs that can run (an evaluation needs its training)
+  for (int i = 0; i < jobs.count(s); ++i) {
+    if (s == eval::Stage::kEval && jobs.eval[i].train >= 0 && !run.train_ok[jobs.eval[i].train]) {
+      std::cout << "[" << ++run.step << "/" << run.total << "] " << job_name(jobs, s, i)
+                << ": skipped (its training job failed)\n";
+      run.failed.push_back(job_name(jobs, s, i));
+      continue;
+    }
+    runnable.push_back(i);
+  }
+  WorkerPool pool;
+  pool.name = "plan";
+  pool.process_per_job = true;
+  pool.parent_death_signal = SIGTERM;  // a killed run takes its job with it
+  pool.run = [&](size_t k) {
+    std::vector<std::string> args{"sweep",   run.plan_file.string(), "--out", run.out.string(),
+                                  "--stage", eval::stage_name(s),    "--job", std::to_string(runnable[k])};
+    if (run.quiet) args.emplace_back("--quiet");
+    exec_self(args);
+  };
+  pool.started = [&](size_t k) {
+    ++run.step;
+    if (!run.quiet)
+      std::cout << "[" << run.step << "/" << run.total << "] " << eval::stage_name(s) << " "
+                << job_name(jobs, s, runnable[k]) << "\n"
+                << std::flush;
+  };
+  pool.finished = [&](size_t k, int rc, double took) {
+    const int i = runnable[k];
+    const std::string name = job_name(jobs, s, i);
+    per_job[name] = took;
+    run.spent[s].first += took;
+    run.spent[s].second += 1;
+    if (!run.quiet) {
+      std::cout << "[" << run.step << "/" << run.total << "] " << name << ": "
+                << (rc == 0 ? "done" : "failed") << " in " << human_duration(took) << "; "
+                << human_duration(seconds_since(run.t0)) << " so far, " << eta_text(jobs, s, i + 1, run.spent)
+                << "\n"
+                << std::flush;
+    }
+    if (rc == 0) return;
+    std::cerr << "job " << name << " failed (exit " << rc << ")\n";
+    run.failed.push_back(name);
+    if (s == eval::Stage::kTrain) run.train_ok[static_cast<size_t>(i)] = false;
+  };
+  run_jobs(pool, runnable.size());
+  if (s == eval::Stage::kData && !run.failed.empty())
+    throw InputError("the demos of " + run.out.string() +
+                     " could not be completed; rerun the same command to retry");
+  return per_job;
+}
+
 int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& report_out, bool quiet) {
-  const auto t0 = Clock::now();
-  const fs::path plan_file = claim_run_dir(plan, out);
   const eval::Jobs jobs = eval::expand(plan);
+  PlanRun run(plan, jobs, claim_run_dir(plan, out), out, quiet);
   std::cout << "plan " << plan.name << ": " << plan.tasks.size() << " tasks, 1 data job, "
             << jobs.train.size() << " training job(s), " << jobs.eval.size() << " evaluation job(s) in "
             << out.string() << "\n";
-  json stages = json::object(), failed = json::array();
-  std::vector<bool> train_ok(jobs.train.size(), true);
-  int step = 0;
-  const int total = 1 + static_cast<int>(jobs.train.size() + jobs.eval.size());
-  std::map<eval::Stage, std::pair<double, int>> spent;  // per stage: seconds and jobs finished
+  json stages = json::object();
   for (eval::Stage s : {eval::Stage::kData, eval::Stage::kTrain, eval::Stage::kEval}) {
     const auto ts = Clock::now();
-    json per_job = json::object();
-    for (int i = 0; i < jobs.count(s); ++i) {
-      const std::string name = job_name(jobs, s, i);
-      ++step;
-      if (s == eval::Stage::kEval && jobs.eval[i].train >= 0 && !train_ok[jobs.eval[i].train]) {
-        std::cout << "[" << step << "/" << total << "] " << name << ": skipped (its training job failed)\n";
-        failed.push_back(name);
-        continue;
-      }
-      if (!quiet)
-        std::cout << "[" << step << "/" << total << "] " << eval::stage_name(s) << " " << name << "\n"
-                  << std::flush;
-      const auto tj = Clock::now();
-      const int rc = run_child(plan_file, out, s, i, quiet);
-      const double took = seconds_since(tj);
-      per_job[name] = took;
-      spent[s].first += took;
-      spent[s].second += 1;
-      if (!quiet) {
-        std::cout << "[" << step << "/" << total << "] " << name << ": " << (rc == 0 ? "done" : "failed")
-                  << " in " << human_duration(took) << "; " << human_duration(seconds_since(t0))
-                  << " so far, " << eta_text(jobs, s, i + 1, spent) << "\n"
-                  << std::flush;
-      }
-      if (rc == 0) continue;
-      std::cerr << "job " << name << " failed (exit " << rc << ")\n";
-      failed.push_back(name);
-      if (s == eval::Stage::kData)
-        throw InputError("the demos of " + out.string() +
-                         " could not be completed; rerun the same command to retry");
-      if (s == eval::Stage::kTrain) train_ok[i] = false;
-    }
+    const json per_job = run_stage(run, s);
     stages[std::string(eval::stage_name(s)) + "_s"] = seconds_since(ts);
     stages[std::string(eval::stage_name(s)) + "_jobs_s"] = per_job;
   }
@@ -186,15 +203,19 @@ int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& re
     if (in) training[t.id] = json::parse(in, nullptr, false);
   }
   const eval::Machine m = eval::describe_machine();
-  const json summary = {{"plan", plan.name},           {"machine", eval::machine_summary(m)},
-                        {"wall_s", seconds_since(t0)}, {"stages", stages},
-                        {"training", training},        {"failed_jobs", failed},
-                        {"run_dir", out.string()},     {"report", report_out.string()}};
+  const json summary = {{"plan", plan.name},
+                        {"machine", eval::machine_summary(m)},
+                        {"wall_s", seconds_since(run.t0)},
+                        {"stages", stages},
+                        {"training", training},
+                        {"failed_jobs", run.failed},
+                        {"run_dir", out.string()},
+                        {"report", report_out.string()}};
   write_file_atomic(out / "summary.json", summary.dump(2) + "\n");
   write_file_atomic(report_out / "run.json", summary.dump(2) + "\n");
   std::cout << "done in " << summary["wall_s"].get<double>() / 60
             << " min; report: " << (report_out / "index.html").string() << "\n";
-  return failed.empty() ? 0 : 1;
+  return run.failed.empty() ? 0 : 1;
 }
 
 void print_jobs(const eval::Plan& plan, const eval::Jobs& jobs) {

@@ -30,6 +30,6 @@ t2=$(date +%s)
 ctest --test-dir "$build" -L fuzz --output-on-failure -j "$jobs"
 t3=$(date +%s)
 echo "sanitize: build $((t1 - t0)) s, sanitized unit tests $((t2 - t1)) s, fuzzing $((t3 - t2)) s"
-for log in "$build"/Testing/Temporary/LastTest.log; do
-  grep -h "^Done [0-9]* runs in" "$log" 2>/dev/null | sed 's/^/sanitize: /' || true
-done
+# each fuzzer's executions, by name (LastTest.log heads each test's output with "N/M Testing: NAME")
+awk '/^[0-9]+\/[0-9]+ Testing: / { name = $3 } /^Done [0-9]+ runs in/ { print "sanitize: " name ": " $0 }' \
+  "$build/Testing/Temporary/LastTest.log" 2>/dev/null || true

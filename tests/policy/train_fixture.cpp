@@ -1,0 +1,91 @@
+#include "tests/policy/train_fixture.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+
+#include "eval/observations.h"
+#include "sim/rng.h"
+#include "tasks/generate.h"
+#include "tests/sim/test_assets.h"
+
+namespace tudp::policy::train_fixture {
+
+namespace fs = std::filesystem;
+
+const fs::path& dataset() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("tudp_train_test_data_" + std::to_string(getpid()));
+    tasks::GenerateOptions o;
+    o.out = d;
+    o.urdf = testing::panda_urdf();
+    o.tasks = {"open_drawer"};
+    o.episodes = 10;
+    o.workers = 2;
+    o.write.image_size = 64;
+    o.write.cameras = {"front", "wrist"};
+    o.progress = false;
+    tasks::generate_demos(o);
+    return d;
+  }();
+  return dir;
+}
+
+const fs::path& val_dataset() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("tudp_train_test_val_" + std::to_string(getpid()));
+    tasks::GenerateOptions o;
+    o.out = d;
+    o.urdf = testing::panda_urdf();
+    o.tasks = {"open_drawer"};
+    o.split = tasks::Split::kVal;
+    o.episodes = 5;
+    o.workers = 2;
+    o.write.image_size = 64;
+    o.write.cameras = {"front", "wrist"};
+    o.progress = false;
+    tasks::generate_demos(o);
+    return d;
+  }();
+  return dir;
+}
+
+PolicyConfig small_config(const std::string& method, int steps) {
+  PolicyConfig c;
+  c.model.cameras = {"front", "wrist"};
+  c.model.image_size = 64;
+  c.model.encoder_size = 32;
+  c.train.method = method;
+  c.train.steps = steps;
+  c.train.batch = 16;
+  c.train.lr = 1e-3;
+  c.train.checkpoint_every = 1000000;
+  c.train.log_every = 5;
+  c.train.threads = 2;
+  c.train.device = "cpu";
+  return c;
+}
+
+std::vector<Sample> samples() {
+  eval::SampleOptions o;
+  o.cameras = {"front", "wrist"};
+  o.image_size = 64;
+  return eval::load_training_samples(dataset(), o);
+}
+
+fs::path scratch(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("tudp_train_test_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+double median_error(Policy& p, const std::vector<Sample>& data) {
+  std::vector<double> errors;
+  for (size_t i = 0; i < data.size(); ++i) {
+    errors.push_back((p.act(data[i].observation, Seed{i}).action.position - data[i].target.position).norm());
+  }
+  std::nth_element(errors.begin(), errors.begin() + static_cast<long>(errors.size() / 2), errors.end());
+  return errors[errors.size() / 2];
+}
+
+}  // namespace tudp::policy::train_fixture

@@ -1,0 +1,28 @@
+// What the TrainTest files share (train_test.cpp: learning; checkpoint_test.cpp: checkpoints, resume,
+// bad input, the field figure): a small real dataset, made once per test process, and a small model.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "policy/config.h"
+#include "policy/policy.h"
+#include "policy/sample.h"
+
+namespace tudp::policy::train_fixture {
+
+// 10 scripted demos of open_drawer, front and wrist cameras at 64 px, made once for the test process
+const std::filesystem::path& dataset();
+// 5 scripted demos of open_drawer's val split (never trained on), same cameras and size
+const std::filesystem::path& val_dataset();
+// the training samples of dataset()
+std::vector<Sample> samples();
+// a small model over those cameras (encoder 32, batch 16, lr 1e-3, 2 threads, cpu)
+PolicyConfig small_config(const std::string& method, int steps);
+// an empty scratch directory of this process
+std::filesystem::path scratch(const std::string& name);
+// the median distance (m) between predicted and demonstrated keyframe positions on the samples
+double median_error(Policy& p, const std::vector<Sample>& data);
+
+}  // namespace tudp::policy::train_fixture
