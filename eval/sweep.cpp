@@ -363,7 +363,9 @@ std::vector<fs::path> eval_runs(const fs::path& out, const Jobs& jobs) {
 
 std::string training_job_id(const std::string& policy, const std::string& setting, const json& resolved,
                             const std::vector<std::string>& tasks) {
-  std::string key = without_defaults(resolved).dump();
+  json differs = without_defaults(resolved);
+  if (differs.is_object()) differs.erase(policy == "ddpm" ? "tudp" : "ddpm");  // it trains nothing here
+  std::string key = differs.dump();
   for (const auto& t : tasks) key += "|" + t;
   return policy + "_" + setting + "_" + hex64(fnv1a(key)).substr(0, 8);
 }

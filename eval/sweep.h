@@ -112,7 +112,8 @@ std::string slug(const std::string& label);
 
 // A training job's name: "<policy>_<setting>_" and a hash of its resolved config's fields that differ
 // from the defaults and of its tasks. A field at its default (one a config from before its setting
-// existed lacks) changes no name, so a run directory's finished trainings stay found
+// existed lacks) changes no name, so a run directory's finished trainings stay found; nor do the other
+// method's settings (a plan's policy section applies to both), which train nothing
 std::string training_job_id(const std::string& policy, const std::string& setting,
                             const nlohmann::json& resolved, const std::vector<std::string>& tasks);
 

@@ -27,6 +27,8 @@ policy:                 # over policy/config.h's defaults, as the quick preset
   tudp:
     phase1_fraction: 0.2
     iterations: 10
+    target_loss: 1.0      # D supervised directly, also from the start distribution (results/learning
+    start_fraction: 0.25  # round 11: 18-task keyframes 15.8 -> 4.8 cm, invalid_action 32 -> 7 % of val)
 eval:
   episodes: 25          # test episodes per task
   repeats: 1

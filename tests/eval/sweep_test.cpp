@@ -114,6 +114,14 @@ TEST(SweepTest, AJobsIdIgnoresSettingsLeftAtTheirDefaults) {
   resolved["tudp"]["radius"] = 0.3;
   EXPECT_NE(training_job_id("tudp", "multi", resolved, {"open_drawer"}), now);
   EXPECT_NE(training_job_id("tudp", "multi", policy::to_json(policy::PolicyConfig{}), {"turn_tap"}), now);
+  // the other method's settings train nothing: the baseline's job keeps its name, TUDP's does not
+  nlohmann::json ddpm = policy::to_json(policy::PolicyConfig{});
+  const std::string ddpm_id = training_job_id("ddpm", "multi", ddpm, {"open_drawer"});
+  ddpm["tudp"]["target_loss"] = 1.0;
+  EXPECT_EQ(training_job_id("ddpm", "multi", ddpm, {"open_drawer"}), ddpm_id);
+  EXPECT_NE(training_job_id("tudp", "multi", ddpm, {"open_drawer"}), now);
+  ddpm["ddpm"]["position_weight"] = 10.0;
+  EXPECT_NE(training_job_id("ddpm", "multi", ddpm, {"open_drawer"}), ddpm_id);
 }
 
 TEST(SweepTest, EveryShippedPlanAndPresetIsValid) {
