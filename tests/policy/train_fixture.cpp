@@ -13,40 +13,35 @@ namespace tudp::policy::train_fixture {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// `episodes` scripted demos of open_drawer's `split`, front and wrist cameras at 64 px, in a folder
+// of this process named after `name`
+fs::path make_demos(const std::string& name, tasks::Split split, int episodes) {
+  const fs::path d = fs::temp_directory_path() / ("tudp_train_test_" + name + "_" + std::to_string(getpid()));
+  tasks::GenerateOptions o;
+  o.out = d;
+  o.urdf = testing::panda_urdf();
+  o.tasks = {"open_drawer"};
+  o.split = split;
+  o.episodes = episodes;
+  o.workers = 2;
+  o.write.image_size = 64;
+  o.write.cameras = {"front", "wrist"};
+  o.progress = false;
+  tasks::generate_demos(o);
+  return d;
+}
+
+}  // namespace
+
 const fs::path& dataset() {
-  static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("tudp_train_test_data_" + std::to_string(getpid()));
-    tasks::GenerateOptions o;
-    o.out = d;
-    o.urdf = testing::panda_urdf();
-    o.tasks = {"open_drawer"};
-    o.episodes = 10;
-    o.workers = 2;
-    o.write.image_size = 64;
-    o.write.cameras = {"front", "wrist"};
-    o.progress = false;
-    tasks::generate_demos(o);
-    return d;
-  }();
+  static const fs::path dir = make_demos("data", tasks::Split::kTrain, 10);
   return dir;
 }
 
 const fs::path& val_dataset() {
-  static const fs::path dir = [] {
-    const fs::path d = fs::temp_directory_path() / ("tudp_train_test_val_" + std::to_string(getpid()));
-    tasks::GenerateOptions o;
-    o.out = d;
-    o.urdf = testing::panda_urdf();
-    o.tasks = {"open_drawer"};
-    o.split = tasks::Split::kVal;
-    o.episodes = 5;
-    o.workers = 2;
-    o.write.image_size = 64;
-    o.write.cameras = {"front", "wrist"};
-    o.progress = false;
-    tasks::generate_demos(o);
-    return d;
-  }();
+  static const fs::path dir = make_demos("val", tasks::Split::kVal, 5);
   return dir;
 }
 
@@ -61,7 +56,7 @@ PolicyConfig small_config(const std::string& method, int steps) {
   c.train.lr = 1e-3;
   c.train.checkpoint_every = 1000000;
   c.train.log_every = 5;
-  c.train.threads = 2;
+  c.train.threads = 1;  // ctest runs two tests at once on the 2 cores: one thread each, none oversubscribed
   c.train.device = "cpu";
   return c;
 }
