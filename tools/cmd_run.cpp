@@ -105,15 +105,13 @@ void write_plan_report(const fs::path& out, const eval::Jobs& jobs, const fs::pa
 // What a plan's run has done so far, for its job lines and summary: jobs started, the time each stage's
 // finished jobs took, which trainings failed, the jobs that failed
 struct PlanRun {
-  PlanRun(const eval::Plan& p, const eval::Jobs& j, fs::path file, fs::path dir, bool q)
-      : plan(p),
-        jobs(j),
+  PlanRun(const eval::Jobs& j, fs::path file, fs::path dir, bool q)
+      : jobs(j),
         plan_file(std::move(file)),
         out(std::move(dir)),
         quiet(q),
         total(1 + static_cast<int>(j.train.size() + j.eval.size())),
         train_ok(j.train.size(), true) {}
-  const eval::Plan& plan;
   const eval::Jobs& jobs;
   fs::path plan_file, out;
   bool quiet = false;
@@ -184,7 +182,7 @@ json run_stage(PlanRun& run, eval::Stage s) {
 
 int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& report_out, bool quiet) {
   const eval::Jobs jobs = eval::expand(plan);
-  PlanRun run(plan, jobs, claim_run_dir(plan, out), out, quiet);
+  PlanRun run(jobs, claim_run_dir(plan, out), out, quiet);
   std::cout << "plan " << plan.name << ": " << plan.tasks.size() << " tasks, 1 data job, "
             << jobs.train.size() << " training job(s), " << jobs.eval.size() << " evaluation job(s) in "
             << out.string() << "\n";
