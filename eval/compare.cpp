@@ -17,7 +17,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-using RowKey = std::tuple<std::string, std::string, std::string>;  // setting, group, label
+using RowKey = std::tuple<Setting, Group, std::string>;  // setting, group, label
 
 std::map<RowKey, const Row*> rows_of(const Report& r, const std::string& label) {
   std::map<RowKey, const Row*> rows;
@@ -28,7 +28,8 @@ std::map<RowKey, const Row*> rows_of(const Report& r, const std::string& label) 
 }
 
 std::string key_text(const RowKey& k) {
-  return std::get<0>(k) + "/" + std::get<1>(k) + " '" + std::get<2>(k) + "'";
+  return to_string(std::get<0>(k)) +
+         ("/" + std::string(to_string(std::get<1>(k))) + " '" + std::get<2>(k) + "'");
 }
 
 void check_options(const CompareOptions& o) {
@@ -149,8 +150,8 @@ Report report_from_summary(const fs::path& file) {
     r.records = j.value("records", 0);
     for (const json& t : j["tables"]) {
       Table table;
-      table.setting = t.at("setting").get<std::string>();
-      table.group = t.at("group").get<std::string>();
+      table.setting = parse_setting(t.at("setting").get<std::string>());
+      table.group = parse_group(t.at("group").get<std::string>());
       table.tasks = t.at("tasks").get<std::vector<std::string>>();
       for (const json& row : t.at("rows")) {
         Row x;
@@ -225,8 +226,8 @@ CompareResult compare_reports(const Report& b, const Report& n, const CompareOpt
                      "' share no (setting, group, label); pass --label to pick one");
   for (const Comparison& c : result.comparisons)
     if (c.tasks.empty())
-      throw InputError("compare: " + c.setting + "/" + c.group + " '" + c.base_label +
-                       "': BASE and NEW share no task");
+      throw InputError("compare: " + std::string(to_string(c.setting)) + "/" + to_string(c.group) + " '" +
+                       c.base_label + "': BASE and NEW share no task");
   return result;
 }
 
@@ -236,7 +237,7 @@ std::string compare_text(const CompareResult& r) {
                     " points with p < " + fixed(r.options.alpha, 3) +
                     " (Fisher's exact test per task, Cochran-Mantel-Haenszel over tasks for Avg)\n";
   for (const Comparison& c : r.comparisons) {
-    out += "\n" + c.setting + "/" + c.group + " '" + c.base_label + "'" +
+    out += "\n" + std::string(to_string(c.setting)) + "/" + to_string(c.group) + " '" + c.base_label + "'" +
            (c.new_label != c.base_label ? " vs '" + c.new_label + "'" : "") + "\n";
     std::size_t w = 4;
     for (const Difference& d : c.tasks) w = std::max(w, d.task.size());
@@ -272,8 +273,8 @@ json compare_json(const CompareResult& r) {
   for (const Comparison& c : r.comparisons) {
     json tasks = json::array();
     for (const Difference& d : c.tasks) tasks.push_back(difference_json(d));
-    comparisons.push_back({{"setting", c.setting},
-                           {"group", c.group},
+    comparisons.push_back({{"setting", to_string(c.setting)},
+                           {"group", to_string(c.group)},
                            {"base_label", c.base_label},
                            {"new_label", c.new_label},
                            {"tasks", tasks},

@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "eval/records.h"
+
 namespace tudp::eval {
 
 inline constexpr int kRegressionExitCode = 3;
@@ -45,7 +47,9 @@ struct Difference {
 };
 
 struct Comparison {
-  std::string setting, group, base_label, new_label;
+  Setting setting = Setting::kMulti;
+  Group group = Group::kMain;
+  std::string base_label, new_label;
   std::vector<Difference> tasks;  // the tasks both sides have, by name
   Difference average;
   std::vector<std::string> only_base, only_new;  // tasks one side lacks

@@ -43,18 +43,18 @@ struct RowSeries {
 };
 
 struct Board {
-  std::string setting;
+  Setting setting = Setting::kMulti;
   std::vector<RowSeries> series;
   std::vector<std::string> tasks;  // every task any point has, by name
 };
 
-const Table* main_table(const Report& r, const std::string& setting) {
+const Table* main_table(const Report& r, Setting setting) {
   for (const Table& t : r.tables)
-    if (t.setting == setting && t.group == "main") return &t;
+    if (t.setting == setting && t.group == Group::kMain) return &t;
   return nullptr;
 }
 
-Board board_of(const std::vector<Point>& points, const std::string& setting, const DashboardOptions& o,
+Board board_of(const std::vector<Point>& points, Setting setting, const DashboardOptions& o,
                int& regressions) {
   Board b;
   b.setting = setting;
@@ -96,7 +96,7 @@ Board board_of(const std::vector<Point>& points, const std::string& setting, con
       continue;  // nothing in common between the two: no flags
     }
     for (const Comparison& c : r.comparisons) {
-      if (c.setting != setting || c.group != "main") continue;
+      if (c.setting != setting || c.group != Group::kMain) continue;
       for (RowSeries& s : b.series) {
         if (s.label != c.new_label) continue;
         if (c.average.verdict == Verdict::kRegression) {
@@ -122,8 +122,10 @@ Board board_of(const std::vector<Point>& points, const std::string& setting, con
 Canvas average_chart(const Board& b, const std::vector<Point>& points) {
   constexpr double kW = 820, kH = 440, kL = 70, kR = kW - 170, kT = 50, kB = kH - 70;
   Canvas c(kW, kH);
-  c.text(kL, 28, "Average success, " + b.setting + " (95 % intervals; red ring: a regression)", 15,
-         Canvas::Anchor::kStart, true);
+  c.text(
+      kL, 28,
+      "Average success, " + std::string(to_string(b.setting)) + " (95 % intervals; red ring: a regression)",
+      15, Canvas::Anchor::kStart, true);
   const std::size_t n = points.size();
   auto px = [&](std::size_t k) {
     return n == 1 ? (kL + kR) / 2 : kL + 20 + (kR - kL - 40) * k / double(n - 1);
@@ -245,7 +247,7 @@ json summary_json(const std::vector<Point>& points, const std::vector<Board>& bo
       }
       rows.push_back({{"label", s.label}, {"reference", s.reference}, {"points", at}});
     }
-    jb.push_back({{"setting", b.setting}, {"tasks", b.tasks}, {"rows", rows}});
+    jb.push_back({{"setting", to_string(b.setting)}, {"tasks", b.tasks}, {"rows", rows}});
   }
   return {{"title", o.title}, {"margin_pp", o.compare.margin_pp}, {"alpha", o.compare.alpha}, {"points", jp},
           {"boards", jb},     {"regressions", regressions}};
@@ -268,7 +270,7 @@ DashboardResult write_dashboard(const std::vector<fs::path>& dirs, const fs::pat
   }
   DashboardResult result;
   std::vector<Board> boards;
-  for (const char* setting : {"multi", "single"}) {
+  for (const auto& [setting, name] : kSettingNames) {
     bool any = false;
     for (const Point& p : points) any = any || main_table(p.results, setting) != nullptr;
     if (any) boards.push_back(board_of(points, setting, o, result.regressions));
@@ -294,9 +296,10 @@ DashboardResult write_dashboard(const std::vector<fs::path>& dirs, const fs::pat
   auto write = [&](const fs::path& tmp) {
     for (const Board& b : boards) {
       const Canvas chart = average_chart(b, points);
-      write_file_atomic(tmp / ("average_" + b.setting + ".svg"), chart.svg());
-      chart.write_png(tmp / ("average_" + b.setting + ".png"));
-      h += "<h2>" + escape_html(b.setting) + "</h2>\n" + chart.svg();
+      const std::string setting = to_string(b.setting);
+      write_file_atomic(tmp / ("average_" + setting + ".svg"), chart.svg());
+      chart.write_png(tmp / ("average_" + setting + ".png"));
+      h += "<h2>" + escape_html(setting) + "</h2>\n" + chart.svg();
       std::string flags;
       for (const RowSeries& s : b.series)
         for (std::size_t k = 0; k < points.size(); ++k)

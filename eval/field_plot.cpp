@@ -142,7 +142,7 @@ Canvas draw(const policy::VelocityField& f) {
                        " points");
   const double width = kLeft + kPitch * static_cast<double>(std::max<std::size_t>(f.panels.size(), 2)) + 10;
   Canvas c(width, kTop + kPanel + kBottom + 16);
-  const std::string method = f.method == "tudp" ? "TUDP's field" : "The baseline's field";
+  const std::string method = f.method == policy::Method::kTudp ? "TUDP's field" : "The baseline's field";
   c.text(kLeft, 24,
          method + ": " + f.task + ", sample " + std::to_string(f.sample) + " (episode " +
              std::to_string(f.episode) + ", variation " + std::to_string(f.variation) + ")",

@@ -27,19 +27,15 @@ figcaption{font-size:.85em;color:#555}details>summary{cursor:pointer;margin:.6em
 .videos td{vertical-align:middle}.videos a{text-decoration:none;margin-right:.5em}a.ok{color:#2a7}a.no{color:#c33}
 )";
 
-std::string view_of(const std::string& setting) {
-  return setting == "single" ? "single-view" : setting == "multi" ? "multi-view" : setting;
-}
-
 // the filmed episodes of a setting: per task the still of its first filmed episode and, per row
 // with videos, a link to its first successful and its first unsuccessful one
-std::string videos_html(const Report& report, const std::string& setting) {
+std::string videos_html(const Report& report, Setting setting) {
   std::vector<std::string> rows, tasks;
   std::map<std::pair<std::string, std::string>, std::string> cell;  // (task, row) -> links
   std::map<std::string, std::string> still;
   for (const Video& v : report.videos) {
     if (v.setting != setting) continue;
-    const std::string row = v.group == "main" ? v.label : v.label + " (" + v.group + ")";
+    const std::string row = v.group == Group::kMain ? v.label : v.label + " (" + to_string(v.group) + ")";
     if (std::find(rows.begin(), rows.end(), row) == rows.end()) rows.push_back(row);
     if (std::find(tasks.begin(), tasks.end(), v.task) == tasks.end()) tasks.push_back(v.task);
     still.emplace(v.task, video_still_path(v.path).string());
@@ -52,7 +48,7 @@ std::string videos_html(const Report& report, const std::string& setting) {
   if (rows.empty()) return "";
   std::sort(tasks.begin(), tasks.end());
   std::string h =
-      "<h2>" + escape_html(view_of(setting)) +
+      "<h2>" + escape_html(view_name(setting)) +
       ": videos</h2>\n<p>Of each row and task the first filmed episode that succeeded (&#10003;) and "
       "the first that did not (&#10007;, with its failure), from <code>eval --video</code>; the still is "
       "the task's first filmed observation.</p>\n<table class=\"videos\">\n<thead><tr><th "
@@ -114,22 +110,22 @@ std::string index_html(const Report& report) {
     h += "</ul></details>\n";
   }
   for (const Table& t : report.tables) {
-    h += "<h2>" + escape_html(view_of(t.setting)) + ": " + escape_html(t.group) + "</h2>\n";
-    if (t.group == "main") h += averages_chart_svg(t) + tasks_chart_svg(t);
-    if (t.group == "components") h += to_html(components_grid(t));
-    if (t.group == "radius") h += to_html(param_grid(t, "radius", "l"));
-    if (t.group == "variance") h += to_html(param_grid(t, "sigma", "σ"));
-    if (t.group == "iterations") {
+    h += "<h2>" + escape_html(view_name(t.setting)) + ": " + escape_html(to_string(t.group)) + "</h2>\n";
+    if (t.group == Group::kMain) h += averages_chart_svg(t) + tasks_chart_svg(t);
+    if (t.group == Group::kComponents) h += to_html(components_grid(t));
+    if (t.group == Group::kRadius) h += to_html(param_grid(t, "radius", "l"));
+    if (t.group == Group::kVariance) h += to_html(param_grid(t, "sigma", "σ"));
+    if (t.group == Group::kIterations) {
       h += "<div class=\"plots\">\n" + plot_svg(iterations_plot(t, false)) +
            plot_svg(iterations_plot(t, true)) + "</div>\n" + to_html(iterations_grid(t));
     }
     h += "<div class=\"wide\">" + to_html(success_grid(t)) + "</div>\n";
-    if (t.group == "main") {
+    if (t.group == Group::kMain) {
       h += "<details><summary>Failure breakdown</summary>\n<div class=\"wide\">" + to_html(failures_grid(t)) +
            "</div></details>\n";
     }
   }
-  for (const char* setting : {"multi", "single"}) h += videos_html(report, setting);
+  for (const auto& [setting, name] : kSettingNames) h += videos_html(report, setting);
   if (!report.training.empty()) h += "<h2>Training</h2>\n" + to_html(training_grid(report));
   h += fields_html(report);
   h += "<h2>Runs</h2>\n";

@@ -72,10 +72,10 @@ class EvalPolicy {
 // what eval passes a factory: the --policy value and the options that apply to learned policies
 struct PolicySpec {
   std::string policy;
-  int iterations = 0;             // > 0 overrides a checkpoint's N or K
-  bool early_termination = true;  // TUDP only
-  std::string tudp_step;          // TUDP only: policy::LoadOptions::tudp_step ("" = the checkpoint's)
-  std::string method;             // a checkpoint of another method is refused ("" = any)
+  int iterations = 0;                         // > 0 overrides a checkpoint's N or K
+  bool early_termination = true;              // TUDP only
+  std::optional<policy::TudpStep> tudp_step;  // TUDP only: policy::LoadOptions::tudp_step
+  std::optional<policy::Method> method;       // a checkpoint of another method is refused (none = any)
 };
 
 struct PolicyInfo {

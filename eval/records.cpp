@@ -20,9 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr std::array<const char*, 6> kFailureNames = {"none",    "planning",      "invalid_action",
-                                                      "timeout", "physics_fault", "max_steps"};
-
 template <std::size_t N>
 bool contains(const std::array<const char*, N>& names, const std::string& s) {
   return std::any_of(names.begin(), names.end(), [&](const char* n) { return s == n; });
@@ -77,29 +74,6 @@ std::string errno_text() {
 
 }  // namespace
 
-const char* to_string(Failure f) {
-  return kFailureNames[static_cast<std::size_t>(f)];
-}
-
-Failure parse_failure(const std::string& name) {
-  for (std::size_t i = 0; i < kFailureNames.size(); ++i)
-    if (name == kFailureNames[i]) return kFailures[i];
-  throw InputError("failure '" + name + "': expected one of " + one_of(kFailureNames));
-}
-
-bool is_setting(const std::string& setting) {
-  return contains(kSettings, setting);
-}
-
-bool is_known_group(const std::string& group) {
-  return contains(kGroups, group);
-}
-
-const std::string& EpisodeRecord::group_or_main() const {
-  static const std::string kMain = "main";
-  return group.empty() ? kMain : group;
-}
-
 std::string EpisodeRecord::outcome() const {
   return success ? "success" : to_string(failure);
 }
@@ -116,8 +90,8 @@ void to_json(json& j, const EpisodeRecord& r) {
   j = {{"run", r.run},
        {"method", r.method},
        {"label", r.label},
-       {"setting", r.setting},
-       {"group", r.group},
+       {"setting", to_string(r.setting)},
+       {"group", r.group == Group::kMain ? "" : to_string(r.group)},
        {"params", r.params},
        {"task", r.task},
        {"variation", r.variation},
@@ -145,10 +119,9 @@ void from_json(const json& j, EpisodeRecord& r) {
   }
   r.label = need_string(j, "label");
   if (r.label.empty()) throw InputError("'label': expected a non-empty display name");
-  r.setting = need_string(j, "setting");
-  if (!contains(kSettings, r.setting))
-    throw InputError("setting '" + r.setting + "': expected one of " + one_of(kSettings));
-  r.group = j.contains("group") && !j["group"].is_null() ? need_string(j, "group") : "";
+  r.setting = parse_setting(need_string(j, "setting"));
+  const std::string group = j.contains("group") && !j["group"].is_null() ? need_string(j, "group") : "";
+  r.group = group.empty() ? Group::kMain : parse_group(group);
   r.params = j.contains("params") && !j["params"].is_null() ? need(j, "params") : json::object();
   if (!r.params.is_object()) throw InputError("'params': expected an object, got " + r.params.dump());
   r.task = need_string(j, "task");
@@ -197,7 +170,7 @@ void from_json(const json& j, EpisodeRecord& r) {
 }
 
 RecordKey record_key(const EpisodeRecord& r) {
-  return {r.run, r.setting, r.group_or_main(), r.label, r.params.dump(), r.task, r.episode, r.repeat};
+  return {r.run, r.setting, r.group, r.label, r.params.dump(), r.task, r.episode, r.repeat};
 }
 
 void append_record(const fs::path& file, const EpisodeRecord& r) {

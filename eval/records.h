@@ -15,8 +15,8 @@
 //   method           string   the policy's name (eval/policies.h): "tudp", "ddpm", "oracle", "random", ...
 //   label            string   the row's display name ("TUDP", "TUDP w/o velocity limit", "DDPM K=10")
 //   setting          string   "multi" (four cameras) or "single" (the front camera)
-//   group            string   ablation family: "main", "components", "radius", "variance", "iterations";
-//                             "" or absent means "main"
+//   group            string   ablation family: "components", "radius", "variance", "iterations", or
+//                             "" for the main table (written so; "main" and absent read as it too)
 //   params           object   the ablation switches and values, e.g. {"action_wise": true,
 //                             "velocity_limit": true, "early_termination": true, "radius": 0.1,
 //                             "sigma": 0.5, "iterations": 5}
@@ -48,26 +48,57 @@
 #include <string>
 #include <vector>
 
+#include "sim/names.h"
 #include "sim/rng.h"
 
 namespace tudp::eval {
 
 // Why an unsuccessful episode ended. kNone belongs to successful episodes only.
 enum class Failure { kNone, kPlanning, kInvalidAction, kTimeout, kPhysicsFault, kMaxSteps };
-inline constexpr std::array<Failure, 6> kFailures = {Failure::kNone,          Failure::kPlanning,
-                                                     Failure::kInvalidAction, Failure::kTimeout,
-                                                     Failure::kPhysicsFault,  Failure::kMaxSteps};
-const char* to_string(Failure f);                // "none", "planning", "invalid_action", ...
-Failure parse_failure(const std::string& name);  // InputError naming the value and the allowed ones
+inline constexpr NameTable<Failure, 6> kFailureNames = {{{Failure::kNone, "none"},
+                                                         {Failure::kPlanning, "planning"},
+                                                         {Failure::kInvalidAction, "invalid_action"},
+                                                         {Failure::kTimeout, "timeout"},
+                                                         {Failure::kPhysicsFault, "physics_fault"},
+                                                         {Failure::kMaxSteps, "max_steps"}}};
+inline const char* to_string(Failure f) {
+  return name_in(kFailureNames, f);
+}
+// InputError "failure 'x': expected one of none, planning, ..."
+inline Failure parse_failure(const std::string& name) {
+  return parse_name(kFailureNames, name, "failure");
+}
 
-// The settings a record may name: four cameras or the front camera alone (PROTOCOL.md).
-inline constexpr std::array<const char*, 2> kSettings = {"multi", "single"};
-bool is_setting(const std::string& setting);
-// The ablation families reports know, in the order their tables come; a record may name another,
-// which gets a plain per-task table after these.
-inline constexpr std::array<const char*, 5> kGroups = {"main", "components", "radius", "variance",
-                                                       "iterations"};
-bool is_known_group(const std::string& group);
+// The settings of PROTOCOL.md: four cameras ("multi") or the front camera alone ("single").
+enum class Setting { kMulti, kSingle };
+inline constexpr NameTable<Setting, 2> kSettingNames = {
+    {{Setting::kMulti, "multi"}, {Setting::kSingle, "single"}}};
+inline const char* to_string(Setting s) {
+  return name_in(kSettingNames, s);
+}
+// InputError "setting 'x': expected one of multi, single"
+inline Setting parse_setting(const std::string& name) {
+  return parse_name(kSettingNames, name, "setting");
+}
+// what tables and pages call it: "multi-view" or "single-view"
+inline std::string view_name(Setting s) {
+  return std::string(to_string(s)) + "-view";
+}
+// The table families of a report, in the order their tables come: the main table and the four
+// ablations of the paper (TUDP.md)
+enum class Group { kMain, kComponents, kRadius, kVariance, kIterations };
+inline constexpr NameTable<Group, 5> kGroupNames = {{{Group::kMain, "main"},
+                                                     {Group::kComponents, "components"},
+                                                     {Group::kRadius, "radius"},
+                                                     {Group::kVariance, "variance"},
+                                                     {Group::kIterations, "iterations"}}};
+inline const char* to_string(Group g) {
+  return name_in(kGroupNames, g);
+}
+// InputError "group 'x': expected one of main, components, radius, variance, iterations"
+inline Group parse_group(const std::string& name) {
+  return parse_name(kGroupNames, name, "group");
+}
 // "a, b, c", for messages ("expected one of ...")
 template <std::size_t N>
 std::string one_of(const std::array<const char*, N>& names) {
@@ -83,10 +114,10 @@ struct ConditionRecord {
 
 struct EpisodeRecord {
   std::string run;
-  std::string method;   // the policy's name (eval/policies.h): tudp, ddpm, oracle, random, ...
-  std::string label;    // the row's display name
-  std::string setting;  // "multi" or "single"
-  std::string group;    // "" = main
+  std::string method;  // the policy's name (eval/policies.h): tudp, ddpm, oracle, random, ...
+  std::string label;   // the row's display name
+  Setting setting = Setting::kMulti;
+  Group group = Group::kMain;
   nlohmann::json params = nlohmann::json::object();
   std::string task;
   int variation = 0;
@@ -104,8 +135,6 @@ struct EpisodeRecord {
   double wall_s = 0;                           // s
   std::string failure_detail;                  // the motion layer's reason, for a failure ("" if none)
 
-  // the ablation family, with "" read as "main"
-  const std::string& group_or_main() const;
   // "success" or the failure's name (what a video's last second and the report's video list say)
   std::string outcome() const;
 };
@@ -122,8 +151,8 @@ void from_json(const nlohmann::json& j, EpisodeRecord& r);
 // family, or (against the advice above) one label at several iteration counts.
 struct RecordKey {
   std::string run;
-  std::string setting;
-  std::string group;  // group_or_main()
+  Setting setting = Setting::kMulti;
+  Group group = Group::kMain;
   std::string label;
   std::string params;  // params as compact JSON (keys sorted)
   std::string task;

@@ -22,10 +22,27 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-int group_order(const std::string& group) {
-  for (std::size_t i = 0; i < kGroups.size(); ++i)
-    if (group == kGroups[i]) return static_cast<int>(i);
-  return static_cast<int>(kGroups.size());
+// "multi/main": a table's name in messages (appended piece by piece: GCC 12 warns, falsely, with
+// -Wrestrict on "/" + std::string here)
+std::string table_name(Setting s, Group g) {
+  std::string name = to_string(s);
+  name += '/';
+  name += to_string(g);
+  return name;
+}
+
+// the params key an ablation family's table is ordered by (nullptr: none)
+const char* group_param(Group g) {
+  switch (g) {
+    case Group::kRadius:
+      return "radius";
+    case Group::kVariance:
+      return "sigma";
+    case Group::kIterations:
+      return "iterations";
+    default:
+      return nullptr;
+  }
 }
 
 // ranks compare means rounded to 1e-6 %, so equal counts reached by different sums still tie
@@ -64,7 +81,7 @@ void add_record(RowBuilder& b, const EpisodeRecord& r) {
   Row& row = b.row;
   if (row.records == 0) {
     row.setting = r.setting;
-    row.group = r.group_or_main();
+    row.group = r.group;
     row.label = r.label;
     row.method = r.method;
     row.params = r.params;
@@ -134,7 +151,7 @@ void rank_table(Table& table, std::vector<std::string>& warnings) {
       std::string missing;
       for (const auto& task : table.tasks)
         if (!row.tasks.count(task)) missing += (missing.empty() ? "" : ", ") + task;
-      warnings.push_back(table.setting + "/" + table.group + " '" + row.label + "': no records for " +
+      warnings.push_back(table_name(table.setting, table.group) + " '" + row.label + "': no records for " +
                          missing + "; no average and no average rank");
     }
   }
@@ -178,12 +195,12 @@ void rank_table(Table& table, std::vector<std::string>& warnings) {
 }
 
 std::string row_name(const Row& row) {
-  return row.setting + "/" + row.group + " '" + row.label + "'";
+  return table_name(row.setting, row.group) + " '" + row.label + "'";
 }
 
 }  // namespace
 
-const Table* Report::find(const std::string& setting, const std::string& group) const {
+const Table* Report::find(Setting setting, Group group) const {
   for (const Table& t : tables)
     if (t.setting == setting && t.group == group) return &t;
   return nullptr;
@@ -218,7 +235,8 @@ void read_training(const nlohmann::json& config, Report& report) {
   t.file = file;
   t.job = done.value("job", checkpoint.parent_path().filename().string());
   t.method = config.value("method", "");
-  t.setting = done.value("setting", config.value("setting", ""));
+  // a sweep's done.json names its setting, an eval's config.json its own; a plain training neither
+  t.setting = find_name(kSettingNames, done.value("setting", config.value("setting", std::string())));
   t.steps = done.value("steps", 0);
   t.samples = done.value("samples", 0);
   t.ms_per_step = done.value("ms_per_step", 0.0);
@@ -236,10 +254,11 @@ void add_video(const fs::path& dir, const EpisodeRecord& r, std::size_t row,
   const auto key = std::make_tuple(row, r.task, !r.success);  // success sorts first
   const auto it = videos.find(key);
   if (it != videos.end() && it->second.episode <= r.episode) return;
-  Video v{r.setting, r.group_or_main(), r.label, r.task, r.episode, r.success, r.outcome(), file, {}};
-  v.path = fs::path("videos") /
-           (file_part(r.setting) + "_" + file_part(r.group_or_main()) + "_" + file_part(r.label)) /
-           (r.task + "_episode" + std::to_string(r.episode) + ".mp4");
+  Video v{r.setting, r.group, r.label, r.task, r.episode, r.success, r.outcome(), file, {}};
+  v.path =
+      fs::path("videos") /
+      (file_part(to_string(r.setting)) + "_" + file_part(to_string(r.group)) + "_" + file_part(r.label)) /
+      (r.task + "_episode" + std::to_string(r.episode) + ".mp4");
   videos[key] = std::move(v);
 }
 
@@ -250,7 +269,7 @@ namespace {
 // the rows into tables (ranked rows in order of appearance, then the references), the tables in the
 // report's order, and a warning for each ablation row without its group's numeric param
 void tabulate(std::vector<RowBuilder>& builders, Report& report) {
-  std::map<std::pair<std::string, std::string>, Table> tables;
+  std::map<std::pair<Setting, Group>, Table> tables;
   for (RowBuilder& b : builders) {
     for (const auto& [task, by_repeat] : b.tallies) b.row.tasks[task] = stat_of(by_repeat);
     b.row.inference_s_per_action = b.row.steps > 0 ? b.inference_ms_sum / b.row.steps / 1000.0 : 0.0;
@@ -272,21 +291,19 @@ void tabulate(std::vector<RowBuilder>& builders, Report& report) {
     report.tables.push_back(std::move(t));
   }
   std::stable_sort(report.tables.begin(), report.tables.end(), [](const Table& a, const Table& b) {
-    const auto ka = std::make_tuple(a.setting != "multi", group_order(a.group), a.group);
-    const auto kb = std::make_tuple(b.setting != "multi", group_order(b.group), b.group);
+    const auto ka = std::make_tuple(a.setting != Setting::kMulti, a.group);
+    const auto kb = std::make_tuple(b.setting != Setting::kMulti, b.group);
     return ka < kb;
   });
 
   // the param of each ablation group
-  const std::map<std::string, std::string> group_param = {
-      {"radius", "radius"}, {"variance", "sigma"}, {"iterations", "iterations"}};
   for (const Table& t : report.tables) {
-    const auto it = group_param.find(t.group);
-    if (it == group_param.end()) continue;
+    const char* param = group_param(t.group);
+    if (!param) continue;
     for (const Row& row : t.rows)
-      if (!row.params.contains(it->second) || !row.params[it->second].is_number())
-        report.warnings.push_back(row_name(row) + ": no numeric params." + it->second + "; left out of the " +
-                                  t.group + " table");
+      if (!row.params.contains(param) || !row.params[param].is_number())
+        report.warnings.push_back(row_name(row) + ": no numeric params." + param + "; left out of the " +
+                                  to_string(t.group) + " table");
   }
 }
 
@@ -297,7 +314,7 @@ Report build_report(const std::vector<fs::path>& dirs) {
   Report report;
   // rows in order of first appearance over the runs in order
   std::vector<RowBuilder> builders;
-  std::map<std::tuple<std::string, std::string, std::string>, std::size_t> row_index;
+  std::map<std::tuple<Setting, Group, std::string>, std::size_t> row_index;
   std::map<RecordKey, std::string> seen;  // key -> where it was first
   // (row, task, success) -> the first filmed episode
   std::map<std::tuple<std::size_t, std::string, bool>, Video> videos;
@@ -316,13 +333,13 @@ Report build_report(const std::vector<fs::path>& dirs) {
       const auto [it, fresh] = seen.emplace(record_key(r), where);
       if (!fresh) {
         report.warnings.push_back(where + ": duplicate of the record at " + it->second + " (run '" + r.run +
-                                  "', " + r.setting + "/" + r.group_or_main() + " '" + r.label + "', task " +
-                                  r.task + ", episode " + std::to_string(r.episode) + ", repeat " +
-                                  std::to_string(r.repeat) + "); skipped");
+                                  "', " + to_string(r.setting) + "/" + to_string(r.group) + " '" + r.label +
+                                  "', task " + r.task + ", episode " + std::to_string(r.episode) +
+                                  ", repeat " + std::to_string(r.repeat) + "); skipped");
         ++report.duplicates;
         continue;
       }
-      const auto key = std::make_tuple(r.setting, r.group_or_main(), r.label);
+      const auto key = std::make_tuple(r.setting, r.group, r.label);
       auto [at, added] = row_index.emplace(key, builders.size());
       if (added) builders.emplace_back();
       add_record(builders[at->second], r);

@@ -62,7 +62,9 @@ struct FailureCounts {
 };
 
 struct Row {
-  std::string setting, group, label, method;
+  Setting setting = Setting::kMulti;
+  Group group = Group::kMain;
+  std::string label, method;
   nlohmann::json params = nlohmann::json::object();  // of the row's first record
   std::map<std::string, SuccessStat> tasks;
   std::map<std::string, FailureCounts> failures;
@@ -80,7 +82,8 @@ struct Row {
 };
 
 struct Table {
-  std::string setting, group;
+  Setting setting = Setting::kMulti;
+  Group group = Group::kMain;
   std::vector<std::string> tasks;  // by name
   std::vector<Row> rows;           // ranked rows in order of first appearance, then the references
 };
@@ -96,7 +99,8 @@ struct RunSummary {
 // samples (validation only when the plan had val demos).
 struct TrainingSummary {
   std::filesystem::path file;  // the done.json
-  std::string job, method, setting;
+  std::string job, method;
+  std::optional<Setting> setting;  // none: a training outside a sweep (its done.json names none)
   int steps = 0, samples = 0;
   double ms_per_step = 0;
   std::map<std::string, policy::KeyframeErrors> train, validation;  // per task, as policy/probe.h gives them
@@ -108,7 +112,9 @@ struct TrainingSummary {
 // A filmed episode (eval --video, RUN/videos): of each row and task, the first successful and the
 // first unsuccessful filmed episode are copied into the report (`path`, relative to it) with their stills
 struct Video {
-  std::string setting, group, label, task;
+  Setting setting = Setting::kMulti;
+  Group group = Group::kMain;
+  std::string label, task;
   int episode = 0;
   bool success = false;
   std::string outcome;         // "success" or the failure's name
@@ -124,10 +130,9 @@ struct Report {
   int skipped_lines = 0;                  // corrupt record lines, skipped
   int duplicates = 0;                     // records whose key an earlier record had, skipped
   std::vector<std::string> warnings;      // every skipped line and every table caveat, "file:line: what"
-  std::vector<Table>
-      tables;  // multi before single; main, components, radius, variance, iterations, then others
+  std::vector<Table> tables;  // multi before single; main, components, radius, variance, iterations
 
-  const Table* find(const std::string& setting, const std::string& group) const;  // nullptr if absent
+  const Table* find(Setting setting, Group group) const;  // nullptr if absent
 };
 
 // Reads and merges the run directories (in order; a record key seen before is a duplicate, skipped

@@ -76,16 +76,17 @@ void write_files(const Report& report, const fs::path& dir) {
   std::string all = "# tudp-bench report\n\n";
   bool ablations = false;
   for (const Table& t : report.tables) {
-    const std::string s = file_part(t.setting);
-    const std::string stem = t.group == "main" ? "success_" + s : "success_" + s + "_" + file_part(t.group);
+    const std::string s = file_part(to_string(t.setting));
+    const std::string stem =
+        t.group == Group::kMain ? "success_" + s : "success_" + s + "_" + file_part(to_string(t.group));
     write_grid(dir, stem, success_grid(t), true, all);
     write_file(dir / (stem + ".csv"), success_csv(t));
-    if (t.group != "main") ablations = true;
-    if (t.group == "main") write_grid(dir, "failures_" + s, failures_grid(t), false, all);
-    if (t.group == "components") write_grid(dir, "components_" + s, components_grid(t), true, all);
-    if (t.group == "radius") write_grid(dir, "radius_" + s, param_grid(t, "radius", "l"), true, all);
-    if (t.group == "variance") write_grid(dir, "variance_" + s, param_grid(t, "sigma", "σ"), true, all);
-    if (t.group == "iterations") {
+    if (t.group != Group::kMain) ablations = true;
+    if (t.group == Group::kMain) write_grid(dir, "failures_" + s, failures_grid(t), false, all);
+    if (t.group == Group::kComponents) write_grid(dir, "components_" + s, components_grid(t), true, all);
+    if (t.group == Group::kRadius) write_grid(dir, "radius_" + s, param_grid(t, "radius", "l"), true, all);
+    if (t.group == Group::kVariance) write_grid(dir, "variance_" + s, param_grid(t, "sigma", "σ"), true, all);
+    if (t.group == Group::kIterations) {
       write_grid(dir, "iterations_" + s, iterations_grid(t), false, all);
       for (const bool time : {false, true}) {
         const LinePlot plot = iterations_plot(t, time);
@@ -133,7 +134,10 @@ json summary_json(const Report& report) {
   for (const Table& t : report.tables) {
     json rows = json::array();
     for (const Row& row : t.rows) rows.push_back(row_json(row));
-    tables.push_back({{"setting", t.setting}, {"group", t.group}, {"tasks", t.tasks}, {"rows", rows}});
+    tables.push_back({{"setting", to_string(t.setting)},
+                      {"group", to_string(t.group)},
+                      {"tasks", t.tasks},
+                      {"rows", rows}});
   }
   return {{"generator", kReportVersion},
           {"records", report.records},

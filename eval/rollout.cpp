@@ -259,8 +259,6 @@ json merged_config(const fs::path& file, json mine) {
 // the options and the policy checked before any work; the policy's method. A checkpoint is loaded
 // here and let go: workers make their own
 std::string checked_method(const EvalOptions& o) {
-  if (!is_setting(o.setting))
-    throw InputError("--setting must be one of " + one_of(kSettings) + ", not '" + o.setting + "'");
   if (o.episodes < 1 || o.repeats < 1 || o.max_steps < 1 || o.workers < 1) {
     throw InputError("--episodes, --repeats, --max-steps and --workers must be at least 1");
   }
@@ -270,7 +268,8 @@ std::string checked_method(const EvalOptions& o) {
   const std::vector<std::string> want = setting_cameras(o.setting);
   if (!chosen->cameras().empty() && chosen->cameras() != want) {
     throw InputError("policy '" + o.policy + "' observes " + std::to_string(chosen->cameras().size()) +
-                     " camera(s); the " + o.setting + " setting gives " + std::to_string(want.size()));
+                     " camera(s); the " + to_string(o.setting) + " setting gives " +
+                     std::to_string(want.size()));
   }
   return chosen->method();
 }
@@ -280,7 +279,7 @@ json run_config(const EvalOptions& o, const std::string& method) {
   json j = {{"policy", o.policy},
             {"method", method},
             {"tasks", o.tasks},
-            {"setting", o.setting},
+            {"setting", to_string(o.setting)},
             {"episodes", o.episodes},
             {"repeats", o.repeats},
             {"max_steps", o.max_steps},
@@ -289,13 +288,13 @@ json run_config(const EvalOptions& o, const std::string& method) {
             {"base_seed", o.base_seed.value},
             {"split", tasks::to_string(o.split)},
             {"label", o.label},
-            {"group", o.group},
+            {"group", o.group == Group::kMain ? "" : to_string(o.group)},
             {"params", o.params},
             // PROTOCOL.md: an unreachable target or a failed plan ends the episode (PerAct)
             {"failed_step", "ends the episode"}};
   // only when set, so that the config.json of every other run keeps its bytes
   if (o.follow_expert) j["follow_expert"] = true;
-  if (!o.tudp_step.empty()) j["tudp_step"] = o.tudp_step;
+  if (o.tudp_step) j["tudp_step"] = policy::to_string(*o.tudp_step);
   return j;
 }
 
@@ -427,8 +426,8 @@ void run_pool(const EvalOptions& o, const std::string& method, const std::vector
 
 }  // namespace
 
-std::vector<std::string> setting_cameras(const std::string& setting) {
-  if (setting == "single") return {"front"};
+std::vector<std::string> setting_cameras(Setting setting) {
+  if (setting == Setting::kSingle) return {"front"};
   return sim::default_camera_names();
 }
 

@@ -12,11 +12,13 @@
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "eval/records.h"
 #include "eval/video.h"
+#include "policy/methods.h"
 #include "sim/rng.h"
 #include "tasks/dataset.h"
 
@@ -25,14 +27,15 @@ namespace tudp::eval {
 struct EvalOptions {
   std::string policy;  // a checkpoint file or a registered name ("oracle", "random", ...)
   std::vector<std::string> tasks;
-  std::string setting = "multi";  // multi: 4 cameras; single: the front camera
-  int episodes = 25;              // test episodes per task
-  int repeats = 1;                // with different policy-noise seeds
+  Setting setting = Setting::kMulti;  // multi: 4 cameras; single: the front camera
+  int episodes = 25;                  // test episodes per task
+  int repeats = 1;                    // with different policy-noise seeds
   int max_steps = 25;
-  int iterations = 0;  // > 0 overrides the checkpoint's N or K
-  std::string method;  // tudp or ddpm: a checkpoint of another method is refused ("" = any)
+  int iterations = 0;                    // > 0 overrides the checkpoint's N or K
+  std::optional<policy::Method> method;  // a checkpoint of another method is refused (none = any)
   bool early_termination = true;
-  std::string tudp_step;  // TUDP only: policy::LoadOptions::tudp_step ("" = the checkpoint's)
+  std::optional<policy::TudpStep>
+      tudp_step;  // TUDP only: policy::LoadOptions::tudp_step (none = the checkpoint's)
   // the scripted expert acts while the policy predicts; records hold the predictions (teacher
   // forcing, eval/policies.h's following_the_expert), their success the expert's
   bool follow_expert = false;
@@ -43,8 +46,8 @@ struct EvalOptions {
   tasks::Split split = tasks::Split::kTest;
   std::filesystem::path out;
   std::filesystem::path urdf;
-  std::string label;  // the row's name in reports (default: from the policy)
-  std::string group;  // ablation family ("" = main)
+  std::string label;           // the row's name in reports (default: from the policy)
+  Group group = Group::kMain;  // ablation family
   nlohmann::json params = nlohmann::json::object();
   bool progress = true;
   // videos of the first video.episodes episodes per task (repeat 0) into RUN/videos (eval/video.h),
@@ -61,6 +64,6 @@ struct EvalSummary {
 EvalSummary run_evaluation(const EvalOptions& options);
 
 // the cameras of a setting: multi, the four of PROTOCOL.md; single, the front camera
-std::vector<std::string> setting_cameras(const std::string& setting);
+std::vector<std::string> setting_cameras(Setting setting);
 
 }  // namespace tudp::eval

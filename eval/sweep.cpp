@@ -71,8 +71,8 @@ json::json_pointer pointer_of(const std::string& dotted) {
   return json::json_pointer(p);
 }
 
-std::vector<std::string> setting_tasks(const Plan& plan, const std::string& setting) {
-  if (setting == "multi") return plan.tasks;
+std::vector<std::string> setting_tasks(const Plan& plan, Setting setting) {
+  if (setting == Setting::kMulti) return plan.tasks;
   std::vector<std::string> out;
   for (const auto& t : plan.tasks)
     if (tasks::find_task(t).single_view()) out.push_back(t);
@@ -126,7 +126,7 @@ namespace {
 
 // The training job of a row's setting and value (one per distinct resolved config: rows that train the
 // same policy share it), its index in `train`; returns the resolved config
-policy::PolicyConfig add_training_job(const Plan& plan, const PlanRow& row, const std::string& setting,
+policy::PolicyConfig add_training_job(const Plan& plan, const PlanRow& row, Setting setting,
                                       const std::vector<std::string>& tasks, const json& value,
                                       const std::string& where, Jobs& jobs,
                                       std::map<std::string, int>& train_index, int& train) {
@@ -156,13 +156,14 @@ policy::PolicyConfig add_training_job(const Plan& plan, const PlanRow& row, cons
 }
 
 // One evaluation job of a row: its label (the family's value, the iterations), params and unique id
-EvalJob eval_job(const PlanRow& row, const std::string& setting, const std::vector<std::string>& tasks,
+EvalJob eval_job(const PlanRow& row, Setting setting, const std::vector<std::string>& tasks,
                  const json& value, const json& params, int train, int n, std::set<std::string>& eval_ids) {
   EvalJob e;
   // each row of a family gets its value in its label: rows are keyed by label in the tables
   e.label = row.label;
   if (!value.is_null()) e.label += " " + row.vary_symbol + "=" + value_text(value);
-  if (n > 0) e.label += std::string(row.policy == "ddpm" ? " K=" : " N=") + std::to_string(n);
+  const bool baseline = find_name(policy::kMethodNames, row.policy) == policy::Method::kDdpm;
+  if (n > 0) e.label += std::string(baseline ? " K=" : " N=") + std::to_string(n);
   e.group = row.group;
   e.policy = row.policy;
   e.setting = setting;
@@ -175,7 +176,7 @@ EvalJob eval_job(const PlanRow& row, const std::string& setting, const std::vect
   // appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on "_" + std::string here
   std::string id = slug(row.label);
   for (const std::string& part :
-       {setting, row.group == "main" ? std::string() : row.group,
+       {std::string(to_string(setting)), row.group == Group::kMain ? std::string() : to_string(row.group),
         value.is_null() ? std::string() : slug(row.vary_param + "=" + value_text(value)),
         n > 0 ? std::string(1, 'n').append(std::to_string(n)) : std::string()}) {
     if (part.empty()) continue;
@@ -202,10 +203,10 @@ Jobs expand(const Plan& plan) {
     const bool trained = is_checkpoint_method(row.policy);
     const std::vector<json> values = row.vary_values.empty() ? std::vector<json>{nullptr} : row.vary_values;
     const std::vector<int> iterations = row.iterations.empty() ? std::vector<int>{0} : row.iterations;
-    for (const std::string& setting : row.settings) {
+    for (const Setting setting : row.settings) {
       const std::vector<std::string> tasks = setting_tasks(plan, setting);
       if (tasks.empty())
-        throw InputError(where + ": none of the plan's tasks is in the " + setting + " setting");
+        throw InputError(where + ": none of the plan's tasks is in the " + to_string(setting) + " setting");
       for (const json& value : values) {
         int train = -1;
         json params = row.params;
@@ -213,7 +214,7 @@ Jobs expand(const Plan& plan) {
         if (trained) {
           const policy::PolicyConfig c =
               add_training_job(plan, row, setting, tasks, value, where, jobs, train_index, train);
-          if (row.group == "components" && row.policy == "tudp") {
+          if (row.group == Group::kComponents && c.train.method == policy::Method::kTudp) {
             params["action_wise"] = c.tudp.action_wise;
             params["velocity_limit"] = c.tudp.velocity_limited;
             params["early_termination"] = row.early_termination;
@@ -287,7 +288,7 @@ void run_train_job(const Plan& plan, const TrainJob& job, const fs::path& out, b
   if (!shown.empty())
     write_field_files(policy::velocity_field(r.checkpoint, shown.front(), 0), to.out / "field");
   json done = {{"job", job.id},
-               {"setting", job.setting},
+               {"setting", to_string(job.setting)},
                {"steps", c.train.steps},
                {"samples", samples.size()},
                {"wall_s", r.wall_s},
@@ -317,7 +318,7 @@ void run_eval_job(const Plan& plan, const Jobs& jobs, const EvalJob& job, const 
       throw InputError("evaluation job " + job.id + " needs the finished training job " + t.id + " (" +
                        report_file(out, t).string() + " is missing)");
     o.policy = checkpoint_path(out, t).string();
-    o.method = job.policy;
+    o.method = policy::parse_method(job.policy);
   }
   o.tasks = job.tasks;
   o.setting = job.setting;
@@ -332,9 +333,9 @@ void run_eval_job(const Plan& plan, const Jobs& jobs, const EvalJob& job, const 
   o.progress = progress;
   o.urdf = urdf;
   o.label = job.label;
-  o.group = job.group == "main" ? "" : job.group;
+  o.group = job.group;
   o.params = job.params;
-  if (job.group == "main") o.video.episodes = plan.eval_video;
+  if (job.group == Group::kMain) o.video.episodes = plan.eval_video;
   run_evaluation(o);
 }
 
@@ -361,13 +362,17 @@ std::vector<fs::path> eval_runs(const fs::path& out, const Jobs& jobs) {
   return runs;
 }
 
-std::string training_job_id(const std::string& policy, const std::string& setting, const json& resolved,
+std::string training_job_id(const std::string& policy, Setting setting, const json& resolved,
                             const std::vector<std::string>& tasks) {
   json differs = without_defaults(resolved);
-  if (differs.is_object()) differs.erase(policy == "ddpm" ? "tudp" : "ddpm");  // it trains nothing here
+  // the other method's section trains nothing here
+  const policy::Method method = policy::parse_method(policy);
+  if (differs.is_object())
+    differs.erase(
+        policy::to_string(method == policy::Method::kDdpm ? policy::Method::kTudp : policy::Method::kDdpm));
   std::string key = differs.dump();
   for (const auto& t : tasks) key += "|" + t;
-  return policy + "_" + setting + "_" + hex64(fnv1a(key)).substr(0, 8);
+  return policy + "_" + to_string(setting) + "_" + hex64(fnv1a(key)).substr(0, 8);
 }
 
 }  // namespace tudp::eval

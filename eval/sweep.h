@@ -39,11 +39,14 @@
 #include <string>
 #include <vector>
 
+#include "eval/records.h"
+
 namespace tudp::eval {
 
 struct PlanRow {
-  std::string label, policy, group;
-  std::vector<std::string> settings;
+  std::string label, policy;
+  Group group = Group::kMain;
+  std::vector<Setting> settings;
   nlohmann::json config = nlohmann::json::object();
   nlohmann::json params = nlohmann::json::object();
   std::vector<int> iterations;  // empty: the checkpoint's
@@ -57,7 +60,7 @@ struct Plan {
   std::uint64_t seed = 0;
   int workers = 2;
   std::vector<std::string> tasks;  // resolved against the registry
-  std::vector<std::string> settings = {"multi"};
+  std::vector<Setting> settings = {Setting::kMulti};
   int data_episodes = 10, data_size = 128;
   int data_val_episodes = 0;  // demos per task of the val split (training's keyframe errors), 0 = none
   std::vector<std::string> data_cameras;
@@ -76,15 +79,17 @@ const char* stage_name(Stage s);
 Stage stage_from_name(const std::string& name);  // data, train, eval; InputError otherwise
 
 struct TrainJob {
-  std::string id;       // method_setting_hash: the folder under OUT/train
-  std::string setting;  // whose cameras and tasks it trains on
+  std::string id;                     // method_setting_hash: the folder under OUT/train
+  Setting setting = Setting::kMulti;  // whose cameras and tasks it trains on
   std::vector<std::string> tasks;
   nlohmann::json config;  // the resolved policy config
 };
 
 struct EvalJob {
   std::string id;  // the folder under OUT/eval
-  std::string label, group, policy, setting;
+  std::string label, policy;
+  Group group = Group::kMain;
+  Setting setting = Setting::kMulti;
   int train = -1;  // index of its training job; -1 for a named policy (oracle, random, ...)
   std::vector<std::string> tasks;
   int iterations = 0;
@@ -114,8 +119,8 @@ std::string slug(const std::string& label);
 // from the defaults and of its tasks. A field at its default (one a config from before its setting
 // existed lacks) changes no name, so a run directory's finished trainings stay found; nor do the other
 // method's settings (a plan's policy section applies to both), which train nothing
-std::string training_job_id(const std::string& policy, const std::string& setting,
-                            const nlohmann::json& resolved, const std::vector<std::string>& tasks);
+std::string training_job_id(const std::string& policy, Setting setting, const nlohmann::json& resolved,
+                            const std::vector<std::string>& tasks);
 
 std::filesystem::path data_dir(const std::filesystem::path& out);
 std::filesystem::path val_data_dir(const std::filesystem::path& out);  // the val split's demos

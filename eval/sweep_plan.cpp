@@ -1,6 +1,7 @@
 // Plans: the YAML a sweep runs (eval/sweep.h documents every key), parsed and checked.
 #include <algorithm>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -28,6 +29,17 @@ std::vector<std::string> string_list(const json& j, const std::string& what) {
     v.push_back(e.get<std::string>());
   }
   return v;
+}
+
+// a list of setting names (`where` is the key's path, for messages)
+std::vector<Setting> setting_list(const json& v, const std::string& where) {
+  std::vector<Setting> out;
+  for (const std::string& s : string_list(v, where)) {
+    const std::optional<Setting> setting = find_name(kSettingNames, s);
+    if (!setting) throw InputError(where + ": '" + s + "' is not one of " + names_of(kSettingNames));
+    out.push_back(*setting);
+  }
+  return out;
 }
 
 int int_field(const json& j, const char* key, int fallback, int lo, const std::string& where) {
@@ -62,13 +74,13 @@ PlanRow parse_row(const json& r, const std::string& where, const Plan& plan) {
     throw InputError(where + " (" + row.label + "): policy must be one of " + names);
   }
   row.policy = r["policy"];
-  row.group = r.value("group", std::string("main"));
-  if (!is_known_group(row.group))
-    throw InputError(where + " (" + row.label + "): group '" + row.group + "' is not one of " +
-                     one_of(kGroups));
-  row.settings = r.contains("settings") ? string_list(r["settings"], where + ".settings") : plan.settings;
-  for (const auto& s : row.settings)
-    if (!is_setting(s)) throw InputError(where + ".settings: '" + s + "' is not one of " + one_of(kSettings));
+  const std::string group = r.value("group", std::string("main"));
+  const std::optional<Group> known = find_name(kGroupNames, group);
+  if (!known)
+    throw InputError(where + " (" + row.label + "): group '" + group + "' is not one of " +
+                     names_of(kGroupNames));
+  row.group = *known;
+  row.settings = r.contains("settings") ? setting_list(r["settings"], where + ".settings") : plan.settings;
   const bool trained = is_checkpoint_method(row.policy);
   if (r.contains("config")) {
     if (!trained) throw InputError(where + " (" + row.label + "): only tudp and ddpm rows take a config");
@@ -140,14 +152,14 @@ Plan parse_plan(const std::string& text, const std::string& source) {
   } catch (const InputError& e) {
     throw InputError(where + ".tasks: " + e.what());
   }
-  if (j.contains("settings")) p.settings = string_list(j["settings"], where + ".settings");
+  if (j.contains("settings")) p.settings = setting_list(j["settings"], where + ".settings");
   const json data = j.value("data", json::object());
   check_keys(data, {"episodes", "val_episodes", "size", "cameras"}, where + ".data");
   p.data_episodes = int_field(data, "episodes", 10, 1, where + ".data");
   p.data_val_episodes = int_field(data, "val_episodes", 0, 0, where + ".data");
   p.data_size = int_field(data, "size", 128, 16, where + ".data");
   p.data_cameras = data.contains("cameras") ? string_list(data["cameras"], where + ".data.cameras")
-                                            : setting_cameras("multi");
+                                            : setting_cameras(Setting::kMulti);
   if (j.contains("policy")) {
     if (!j["policy"].is_object())
       throw InputError(where + ".policy must be a mapping (policy/config.h's schema)");
@@ -169,7 +181,7 @@ Plan parse_plan(const std::string& text, const std::string& source) {
     for (const auto& s : row.settings)
       for (const auto& cam : setting_cameras(s))
         if (std::find(p.data_cameras.begin(), p.data_cameras.end(), cam) == p.data_cameras.end())
-          throw InputError(where + ": the " + s + " setting needs camera '" + cam +
+          throw InputError(where + ": the " + to_string(s) + " setting needs camera '" + cam +
                            "', which data.cameras lacks");
   }
   expand(p);  // every config resolves, every setting has tasks

@@ -66,7 +66,7 @@ std::string param_text(const json& params, const char* key) {
 }
 
 std::string header_title(const Table& t, const std::string& what) {
-  return what + " (" + (t.setting == "single" ? "single-view" : "multi-view") + ")";
+  return what + " (" + view_name(t.setting) + ")";
 }
 
 }  // namespace
@@ -171,8 +171,8 @@ Grid failures_grid(const Table& t) {
     const std::string why = not_comparable(task);
     if (!why.empty()) g.notes.push_back("† " + task + " is not comparable with RLBench's: " + why + ".");
   }
-  for (Failure f : kFailures)
-    if (f != Failure::kNone) g.header.push_back({to_string(f)});
+  for (const auto& [f, name] : kFailureNames)
+    if (f != Failure::kNone) g.header.push_back({name});
   g.header.push_back({"unmet conditions"});
   g.align = "ll" + std::string(g.header.size() - 3, 'r') + "l";
   for (const auto& task : t.tasks)
@@ -183,9 +183,9 @@ Grid failures_grid(const Table& t) {
       std::vector<GridCell> cells = {{not_comparable(task).empty() ? task : task + " †"},
                                      {row.label},
                                      {std::to_string(f.unsuccessful) + " / " + std::to_string(f.episodes)}};
-      for (Failure reason : kFailures) {
+      for (const auto& [reason, name] : kFailureNames) {
         if (reason == Failure::kNone) continue;
-        const auto n = f.reasons.find(to_string(reason));
+        const auto n = f.reasons.find(name);
         cells.push_back({n == f.reasons.end() ? "0" : std::to_string(n->second)});
       }
       std::string unmet;
@@ -203,7 +203,8 @@ Grid training_grid(const Report& report) {
   g.header = {{"task"}};
   std::set<std::string> tasks;
   for (const TrainingSummary& t : report.training) {
-    const std::string name = method_name(t.method) + (t.setting.empty() ? "" : " " + t.setting);
+    const std::string name =
+        method_name(t.method) + (t.setting ? std::string(" ") + to_string(*t.setting) : "");
     g.header.push_back({name + " train"});
     g.header.push_back({name + " val"});
     for (const auto& [task, f] : t.train) tasks.insert(task);
@@ -238,7 +239,7 @@ Grid training_grid(const Report& report) {
 
 LinePlot iterations_plot(const Table& t, bool time_per_action) {
   LinePlot p;
-  const std::string view = t.setting == "single" ? "single-view" : "multi-view";
+  const std::string view = view_name(t.setting);
   p.title = (time_per_action ? "Inference time per action vs iterations (" : "Success vs iterations (") +
             view + ")";
   p.x_label = "denoising iterations (N for TUDP, K for DDPM)";
@@ -269,13 +270,14 @@ std::string success_csv(const Table& t) {
     for (const auto& task : t.tasks) {
       const auto it = row.tasks.find(task);
       if (it == row.tasks.end()) continue;
-      std::vector<std::string> f = {row.setting, row.group, row.label, row.method, task};
+      std::vector<std::string> f = {to_string(row.setting), to_string(row.group), row.label, row.method,
+                                    task};
       for (auto& s : stat_fields(it->second)) f.push_back(s);
       const auto rank = row.rank.find(task);
       f.push_back(rank == row.rank.end() ? "" : exact(rank->second));
       out += csv_line(f);
     }
-    std::vector<std::string> f = {row.setting, row.group, row.label, row.method, "Avg"};
+    std::vector<std::string> f = {to_string(row.setting), to_string(row.group), row.label, row.method, "Avg"};
     for (auto& s : stat_fields(row.average)) f.push_back(s);
     f.push_back(row.average_rank ? exact(*row.average_rank) : "");
     out += csv_line(f);
@@ -289,9 +291,9 @@ std::string ablations_csv(const Report& report) {
                 "radius", "sigma", "iterations", "mean", "std", "ci95_low", "ci95_high", "repeats",
                 "episodes", "successes", "inference_s_per_action", "steps"});
   for (const Table& t : report.tables) {
-    if (t.group == "main") continue;
+    if (t.group == Group::kMain) continue;
     for (const Row& row : t.rows) {
-      std::vector<std::string> f = {row.setting, row.group, row.label, row.method};
+      std::vector<std::string> f = {to_string(row.setting), to_string(row.group), row.label, row.method};
       for (const char* key : {"action_wise", "velocity_limit", "early_termination"})
         f.push_back(row.params.contains(key) && row.params[key].is_boolean() ? row.params[key].dump() : "");
       for (const char* key : {"radius", "sigma", "iterations"}) f.push_back(param_text(row.params, key));
@@ -307,23 +309,19 @@ std::string ablations_csv(const Report& report) {
 std::string failures_csv(const Report& report) {
   std::vector<std::string> header = {"setting", "group",    "label",       "method",
                                      "task",    "episodes", "unsuccessful"};
-  for (Failure f : kFailures)
-    if (f != Failure::kNone) header.push_back(to_string(f));
+  for (const auto& [f, name] : kFailureNames)
+    if (f != Failure::kNone) header.push_back(name);
   header.push_back("unmet_conditions");
   std::string out = csv_line(header);
   for (const Table& t : report.tables)
     for (const Row& row : t.rows)
       for (const auto& [task, f] : row.failures) {
-        std::vector<std::string> fields = {row.setting,
-                                           row.group,
-                                           row.label,
-                                           row.method,
-                                           task,
-                                           std::to_string(f.episodes),
-                                           std::to_string(f.unsuccessful)};
-        for (Failure reason : kFailures) {
+        std::vector<std::string> fields = {
+            to_string(row.setting),     to_string(row.group),          row.label, row.method, task,
+            std::to_string(f.episodes), std::to_string(f.unsuccessful)};
+        for (const auto& [reason, name] : kFailureNames) {
           if (reason == Failure::kNone) continue;
-          const auto n = f.reasons.find(to_string(reason));
+          const auto n = f.reasons.find(name);
           fields.push_back(std::to_string(n == f.reasons.end() ? 0 : n->second));
         }
         std::string unmet;

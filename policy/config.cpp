@@ -5,6 +5,7 @@
 #include <concepts>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <regex>
 #include <type_traits>
 
@@ -125,6 +126,7 @@ void each_field(S& m, F&& f) {
   f("geometry", m.geometry);
   f("history_anchors", m.history_anchors);
   f("history_order", m.history_order);
+  f("language_film", m.language_film);
   f("anchor_features", m.anchor_features);
   f("anchor_window", m.anchor_window);
   f("anchor_votes", m.anchor_votes);
@@ -211,6 +213,10 @@ void each_section(P& c, F&& f) {
 json field_json(const sim::Vec3& v) {
   return vec3(v);
 }
+template <class E>
+requires std::is_enum_v<E> json field_json(const E& v) {
+  return json(name_in(names(v), v));
+}
 template <class T>
 json field_json(const T& v) {
   return json(v);
@@ -232,6 +238,15 @@ void read_field(const json& j, sim::Vec3& v, const std::string& where) {
   const auto n = field_value<std::vector<double>>(j, where);
   if (n.size() != 3) throw InputError(where + " needs 3 numbers");
   v = sim::Vec3(n[0], n[1], n[2]);
+}
+// an enum by its name (policy/methods.h), or InputError "<where> must be one of a, b, not 'c'"
+template <class E>
+requires std::is_enum_v<E>
+void read_field(const json& j, E& v, const std::string& where) {
+  const auto name = field_value<std::string>(j, where);
+  const std::optional<E> found = find_name(names(v), name);
+  if (!found) throw InputError(where + " must be one of " + names_of(names(v)) + ", not '" + name + "'");
+  v = *found;
 }
 template <class T>
 void read_field(const json& j, T& v, const std::string& where) {
@@ -325,8 +340,6 @@ void validate_model(const PolicyConfig& c, const Need& need) {
 
 // the two methods' settings (and what the anchored readout needs of them)
 void validate_methods(const PolicyConfig& c, const Need& need) {
-  need(c.train.method == "tudp" || c.train.method == "ddpm",
-       "train.method must be tudp or ddpm, not '" + c.train.method + "'");
   need(
       c.tudp.sigma > 0 && c.tudp.velocity_limit > 0 && c.tudp.radius > 0 && c.tudp.m < 0 && c.tudp.delta >= 0,
       "tudp: sigma, velocity_limit and radius must be > 0, m < 0, delta >= 0");
@@ -339,8 +352,7 @@ void validate_methods(const PolicyConfig& c, const Need& need) {
   need(c.tudp.score_loss == "l1" || c.tudp.score_loss == "bce", "tudp.score_loss must be l1 or bce");
   need(c.tudp.field_output == "target" || c.tudp.field_output == "direct",
        "tudp.field_output must be target or direct");
-  need(c.tudp.step == "target" || c.tudp.step == "field", "tudp.step must be target or field");
-  need(c.tudp.step == "field" || c.tudp.field_output == "target",
+  need(c.tudp.step == TudpStep::kField || c.tudp.field_output == "target",
        "tudp.step target needs tudp.field_output target (a point to step to)");
   need(c.tudp.iterations >= 1 && c.tudp.noisy_per_observation >= 1,
        "tudp.iterations and noisy_per_observation must be >= 1");
@@ -357,9 +369,9 @@ void validate_methods(const PolicyConfig& c, const Need& need) {
        "ddpm.prediction must be epsilon or sample");
   if (c.model.position_readout == "anchored") {
     need(
-        c.train.method != "tudp" || c.tudp.field_output == "target",
+        c.train.method != Method::kTudp || c.tudp.field_output == "target",
         "model.position_readout anchored needs tudp.field_output target (an anchor is a point, not a field)");
-    need(c.train.method != "ddpm" || c.ddpm.prediction == "sample",
+    need(c.train.method != Method::kDdpm || c.ddpm.prediction == "sample",
          "model.position_readout anchored needs ddpm.prediction sample (an anchor is a point, not noise)");
   }
 }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "policy/methods.h"
 #include "sim/pose.h"
 #include "sim/rng.h"
 
@@ -81,6 +82,14 @@ struct ModelConfig {
   // embeddings of their height, rotation and gripper (x and y too when not equivariant), and which of
   // them is the present, the approach just reached or the grasp just closed, is left to be inferred
   bool history_order = false;
+  // Whether the instruction modulates what the CNN sees (FiLM): the mean of the instruction's word
+  // embeddings gives a per-channel scale and shift of the second convolution's features, before
+  // their ReLU, so that the scene tokens and the anchors the readout chooses among depend on which
+  // object the instruction names. Without it the instruction reaches the action query alone (context
+  // tokens in each fusion layer's softmax) and the anchors' keys are the same whatever it says; on 10
+  // demos of open_drawer one seed of three opened the bottom drawer when told the middle one (round
+  // 12). 3D Diffuser Actor cross-attends its scene tokens to the instruction. Starts as the identity
+  bool language_film = false;
   // Whether the readout reads what it chose: the attention-weighted mean of the anchors' features is
   // added (through a linear layer) to the query before the offset, rotation and gripper heads, so
   // that the rotation can follow the chosen surface (which way the chest faces) rather than be
@@ -194,7 +203,7 @@ struct TudpConfig {
   // seeds, results/learning round 10) the paper's step ended 0 / 0 / 9 / 83 % of test episodes at
   // N = 1, 2, 5, 10, the step to D 67 / 86 / 87 / 87 %, on val 85 % (field) and 88 % (target) at
   // N = 10 (our choice; "field" = the paper's; checkpoints from before the setting keep "field")
-  std::string step = "target";
+  TudpStep step = TudpStep::kTarget;
 };
 
 struct DdpmConfig {
@@ -211,7 +220,7 @@ struct DdpmConfig {
 };
 
 struct TrainConfig {
-  std::string method = "tudp";  // tudp or ddpm
+  Method method = Method::kTudp;
   int steps = 2000;
   int batch = 32;
   double lr = 1e-4;

@@ -154,7 +154,7 @@ VelocityField velocity_field(const std::filesystem::path& checkpoint, const Samp
   const torch::Tensor grid = plane_grid(f, label_t, lo, hi).to(device);
   const nn::Batch cpu_batch = make_batch({&sample.observation}, {}, vocabulary, c.model);
   const nn::Batch b = cpu_batch.to(device);
-  if (f.method == "tudp") {
+  if (f.method == Method::kTudp) {
     f.panels = tudp_panels(trainer, c, b, grid, label_t);
   } else {
     f.panels = ddpm_panels(trainer, c, b, grid);
@@ -179,7 +179,7 @@ nlohmann::json to_json(const VelocityField& f) {
                       {"move_x", p.move_x},
                       {"move_y", p.move_y}});
   }
-  return {{"method", f.method},
+  return {{"method", to_string(f.method)},
           {"checkpoint", f.checkpoint},
           {"task", f.task},
           {"instruction", f.instruction},

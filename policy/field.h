@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "policy/methods.h"
 #include "policy/sample.h"
 
 namespace tudp::policy {
@@ -36,7 +37,7 @@ struct FieldPanel {
 };
 
 struct VelocityField {
-  std::string method;  // "tudp" or "ddpm"
+  Method method = Method::kTudp;
   std::string checkpoint, task, instruction;
   int sample = 0, episode = 0, variation = 0;
   int resolution = 0;

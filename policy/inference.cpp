@@ -21,13 +21,13 @@ class TorchPolicy : public Policy {
       : c_(std::move(config)), vocab_(std::move(vocabulary)), device_(choose_device(c_.train.device)) {
     early_ = o.early_termination && c_.tudp.early_termination;
     if (o.delta >= 0) c_.tudp.delta = o.delta;
-    if (!o.tudp_step.empty()) {  // checked as any config is (a step to D needs a point to step to)
-      c_.tudp.step = o.tudp_step;
-      validate(c_, "the checkpoint with --tudp-step " + o.tudp_step);
+    if (o.tudp_step) {  // checked as any config is (a step to D needs a point to step to)
+      c_.tudp.step = *o.tudp_step;
+      validate(c_, std::string("the checkpoint with --tudp-step ") + to_string(*o.tudp_step));
     }
     iterations_ = o.iterations > 0
                       ? o.iterations
-                      : (c_.train.method == "tudp" ? c_.tudp.iterations : c_.ddpm.inference_steps);
+                      : (c_.train.method == Method::kTudp ? c_.tudp.iterations : c_.ddpm.inference_steps);
   }
   std::vector<std::string> cameras() const override { return c_.model.cameras; }
   int image_size() const override { return c_.model.image_size; }
@@ -103,18 +103,15 @@ class DdpmPolicy : public TorchPolicy {
 
 std::unique_ptr<Policy> load_policy(const std::filesystem::path& checkpoint, const LoadOptions& options) {
   const nlohmann::json meta = read_checkpoint_meta(checkpoint);
-  const std::string method = meta.value("method", "");
-  if (!options.method.empty() && method != options.method) {
-    throw InputError("checkpoint '" + checkpoint.string() + "' is of method '" + method + "', expected '" +
-                     options.method + "'");
-  }
+  if (options.method) check_checkpoint_method(meta, *options.method, checkpoint);
   PolicyConfig config = config_from_json(checkpoint_config(meta), "checkpoint '" + checkpoint.string() + "'");
   Vocabulary vocabulary = Vocabulary::from_words(meta.at("vocabulary").get<std::vector<std::string>>());
   prepare_cpu_runtime(config.train.threads);
   // the trainer builds the same network and reads the archive into it
   Trainer trainer(config, vocabulary.size(), choose_device(config.train.device));
   trainer.load_for_inference(checkpoint);
-  if (method == "tudp") return std::make_unique<TudpPolicy>(config, vocabulary, options, trainer.tudp_net);
+  if (config.train.method == Method::kTudp)
+    return std::make_unique<TudpPolicy>(config, vocabulary, options, trainer.tudp_net);
   return std::make_unique<DdpmPolicy>(config, vocabulary, options, trainer.ddpm_net);
 }
 

@@ -185,6 +185,12 @@ EncoderImpl::EncoderImpl(const ModelConfig& c, int vocabulary_size)
     fine = register_module("fine", torch::nn::Conv2d(torch::nn::Conv2dOptions(32, w, 1)));
   // last, so that without it every other parameter starts as before
   if (c.history_order) history_slot = register_parameter("history_slot", torch::randn({c.history, w}) * 0.02);
+  if (c.language_film) {
+    language_film = register_module("language_film", torch::nn::Linear(w, 2 * 32));
+    torch::NoGradGuard g;
+    language_film->weight.zero_();  // the identity at the start
+    language_film->bias.zero_();
+  }
 }
 
 Encoded EncoderImpl::forward(const Batch& b) {
@@ -201,8 +207,20 @@ Encoded EncoderImpl::forward(const Batch& b) {
     x = x * mask;
   }
   torch::Tensor f = torch::relu(g1(c1(x)));
-  const torch::Tensor f2 = torch::relu(g2(c2(f)));  // [B*C, 32, S/4, S/4]
-  f = c3(f2);                                       // [B*C, W, S/8, S/8]
+  torch::Tensor f2 = g2(c2(f));  // [B*C, 32, S/4, S/4]
+  const torch::Tensor lang = words(b.words) + word_pos.unsqueeze(0);
+  if (language_film) {
+    // the instruction's mean word (padding left out) scales and shifts every camera's features
+    const torch::Tensor used = b.words.ne(0).unsqueeze(-1).to(lang.scalar_type());  // [B, L, 1]
+    const torch::Tensor mean = (lang * used).sum(1) / torch::clamp_min(used.sum(1), 1.0);
+    const auto gb = language_film(mean)
+                        .view({B, 1, 2, 32, 1, 1})
+                        .expand({B, C, 2, 32, 1, 1})
+                        .reshape({B * C, 2, 32, 1, 1});
+    f2 = f2 * (1 + gb.select(1, 0)) + gb.select(1, 1);
+  }
+  f2 = torch::relu(f2);
+  f = c3(f2);  // [B*C, W, S/8, S/8]
   const int64_t W = f.size(1);
   // a feature map [B*C, W, h, w] as tokens [B, C*h*w, W], each with its camera's embedding
   auto tokens = [&](const torch::Tensor& m) {
@@ -222,7 +240,6 @@ Encoded EncoderImpl::forward(const Batch& b) {
   e.scene = tokens(f);
   e.scene_pos = points(8);
   e.scene_rotary = rotary_tables(e.scene_pos, head_width, wavelengths);
-  const torch::Tensor lang = words(b.words) + word_pos.unsqueeze(0);
   torch::Tensor hist = proprio(without_xy(b.history, equivariant));
   if (history_slot.defined()) hist = hist + history_slot.narrow(0, 0, b.history.size(1)).unsqueeze(0);
   e.context = torch::cat({lang, hist}, 1);

@@ -146,7 +146,8 @@ struct EncoderImpl : torch::nn::Module {
   torch::nn::Conv2d fine{nullptr};  // anchor_stride 4: the second convolution's features to the width
   torch::nn::GroupNorm g1{nullptr}, g2{nullptr};
   torch::Tensor camera_embed, word_pos;
-  torch::Tensor history_slot;  // [history, W] with model.history_order, else undefined
+  torch::Tensor history_slot;                // [history, W] with model.history_order, else undefined
+  torch::nn::Linear language_film{nullptr};  // model.language_film: words to 2 x 32 (scale, shift)
   torch::nn::Embedding words{nullptr};
   torch::nn::Linear proprio{nullptr};
   int cameras;

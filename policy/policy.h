@@ -11,9 +11,11 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "policy/methods.h"
 #include "sim/action.h"
 #include "sim/camera.h"
 #include "sim/rng.h"
@@ -59,17 +61,17 @@ class Policy {
 
 // Loads a checkpoint written by `tudp-bench train`. `iterations` overrides the checkpoint's number
 // of denoising iterations (N for TUDP, K DDIM steps for the baseline) when > 0; `method` refuses a
-// checkpoint of another method when not empty. Throws InputError naming the file for a missing,
+// checkpoint of another method when set. Throws InputError naming the file for a missing,
 // truncated or foreign file, or one of the wrong method.
 struct LoadOptions {
   int iterations = 0;
-  std::string method;
+  std::optional<Method> method;
   bool early_termination = true;  // TUDP only: stop when a step is below delta
   double delta = -1;              // TUDP only: overrides the checkpoint's delta when >= 0
-  // TUDP only, overrides the checkpoint's tudp.step when not empty: "field" (the paper's
-  // y <- y - eps(y), each step at most the velocity limit v) or "target" (y <- D(y), the point the
-  // field leads to, at once; needs a checkpoint with tudp.field_output target)
-  std::string tudp_step;
+  // TUDP only, overrides the checkpoint's tudp.step when set: kField (the paper's y <- y - eps(y),
+  // each step at most the velocity limit v) or kTarget (y <- D(y), the point the field leads to, at
+  // once; needs a checkpoint with tudp.field_output target)
+  std::optional<TudpStep> tudp_step;
 };
 std::unique_ptr<Policy> load_policy(const std::filesystem::path& checkpoint, const LoadOptions& options = {});
 

@@ -6,7 +6,7 @@ namespace tudp::policy {
 
 Predicted predict_tudp(nn::TudpNet& net, const TudpConfig& c, const nn::Encoded& e, int iterations,
                        bool early, double delta, at::Generator& gen, const torch::Device& device) {
-  const bool target_step = c.step == "target";
+  const bool target_step = c.step == TudpStep::kTarget;
   const int64_t B = e.scene.size(0);
   torch::Tensor y = c.init_normal ? torch::randn({B, 1, nn::kActionDim}, gen)
                                   : torch::rand({B, 1, nn::kActionDim}, gen) * 2 - 1;

@@ -21,7 +21,7 @@ std::vector<PolicyOutput> predict_rows(Trainer& trainer, const PolicyConfig& c, 
                                        const LoadOptions& load, std::uint64_t seed, int batch) {
   torch::NoGradGuard no_grad;
   const torch::Device device = choose_device(c.train.device);
-  const bool tudp = c.train.method == "tudp";
+  const bool tudp = c.train.method == Method::kTudp;
   const int iterations =
       load.iterations > 0 ? load.iterations : (tudp ? c.tudp.iterations : c.ddpm.inference_steps);
   const bool early = load.early_termination && c.tudp.early_termination;
@@ -70,10 +70,7 @@ nlohmann::json read_checkpoint_config(const std::filesystem::path& checkpoint) {
 std::vector<PolicyOutput> predict_samples(const std::filesystem::path& checkpoint,
                                           const std::vector<Sample>& samples, const ProbeOptions& o) {
   const nlohmann::json meta = read_checkpoint_meta(checkpoint);
-  if (!o.load.method.empty() && meta.value("method", "") != o.load.method) {
-    throw InputError("checkpoint '" + checkpoint.string() + "' is of method '" + meta.value("method", "") +
-                     "', expected '" + o.load.method + "'");
-  }
+  if (o.load.method) check_checkpoint_method(meta, *o.load.method, checkpoint);
   const PolicyConfig c =
       config_from_json(checkpoint_config(meta), "checkpoint '" + checkpoint.string() + "'");
   const Vocabulary vocabulary = Vocabulary::from_words(meta.at("vocabulary").get<std::vector<std::string>>());

@@ -27,7 +27,7 @@ Trainer::Trainer(const PolicyConfig& config, int vocabulary_size, torch::Device 
     : c_(config), device_(device) {
   torch::manual_seed(config.train.seed);
   std::vector<torch::Tensor> params;
-  if (config.train.method == "tudp") {
+  if (config.train.method == Method::kTudp) {
     tudp_net = nn::TudpNet(config.model, vocabulary_size);
     tudp_net->to(device);
     params = tudp_net->parameters();
@@ -303,7 +303,7 @@ void Trainer::save(const fs::path& path, int step, const Vocabulary& vocabulary)
   archive.write("model", model);
   archive.write("optimizer", optim);
   const json meta = {{"format", kCheckpointFormat},
-                     {"method", c_.train.method},
+                     {"method", to_string(c_.train.method)},
                      {"step", step},
                      {"config", to_json(c_)},
                      {"vocabulary", vocabulary.words()}};
@@ -349,6 +349,14 @@ json parse_checkpoint_meta(const std::string& text, const std::string& source) {
   return j;
 }
 
+void check_checkpoint_method(const json& meta, Method expected, const fs::path& path) {
+  const std::string theirs = meta.value("method", "?");
+  if (theirs != to_string(expected)) {
+    throw InputError("checkpoint '" + path.string() + "' is of method '" + theirs + "', expected '" +
+                     to_string(expected) + "'");
+  }
+}
+
 json checkpoint_config(const json& meta) {
   json c = meta.at("config");
   auto default_to = [&](const char* section, const char* key, const json& value) {
@@ -384,15 +392,12 @@ json Trainer::load_for_inference(const fs::path& path) {
 
 json Trainer::load(const fs::path& path) {
   const json meta = read_checkpoint_meta(path);
-  if (meta.value("method", "") != c_.train.method) {
-    throw InputError("checkpoint '" + path.string() + "' is of method '" + meta.value("method", "?") +
-                     "', expected '" + c_.train.method + "'");
-  }
+  check_checkpoint_method(meta, c_.train.method, path);
   // the same weights read through another output layer would be another policy
   const json recorded = checkpoint_config(meta);
   const json mine = to_json(c_);
   std::vector<std::string> keys = {"/model/position_readout"};
-  keys.push_back(c_.train.method == "tudp" ? "/tudp/field_output" : "/ddpm/prediction");
+  keys.push_back(c_.train.method == Method::kTudp ? "/tudp/field_output" : "/ddpm/prediction");
   for (const std::string& key : keys) {
     const json::json_pointer ptr(key);
     const std::string theirs = recorded.value(ptr, std::string("?")), ours = mine.at(ptr).get<std::string>();

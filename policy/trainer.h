@@ -88,6 +88,8 @@ nlohmann::json parse_checkpoint_meta(const std::string& text, const std::string&
 // model.equivariant false, ddpm.prediction "epsilon", model.rotary_wavelengths [2, 200],
 // model.anchor_stride 8, model.geometry "xyz", model.history_anchors true, model.anchor_features false.
 nlohmann::json checkpoint_config(const nlohmann::json& meta);
+// InputError "checkpoint '<path>' is of method 'x', expected 'y'" unless the meta's method is `expected`
+void check_checkpoint_method(const nlohmann::json& meta, Method expected, const std::filesystem::path& path);
 
 // The training augmentation of TrainConfig (shift_m, yaw_deg) applied in place to a batch: per row
 // one random turn about the vertical axis through the robot's base and one shift in x and y, applied

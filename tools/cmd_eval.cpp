@@ -31,20 +31,20 @@ int run_eval(const EvalArgs& a) {
   eval::EvalOptions o;
   o.policy = a.checkpoint.empty() ? a.policy : a.checkpoint;
   if (!a.method.empty() && a.checkpoint.empty()) throw InputError("--method goes with --checkpoint");
-  o.method = a.method;
+  if (!a.method.empty()) o.method = policy::parse_method(a.method);
+  o.setting = eval::parse_setting(a.setting);
   for (const tasks::Task* t : tasks::select_tasks(a.tasks)) {
-    if (a.setting == "single" && !t->single_view()) {
+    if (o.setting == eval::Setting::kSingle && !t->single_view()) {
       if (a.tasks == "all") continue;  // the single-view setting has its 10 tasks
       throw InputError("task '" + t->name() + "' is not in the single-view setting");
     }
     o.tasks.push_back(t->name());
   }
-  o.setting = a.setting;
   o.episodes = a.episodes;
   o.repeats = a.repeats;
   o.iterations = a.iterations;
   o.early_termination = !a.no_early_termination;
-  o.tudp_step = a.tudp_step;
+  if (!a.tudp_step.empty()) o.tudp_step = parse_name(policy::kTudpStepNames, a.tudp_step, "--tudp-step");
   o.follow_expert = a.follow_expert;
   o.workers = a.workers;
   o.max_steps = a.max_steps;
@@ -53,7 +53,7 @@ int run_eval(const EvalArgs& a) {
   o.out = a.out;
   o.urdf = assets_dir() / "panda" / "panda.urdf";
   o.label = a.label;
-  o.group = a.group;
+  if (!a.group.empty()) o.group = eval::parse_group(a.group);
   if (a.iterations > 0) o.params["iterations"] = a.iterations;
   o.progress = !a.quiet;
   o.video = a.video;

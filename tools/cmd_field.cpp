@@ -38,8 +38,8 @@ int run_field(const FieldArgs& a) {
   const std::filesystem::path stem(a.out);
   if (stem.has_parent_path()) create_output_directory(stem.parent_path(), "output directory (--out)");
   eval::write_field_files(f, stem);
-  std::cout << f.method << " field of " << f.task << " sample " << a.sample << " (episode " << f.episode
-            << "): " << stem.string() << ".svg, .png and .json\n";
+  std::cout << policy::to_string(f.method) << " field of " << f.task << " sample " << a.sample << " (episode "
+            << f.episode << "): " << stem.string() << ".svg, .png and .json\n";
   return 0;
 }
 

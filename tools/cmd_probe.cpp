@@ -30,7 +30,7 @@ int run_probe(const ProbeArgs& a) {
   const auto samples = eval::load_training_samples(a.data, so, &episodes);
   policy::ProbeOptions o;
   o.load.iterations = a.iterations;
-  o.load.method = a.method;
+  if (!a.method.empty()) o.load.method = policy::parse_method(a.method);
   o.load.early_termination = !a.no_early;
   o.seed = a.seed;
   o.batch = a.batch;

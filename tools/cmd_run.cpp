@@ -227,7 +227,8 @@ void print_jobs(const eval::Plan& plan, const eval::Jobs& jobs) {
   }
   for (size_t i = 0; i < jobs.eval.size(); ++i) {
     const auto& e = jobs.eval[i];
-    std::cout << "eval  " << i << "  " << e.id << ": " << e.label << " (" << e.group << ", " << e.setting
+    std::cout << "eval  " << i << "  " << e.id << ": " << e.label << " (" << eval::to_string(e.group) << ", "
+              << eval::to_string(e.setting)
               << (e.train >= 0 ? ", from " + jobs.train[e.train].id : std::string()) << ") params "
               << e.params.dump() << "\n";
   }

@@ -32,15 +32,15 @@ std::vector<std::string> names(const std::string& list) {
 
 int run_train(const TrainArgs& a) {
   policy::PolicyConfig c = a.config.empty() ? policy::PolicyConfig{} : policy::load_config_file(a.config);
-  c.train.method = a.method;
+  c.train.method = policy::parse_method(a.method);
   if (a.steps > 0) c.train.steps = a.steps;
   if (a.probe_every >= 0) c.train.probe_every = a.probe_every;
   policy::validate(c, "the training config");
   const eval::SampleOptions so = eval::sample_options(c.model, names(a.tasks));
   int episodes = 0;
   const auto samples = eval::load_training_samples(a.data, so, &episodes);
-  std::cout << "training " << c.train.method << " on " << samples.size() << " samples from " << episodes
-            << " episodes of " << a.data << "\n";
+  std::cout << "training " << policy::to_string(c.train.method) << " on " << samples.size()
+            << " samples from " << episodes << " episodes of " << a.data << "\n";
   policy::TrainOptions o;
   o.out = a.out;
   o.resume = a.resume;
@@ -75,8 +75,9 @@ int run_bench_policy(bool as_json, const std::string& config) {
                       {"width", c.model.width},
                       {"config", config.empty() ? nlohmann::json("defaults") : nlohmann::json(config)},
                       {"model", policy::to_json(c)["model"]}};
-  for (const std::string method : {"tudp", "ddpm"}) {
-    c.train.method = method;
+  for (const policy::Method m : {policy::Method::kTudp, policy::Method::kDdpm}) {
+    c.train.method = m;
+    const std::string method = policy::to_string(m);
     const policy::PolicyTimings t = policy::time_policy(c, ns, 5);
     j["train_step_ms_" + method] = t.train_step_ms;
     for (const auto& [n, ms] : t.infer_ms) j["infer_ms_" + method + "_" + std::to_string(n)] = ms;

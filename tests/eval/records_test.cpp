@@ -194,7 +194,7 @@ TEST(RecordsTest, InvalidRecordsNameTheKeyAndTheExpectation) {
   j.erase("group");
   j.erase("params");
   const EpisodeRecord r = j.get<EpisodeRecord>();
-  EXPECT_EQ(r.group_or_main(), "main");
+  EXPECT_EQ(r.group, Group::kMain);
   EXPECT_TRUE(r.params.empty());
 }
 
@@ -210,20 +210,31 @@ TEST(RecordsTest, RecordKeyIdentifiesAnEpisodeOfARun) {
   EXPECT_NE(record_key(a), record_key(b));
   // the same label in another family, setting or configuration is another episode
   b = a;
-  b.group = "main";
+  b.group = Group::kMain;
   EXPECT_NE(record_key(a), record_key(b));
   b = a;
-  b.setting = "single";
+  b.setting = Setting::kSingle;
   EXPECT_NE(record_key(a), record_key(b));
   b = a;
   b.params["radius"] = 0.2;
   EXPECT_NE(record_key(a), record_key(b));
-  // "" and "main" are one group
-  b = a;
-  b.group = "";
-  EpisodeRecord c = a;
-  c.group = "main";
-  EXPECT_EQ(record_key(b), record_key(c));
+  // "", "main" and no group are the main table's, written as ""; another name is refused
+  json j = a;
+  j["group"] = "";
+  const EpisodeRecord empty = j.get<EpisodeRecord>();
+  j["group"] = "main";
+  const EpisodeRecord main = j.get<EpisodeRecord>();
+  EXPECT_EQ(empty.group, Group::kMain);
+  EXPECT_EQ(record_key(empty), record_key(main));
+  EXPECT_EQ(json(main)["group"], "");
+  EXPECT_EQ(json(a)["group"], "radius");
+  j["group"] = "speed";
+  try {
+    j.get<EpisodeRecord>();
+    ADD_FAILURE() << "group 'speed' accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "group 'speed': expected one of main, components, radius, variance, iterations");
+  }
 }
 
 TEST(RecordsTest, ReadRunNamesWhatIsMissing) {

@@ -65,7 +65,7 @@ const char* kMainTable =
 TEST(ReportTest, GoldenPerTaskTableOfTheMainFixture) {
   const fs::path root = scratch("golden");
   const Report report = build_report({fixture("main", root)});
-  const Table* t = report.find("multi", "main");
+  const Table* t = report.find(Setting::kMulti, Group::kMain);
   ASSERT_NE(t, nullptr);
   EXPECT_EQ(t->tasks, (std::vector<std::string>{"open_drawer", "push_buttons", "turn_tap"}));
   EXPECT_EQ(to_markdown(success_grid(*t)), kMainTable);
@@ -121,7 +121,7 @@ TEST(ReportTest, SummaryJsonHoldsTheNumbers) {
 TEST(ReportTest, LatexIsBooktabsWithBestBoldAndSecondUnderlined) {
   const fs::path root = scratch("latex");
   const Report report = build_report({fixture("main", root)});
-  const std::string tex = to_latex(success_grid(*report.find("multi", "main")));
+  const std::string tex = to_latex(success_grid(*report.find(Setting::kMulti, Group::kMain)));
   EXPECT_NE(
       tex.find(
           "\\begin{tabular}{lrrrrr}\n\\toprule\nmethod & open\\_drawer & push\\_buttons & turn\\_tap & Avg & "
@@ -143,7 +143,8 @@ TEST(ReportTest, LatexIsBooktabsWithBestBoldAndSecondUnderlined) {
 
 TEST(ReportTest, CsvCarriesTheIntervalAndTheRank) {
   const fs::path root = scratch("csv");
-  const std::string csv = success_csv(*build_report({fixture("main", root)}).find("multi", "main"));
+  const std::string csv =
+      success_csv(*build_report({fixture("main", root)}).find(Setting::kMulti, Group::kMain));
   std::istringstream in(csv);
   std::string header, line, tudp_od, ddpm_avg;
   std::getline(in, header);
@@ -170,7 +171,7 @@ TEST(ReportTest, AverageRankSharesTiedRanks) {
       append_record(dir / "episodes.jsonl", fixtures::make_record("ties", method, label, "multi", "",
                                                                   "turn_tap", e, 0, e < successes));
   const Report report = build_report({dir});
-  const Table& t = *report.find("multi", "main");
+  const Table& t = *report.find(Setting::kMulti, Group::kMain);
   EXPECT_DOUBLE_EQ(*row_of(t, "A").average_rank, 1.5);
   EXPECT_DOUBLE_EQ(*row_of(t, "B").average_rank, 1.5);
   EXPECT_DOUBLE_EQ(*row_of(t, "C").average_rank, 3.0);
@@ -199,7 +200,7 @@ TEST(ReportTest, TiesAtZeroAreNotBestAndThePageLeadsWithCharts) {
                     fixtures::make_record("zero", method, label, "multi", "", "turn_tap", e, 0, e < tap));
     }
   const Report report = build_report({dir});
-  const Table& t = *report.find("multi", "main");
+  const Table& t = *report.find(Setting::kMulti, Group::kMain);
   for (const char* label : {"A", "B", "C"}) EXPECT_EQ(row_of(t, label).place.at("open_drawer"), 0) << label;
   EXPECT_EQ(row_of(t, "C").place.at("turn_tap"), 1);
   EXPECT_EQ(row_of(t, "A").place.at("turn_tap"), 0);
@@ -317,7 +318,7 @@ TEST(ReportTest, RowCaveatsAreWarnings) {
             "multi/iterations 'Partial': no records for turn_tap; no average and no average rank");
   EXPECT_EQ(report.warnings[2],
             "multi/iterations 'Bare': no numeric params.iterations; left out of the iterations table");
-  const Table& t = *report.find("multi", "iterations");
+  const Table& t = *report.find(Setting::kMulti, Group::kIterations);
   EXPECT_FALSE(row_of(t, "Partial").average);
   EXPECT_FALSE(row_of(t, "Partial").average_rank);
   EXPECT_EQ(row_of(t, "TUDP").tasks.at("open_drawer").episodes, 2);
@@ -331,9 +332,10 @@ TEST(ReportTest, AblationTablesAndPlots) {
   EXPECT_TRUE(report.warnings.empty()) << report.warnings.front();
   // the full TUDP is a row of its own in the components family and in the single-view table
   EXPECT_EQ(report.duplicates, 0);
-  EXPECT_EQ(report.find("single", "main")->rows.size(), 2u);
+  EXPECT_EQ(report.find(Setting::kSingle, Group::kMain)->rows.size(), 2u);
 
-  const std::string components = to_markdown(components_grid(*report.find("multi", "components")));
+  const std::string components =
+      to_markdown(components_grid(*report.find(Setting::kMulti, Group::kComponents)));
   // TUDP: repeats (4 + 4) / 8 and (3 + 4) / 8 -> 100 and 87.5 -> 93.8 +- 8.8
   EXPECT_NE(
       components.find(
@@ -349,24 +351,26 @@ TEST(ReportTest, AblationTablesAndPlots) {
       << components;
 
   // radius rows descend as in the paper: 0.4, 0.2, 0.1, 0.05
-  const std::vector<const Row*> radius = rows_by_param(*report.find("multi", "radius"), "radius", true);
+  const std::vector<const Row*> radius =
+      rows_by_param(*report.find(Setting::kMulti, Group::kRadius), "radius", true);
   ASSERT_EQ(radius.size(), 4u);
   EXPECT_EQ(radius[0]->label, "TUDP l=0.4");
   EXPECT_EQ(radius[3]->label, "TUDP l=0.05");
   EXPECT_DOUBLE_EQ(radius[0]->average->mean, 50.0);
   EXPECT_DOUBLE_EQ(radius[2]->average->mean, 87.5);
-  const std::string variance = to_markdown(param_grid(*report.find("multi", "variance"), "sigma", "σ"));
+  const std::string variance =
+      to_markdown(param_grid(*report.find(Setting::kMulti, Group::kVariance), "sigma", "σ"));
   EXPECT_EQ(variance.substr(0, variance.find('\n')), "| σ    | method          |     success |");
 
   // iterations: both methods at every count, TUDP above DDPM at one iteration
-  const LinePlot success = iterations_plot(*report.find("multi", "iterations"), false);
+  const LinePlot success = iterations_plot(*report.find(Setting::kMulti, Group::kIterations), false);
   ASSERT_EQ(success.series.size(), 2u);
   EXPECT_EQ(success.series[0].name, "TUDP");
   EXPECT_EQ(success.series[1].name, "DDPM");
   EXPECT_EQ(success.series[0].x, (std::vector<double>{1, 2, 5, 10, 50}));
   EXPECT_DOUBLE_EQ(success.series[0].y[0], 75.0);
   EXPECT_DOUBLE_EQ(success.series[1].y[0], 12.5);
-  const LinePlot time = iterations_plot(*report.find("multi", "iterations"), true);
+  const LinePlot time = iterations_plot(*report.find(Setting::kMulti, Group::kIterations), true);
   EXPECT_NEAR(time.series[1].y[4], (45.0 * 50 + 20) / 1000, 1e-12);
 
   const fs::path out = root / "out";
@@ -410,7 +414,7 @@ TEST(ReportTest, CorruptLinesAreSkippedCountedAndNamed) {
             std::string::npos)
       << report.warnings[1];
   // the numbers are those of the intact records
-  EXPECT_EQ(to_markdown(success_grid(*report.find("multi", "main"))), kMainTable);
+  EXPECT_EQ(to_markdown(success_grid(*report.find(Setting::kMulti, Group::kMain))), kMainTable);
   write_report(report, root / "out");
   const json s = json::parse(read_text(root / "out" / "summary.json"));
   EXPECT_EQ(s["skipped_lines"], 3);
@@ -423,13 +427,13 @@ TEST(ReportTest, MergedRunsAndDuplicates) {
   const fs::path main = fixture("main", root), ablations = fixture("ablations", root);
   const Report both = build_report({main, ablations});
   EXPECT_EQ(both.records, 96 + build_report({ablations}).records);
-  EXPECT_NE(both.find("multi", "main"), nullptr);
-  EXPECT_NE(both.find("single", "main"), nullptr);
-  EXPECT_NE(both.find("multi", "iterations"), nullptr);
+  EXPECT_NE(both.find(Setting::kMulti, Group::kMain), nullptr);
+  EXPECT_NE(both.find(Setting::kSingle, Group::kMain), nullptr);
+  EXPECT_NE(both.find(Setting::kMulti, Group::kIterations), nullptr);
   // the tables come in a fixed order: multi first, main before the ablations
-  EXPECT_EQ(both.tables.front().group, "main");
-  EXPECT_EQ(both.tables.front().setting, "multi");
-  EXPECT_EQ(both.tables.back().setting, "single");
+  EXPECT_EQ(both.tables.front().group, Group::kMain);
+  EXPECT_EQ(both.tables.front().setting, Setting::kMulti);
+  EXPECT_EQ(both.tables.back().setting, Setting::kSingle);
 
   const Report twice = build_report({main, main});
   EXPECT_EQ(twice.records, 96);
@@ -437,7 +441,7 @@ TEST(ReportTest, MergedRunsAndDuplicates) {
   EXPECT_NE(twice.warnings[0].find("duplicate of the record at " + (main / "episodes.jsonl").string() + ":1"),
             std::string::npos)
       << twice.warnings[0];
-  EXPECT_EQ(to_markdown(success_grid(*twice.find("multi", "main"))), kMainTable);
+  EXPECT_EQ(to_markdown(success_grid(*twice.find(Setting::kMulti, Group::kMain))), kMainTable);
 }
 
 TEST(ReportTest, BadInputNamesTheRunAndWritesNothing) {

@@ -21,10 +21,10 @@ namespace fs = std::filesystem;
 
 const fs::path kSource = TUDP_SOURCE_DIR;
 
-const EvalJob& find_eval(const Jobs& jobs, const std::string& label, const std::string& setting = "multi") {
+const EvalJob& find_eval(const Jobs& jobs, const std::string& label, Setting setting = Setting::kMulti) {
   for (const auto& e : jobs.eval)
     if (e.label == label && e.setting == setting) return e;
-  throw std::runtime_error("no eval job labelled " + label + " in " + setting);
+  throw std::runtime_error("no eval job labelled " + label + " in " + to_string(setting));
 }
 
 std::string error_of(const std::string& yaml) {
@@ -59,12 +59,12 @@ TEST(SweepTest, ThePaperPresetTrainsOncePerDistinctConfig) {
   std::set<std::string> ids;
   for (const auto& e : jobs.eval) EXPECT_TRUE(ids.insert(e.id).second) << "duplicate eval id " << e.id;
   const EvalJob& main = find_eval(jobs, "TUDP");
-  EXPECT_EQ(main.group, "main");
+  EXPECT_EQ(main.group, Group::kMain);
   // the components row of the full model, the radius 0.1 row, sigma 0.5 and every N share its training
   for (const auto& e : jobs.eval) {
-    if (e.policy != "tudp" || e.setting != "multi") continue;
+    if (e.policy != "tudp" || e.setting != Setting::kMulti) continue;
     const bool shares = e.label == "TUDP" || e.label == "TUDP l=0.1" || e.label == "TUDP σ=0.5" ||
-                        e.group == "iterations" || e.label == "w/o early termination";
+                        e.group == Group::kIterations || e.label == "w/o early termination";
     EXPECT_EQ(e.train == main.train, shares) << e.label;
   }
   EXPECT_EQ(find_eval(jobs, "w/o velocity limit").train,
@@ -84,7 +84,7 @@ TEST(SweepTest, ThePaperPresetTrainsOncePerDistinctConfig) {
   EXPECT_EQ(find_eval(jobs, "TUDP N=25").iterations, 25);
   EXPECT_EQ(find_eval(jobs, "3D Diffuser Actor (DDPM) K=3").params["iterations"], 3);
   // the single setting: the front camera, the single-view tasks only
-  const EvalJob& single = find_eval(jobs, "TUDP", "single");
+  const EvalJob& single = find_eval(jobs, "TUDP", Setting::kSingle);
   EXPECT_EQ(jobs.train[single.train].config["model"]["cameras"], nlohmann::json::array({"front"}));
   EXPECT_LT(single.tasks.size(), plan.tasks.size() + 1);
   EXPECT_EQ(jobs.train[main.train].config["train"]["steps"], 40000);
@@ -107,21 +107,22 @@ TEST(SweepTest, AJobsIdIgnoresSettingsLeftAtTheirDefaults) {
   EXPECT_NE(train_id(", config: {tudp: {radius: 0.2}}"), plain);
   // a config written before a setting existed: the same job
   nlohmann::json resolved = policy::to_json(policy::PolicyConfig{});
-  const std::string now = training_job_id("tudp", "multi", resolved, {"open_drawer"});
+  const std::string now = training_job_id("tudp", Setting::kMulti, resolved, {"open_drawer"});
   resolved["tudp"].erase("score_in_phase2");
   resolved["model"].erase("anchor_target");
-  EXPECT_EQ(training_job_id("tudp", "multi", resolved, {"open_drawer"}), now);
+  EXPECT_EQ(training_job_id("tudp", Setting::kMulti, resolved, {"open_drawer"}), now);
   resolved["tudp"]["radius"] = 0.3;
-  EXPECT_NE(training_job_id("tudp", "multi", resolved, {"open_drawer"}), now);
-  EXPECT_NE(training_job_id("tudp", "multi", policy::to_json(policy::PolicyConfig{}), {"turn_tap"}), now);
+  EXPECT_NE(training_job_id("tudp", Setting::kMulti, resolved, {"open_drawer"}), now);
+  EXPECT_NE(training_job_id("tudp", Setting::kMulti, policy::to_json(policy::PolicyConfig{}), {"turn_tap"}),
+            now);
   // the other method's settings train nothing: the baseline's job keeps its name, TUDP's does not
   nlohmann::json ddpm = policy::to_json(policy::PolicyConfig{});
-  const std::string ddpm_id = training_job_id("ddpm", "multi", ddpm, {"open_drawer"});
+  const std::string ddpm_id = training_job_id("ddpm", Setting::kMulti, ddpm, {"open_drawer"});
   ddpm["tudp"]["target_loss"] = 1.0;
-  EXPECT_EQ(training_job_id("ddpm", "multi", ddpm, {"open_drawer"}), ddpm_id);
-  EXPECT_NE(training_job_id("tudp", "multi", ddpm, {"open_drawer"}), now);
+  EXPECT_EQ(training_job_id("ddpm", Setting::kMulti, ddpm, {"open_drawer"}), ddpm_id);
+  EXPECT_NE(training_job_id("tudp", Setting::kMulti, ddpm, {"open_drawer"}), now);
   ddpm["ddpm"]["position_weight"] = 10.0;
-  EXPECT_NE(training_job_id("ddpm", "multi", ddpm, {"open_drawer"}), ddpm_id);
+  EXPECT_NE(training_job_id("ddpm", Setting::kMulti, ddpm, {"open_drawer"}), ddpm_id);
 }
 
 TEST(SweepTest, EveryShippedPlanAndPresetIsValid) {
@@ -156,16 +157,17 @@ TEST(SweepTest, TheStandardPresetHasBothMethodsTheComponentsAndTheIterationSweep
   const Jobs jobs = expand(p);
   // TUDP, the baseline, and TUDP without action-wise training and without the velocity limit
   EXPECT_EQ(jobs.train.size(), 4u);
-  std::set<std::string> groups, policies;
+  std::set<Group> groups;
+  std::set<std::string> policies;
   std::map<std::string, std::set<int>> iterations;
   for (const auto& e : jobs.eval) {
     EXPECT_EQ(e.tasks, p.tasks);
     groups.insert(e.group);
     policies.insert(e.policy);
-    if (e.group == "iterations") iterations[e.policy].insert(e.iterations);
+    if (e.group == Group::kIterations) iterations[e.policy].insert(e.iterations);
   }
   EXPECT_EQ(policies, (std::set<std::string>{"oracle", "random", "tudp", "ddpm"}));
-  EXPECT_TRUE(groups.count("components") && groups.count("iterations"));
+  EXPECT_TRUE(groups.count(Group::kComponents) && groups.count(Group::kIterations));
   EXPECT_EQ(iterations["tudp"], (std::set<int>{1, 2, 5, 10}));
   EXPECT_EQ(iterations["ddpm"], (std::set<int>{1, 2, 5, 100}));
 }

@@ -22,7 +22,7 @@ EpisodeRecord episode(const std::string& method, int k, std::uint64_t seed, bool
   r.run = method;
   r.method = method;
   r.label = method;
-  r.setting = "multi";
+  r.setting = Setting::kMulti;
   r.task = "open_drawer";
   r.episode = k;
   r.seed = Seed{seed};

@@ -40,7 +40,7 @@ TEST(TrainTest, OlderCheckpointsKeepTheSettingsTheyWereTrainedWith) {
   EXPECT_TRUE(c.model.history_anchors);
   EXPECT_FALSE(c.model.anchor_features);
   EXPECT_EQ(c.tudp.field_output, "direct");
-  EXPECT_EQ(c.tudp.step, "field") << "checkpoints from before tudp.step iterate as they did";
+  EXPECT_EQ(c.tudp.step, TudpStep::kField) << "checkpoints from before tudp.step iterate as they did";
   EXPECT_EQ(c.ddpm.prediction, "epsilon");
   // what a checkpoint records is kept
   nlohmann::json now = meta;
@@ -84,16 +84,6 @@ TEST(TrainTest, SaveLoadGivesIdenticalOutputsAndResumeEqualsOneRun) {
     EXPECT_EQ(x, y) << method << ": the same checkpoint and seed give the same action";
     EXPECT_EQ(x, z) << method << ": the resumed run equals the uninterrupted one";
     EXPECT_NE(x, pa->act(o, Seed{43}).action.to_array()) << method << ": another seed, another draw";
-    // a step override is checked as a config is
-    LoadOptions bad;
-    bad.tudp_step = "jump";
-    try {
-      load_policy(a.checkpoint, bad);
-      ADD_FAILURE() << method << ": tudp_step 'jump' accepted";
-    } catch (const InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("tudp.step must be target or field"), std::string::npos)
-          << e.what();
-    }
   }
 }
 
@@ -164,7 +154,7 @@ TEST(TrainTest, BadInputIsRefusedWithTheShapes) {
   }
   // checkpoints: of another method, truncated, foreign
   LoadOptions want_ddpm;
-  want_ddpm.method = "ddpm";
+  want_ddpm.method = Method::kDdpm;
   EXPECT_THROW(load_policy(r.checkpoint, want_ddpm), InputError);
   const fs::path cut = o.out / "cut.ckpt";
   fs::copy_file(r.checkpoint, cut);
@@ -182,7 +172,7 @@ TEST(TrainTest, BadInputIsRefusedWithTheShapes) {
   // resuming it with the position or the unified branch's output read another way
   PolicyConfig direct = small_config("tudp", 4);
   direct.tudp.field_output = "direct";
-  direct.tudp.step = "field";  // a direct output has no point to step to
+  direct.tudp.step = TudpStep::kField;  // a direct output has no point to step to
   TrainOptions resume = o;
   resume.resume = true;
   EXPECT_THROW(train_policy(data, eval::task_vocabulary(), direct, resume), InputError)
@@ -204,7 +194,7 @@ TEST(TrainTest, BadInputIsRefusedWithTheShapes) {
     return t;
   }());
   absolute.tudp.field_output = "direct";
-  absolute.tudp.step = "field";
+  absolute.tudp.step = TudpStep::kField;
   TrainOptions resume2;
   resume2.out = r2.checkpoint.parent_path();
   resume2.progress = false;
@@ -237,7 +227,7 @@ TEST(TrainTest, TheFieldFigureReadsTheNetworkOverAPlaneThroughTheLabel) {
   const Sample& s = data[1];
   const VelocityField f = velocity_field(t.checkpoint, s, 1, fo);
   ASSERT_EQ(f.panels.size(), 3u) << "ideal, learned and score";
-  EXPECT_EQ(f.method, "tudp");
+  EXPECT_EQ(f.method, Method::kTudp);
   EXPECT_EQ(f.task, "open_drawer");
   EXPECT_DOUBLE_EQ(f.z, s.target.position.z());
   EXPECT_NEAR(f.x_hi - f.x_lo, 0.8, 1e-12);

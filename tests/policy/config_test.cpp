@@ -82,13 +82,13 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   c.tudp.clip_sample = true;
   c.tudp.score_in_phase2 = true;
   c.ddpm.inference_steps = 10;
-  c.train.method = "ddpm";
+  c.train.method = Method::kDdpm;
   c.train.seed = 18446744073709551557ull;  // beyond int64
   const json j = to_json(c);
   // the four sections in order, each with its fields, none twice
   ASSERT_EQ(j.size(), 4u);
   EXPECT_EQ(j.begin().key(), "ddpm");  // nlohmann's object keeps its keys sorted
-  EXPECT_EQ(j["model"].size(), 26u);
+  EXPECT_EQ(j["model"].size(), 27u);
   EXPECT_EQ(j["tudp"].size(), 25u);
   EXPECT_EQ(j["ddpm"].size(), 7u);
   EXPECT_EQ(j["train"].size(), 21u);
@@ -158,17 +158,40 @@ TEST(ConfigYamlTest, AListWithAStringInItIsANamedError) {
 
 TEST(ConfigYamlTest, TheStepIsTargetOrTheFieldAndTheTargetNeedsAPoint) {
   PolicyConfig c;
-  EXPECT_EQ(c.tudp.step, "target") << "the default since round 10 of the study";
+  EXPECT_EQ(c.tudp.step, TudpStep::kTarget) << "the default since round 10 of the study";
   EXPECT_NO_THROW(validate(c, "test"));
   c.tudp.field_output = "direct";
   expect_refused(c, "tudp.step target needs tudp.field_output target");
-  c.tudp.step = "field";
+  c.tudp.step = TudpStep::kField;
   c.model.position_readout = "absolute";  // the direct output cannot feed the anchored readout
   EXPECT_NO_THROW(validate(c, "test")) << "the paper's step reads any output";
-  c.tudp.step = "jump";
-  expect_refused(c, "tudp.step must be target or field");
   EXPECT_EQ(config_from_json(nlohmann::json::parse(R"({"tudp": {"step": "field"}})"), "t").tudp.step,
-            "field");
+            TudpStep::kField);
+  EXPECT_EQ(to_json(c)["tudp"]["step"], "field") << "written by its name";
+  try {
+    config_from_json(nlohmann::json::parse(R"({"tudp": {"step": "jump"}})"), "t");
+    ADD_FAILURE() << "tudp.step 'jump' accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "t: 'tudp.step' must be one of target, field, not 'jump'");
+  }
+}
+
+TEST(ConfigYamlTest, TheMethodIsOneOfTwoNamesReadOnce) {
+  EXPECT_EQ(parse_method("tudp"), Method::kTudp);
+  EXPECT_EQ(parse_method("ddpm"), Method::kDdpm);
+  EXPECT_STREQ(to_string(Method::kDdpm), "ddpm");
+  try {
+    parse_method("oracle");
+    ADD_FAILURE() << "method 'oracle' accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "method 'oracle': expected one of tudp, ddpm");
+  }
+  try {
+    config_from_json(nlohmann::json::parse(R"({"train": {"method": "TUDP"}})"), "t");
+    ADD_FAILURE() << "train.method 'TUDP' accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "t: 'train.method' must be one of tudp, ddpm, not 'TUDP'");
+  }
 }
 
 TEST(ConfigYamlTest, TheAverageAndTheProprioceptionNoiseAreBounded) {

@@ -1,5 +1,5 @@
-// The networks' pieces that have mathematics of their own: the rotary 3-D position encoding and the
-// surface normals of a point map.
+// The networks' pieces that have mathematics of their own: the rotary 3-D position encoding, the
+// surface normals of a point map, and the instruction's modulation of the scene (model.language_film).
 #include "policy/nn.h"
 
 #include <gtest/gtest.h>
@@ -65,6 +65,49 @@ TEST(NnTest, RotaryAttentionLogitsDependOnRelativePositionsOnly) {
   EXPECT_FALSE(torch::allclose(l0, logits(rope3d(q, qp + shift), rope3d(k, kp)), 1e-3, 1e-3))
       << "a shift of the queries alone changes them";
   EXPECT_TRUE(torch::allclose(rope3d(q, qp).norm(2, -1), q.norm(2, -1), 1e-5, 1e-5)) << "a rotation";
+}
+
+// a batch of one observation (two cameras of 16 px, a flat table at z = 0.1) with the given words
+Batch one_observation(const std::vector<int64_t>& words) {
+  Batch b;
+  b.image = torch::zeros({1, 2, 6, 16, 16});
+  b.image.narrow(2, 0, 3).fill_(0.5);
+  b.image.narrow(2, 5, 1).fill_(0.1);
+  b.history = torch::zeros({1, 3, 10});
+  b.words = torch::zeros({1, 24}, torch::kInt64);
+  for (std::size_t i = 0; i < words.size(); ++i) b.words[0][static_cast<int64_t>(i)] = words[i];
+  return b;
+}
+
+TEST(NnTest, LanguageFilmStartsAsTheIdentityAndThenMakesTheSceneDependOnTheInstruction) {
+  ModelConfig c;
+  c.cameras = {"front", "wrist"};
+  c.image_size = c.encoder_size = 16;
+  torch::manual_seed(3);
+  Encoder plain(c, 10);
+  c.language_film = true;
+  torch::manual_seed(3);
+  Encoder film(c, 10);
+  torch::NoGradGuard g;
+  const Batch top = one_observation({1, 2, 3}), middle = one_observation({1, 4, 3});
+  // without it the scene tokens and anchors never see the words
+  EXPECT_TRUE(torch::equal(plain->forward(top).scene, plain->forward(middle).scene));
+  EXPECT_TRUE(torch::equal(plain->forward(top).anchor.narrow(1, 0, 32),
+                           plain->forward(middle).anchor.narrow(1, 0, 32)));
+  // at the start the modulation is the identity: the same tokens as a plain encoder's weights give
+  film->c1->weight.copy_(plain->c1->weight);
+  film->c2->weight.copy_(plain->c2->weight);
+  film->c3->weight.copy_(plain->c3->weight);
+  film->fine->weight.copy_(plain->fine->weight);
+  for (auto* m : {&film->c1, &film->c2, &film->c3, &film->fine}) (*m)->bias.zero_();
+  for (auto* m : {&plain->c1, &plain->c2, &plain->c3, &plain->fine}) (*m)->bias.zero_();
+  film->camera_embed.copy_(plain->camera_embed);
+  EXPECT_TRUE(torch::allclose(film->forward(top).scene, plain->forward(top).scene));
+  EXPECT_TRUE(torch::equal(film->forward(top).scene, film->forward(middle).scene));
+  // once trained (here: any weights) two instructions give two scenes and two sets of anchors
+  film->language_film->weight.normal_(0.0, 0.5);
+  EXPECT_FALSE(torch::allclose(film->forward(top).scene, film->forward(middle).scene));
+  EXPECT_FALSE(torch::allclose(film->forward(top).anchor, film->forward(middle).anchor));
 }
 
 }  // namespace

@@ -50,7 +50,7 @@ PolicyConfig small_config(const std::string& method, int steps) {
   c.model.cameras = {"front", "wrist"};
   c.model.image_size = 64;
   c.model.encoder_size = 32;
-  c.train.method = method;
+  c.train.method = parse_method(method);
   c.train.steps = steps;
   c.train.batch = 16;
   c.train.lr = 1e-3;
