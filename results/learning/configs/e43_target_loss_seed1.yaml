@@ -1,0 +1,5 @@
+# E43: E42 (seed 1) with round 11's two TUDP settings and the step to D (trained with it); one thread
+model: {position_readout: anchored, equivariant: true, rotary_wavelengths: [2.0, 0.1], anchor_stride: 4, geometry: normals, anchor_features: true}
+ddpm: {prediction: sample}
+train: {seed: 1, steps: 3000, batch: 32, lr: 0.001, probe_every: 750, checkpoint_every: 3000, shift_m: 0.1, yaw_deg: 20, threads: 1}
+tudp: {phase1_fraction: 0.2, iterations: 10, step: target, target_loss: 1.0, start_fraction: 0.25}
