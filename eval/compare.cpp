@@ -28,8 +28,7 @@ std::map<RowKey, const Row*> rows_of(const Report& r, const std::string& label) 
 }
 
 std::string key_text(const RowKey& k) {
-  return to_string(std::get<0>(k)) +
-         ("/" + std::string(to_string(std::get<1>(k))) + " '" + std::get<2>(k) + "'");
+  return table_name(std::get<0>(k), std::get<1>(k)) + " '" + std::get<2>(k) + "'";
 }
 
 void check_options(const CompareOptions& o) {
@@ -226,8 +225,8 @@ CompareResult compare_reports(const Report& b, const Report& n, const CompareOpt
                      "' share no (setting, group, label); pass --label to pick one");
   for (const Comparison& c : result.comparisons)
     if (c.tasks.empty())
-      throw InputError("compare: " + std::string(to_string(c.setting)) + "/" + to_string(c.group) + " '" +
-                       c.base_label + "': BASE and NEW share no task");
+      throw InputError("compare: " + table_name(c.setting, c.group) + " '" + c.base_label +
+                       "': BASE and NEW share no task");
   return result;
 }
 
@@ -237,7 +236,7 @@ std::string compare_text(const CompareResult& r) {
                     " points with p < " + fixed(r.options.alpha, 3) +
                     " (Fisher's exact test per task, Cochran-Mantel-Haenszel over tasks for Avg)\n";
   for (const Comparison& c : r.comparisons) {
-    out += "\n" + std::string(to_string(c.setting)) + "/" + to_string(c.group) + " '" + c.base_label + "'" +
+    out += "\n" + table_name(c.setting, c.group) + " '" + c.base_label + "'" +
            (c.new_label != c.base_label ? " vs '" + c.new_label + "'" : "") + "\n";
     std::size_t w = 4;
     for (const Difference& d : c.tasks) w = std::max(w, d.task.size());

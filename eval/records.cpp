@@ -20,11 +20,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-template <std::size_t N>
-bool contains(const std::array<const char*, N>& names, const std::string& s) {
-  return std::any_of(names.begin(), names.end(), [&](const char* n) { return s == n; });
-}
-
 const json& need(const json& j, const char* key) {
   const auto it = j.find(key);
   if (it == j.end()) throw InputError(std::string("missing key '") + key + "'");
@@ -91,7 +86,7 @@ void to_json(json& j, const EpisodeRecord& r) {
        {"method", r.method},
        {"label", r.label},
        {"setting", to_string(r.setting)},
-       {"group", r.group == Group::kMain ? "" : to_string(r.group)},
+       {"group", group_field(r.group)},
        {"params", r.params},
        {"task", r.task},
        {"variation", r.variation},

@@ -99,12 +99,18 @@ inline const char* to_string(Group g) {
 inline Group parse_group(const std::string& name) {
   return parse_name(kGroupNames, name, "group");
 }
-// "a, b, c", for messages ("expected one of ...")
-template <std::size_t N>
-std::string one_of(const std::array<const char*, N>& names) {
-  std::string s;
-  for (const char* n : names) s += (s.empty() ? "" : ", ") + std::string(n);
-  return s;
+// a group as records and run configs write it: "" for the main table (sweeps always wrote that),
+// else its name
+inline const char* group_field(Group g) {
+  return g == Group::kMain ? "" : to_string(g);
+}
+// "multi/main": a table's (or a row's) setting and group in messages. Appended piece by piece:
+// GCC 12 warns, falsely, with -Wrestrict on "/" + std::string here
+inline std::string table_name(Setting s, Group g) {
+  std::string name = to_string(s);
+  name += '/';
+  name += to_string(g);
+  return name;
 }
 
 struct ConditionRecord {

@@ -22,15 +22,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// "multi/main": a table's name in messages (appended piece by piece: GCC 12 warns, falsely, with
-// -Wrestrict on "/" + std::string here)
-std::string table_name(Setting s, Group g) {
-  std::string name = to_string(s);
-  name += '/';
-  name += to_string(g);
-  return name;
-}
-
 // the params key an ablation family's table is ordered by (nullptr: none)
 const char* group_param(Group g) {
   switch (g) {
@@ -333,9 +324,9 @@ Report build_report(const std::vector<fs::path>& dirs) {
       const auto [it, fresh] = seen.emplace(record_key(r), where);
       if (!fresh) {
         report.warnings.push_back(where + ": duplicate of the record at " + it->second + " (run '" + r.run +
-                                  "', " + to_string(r.setting) + "/" + to_string(r.group) + " '" + r.label +
-                                  "', task " + r.task + ", episode " + std::to_string(r.episode) +
-                                  ", repeat " + std::to_string(r.repeat) + "); skipped");
+                                  "', " + table_name(r.setting, r.group) + " '" + r.label + "', task " +
+                                  r.task + ", episode " + std::to_string(r.episode) + ", repeat " +
+                                  std::to_string(r.repeat) + "); skipped");
         ++report.duplicates;
         continue;
       }

@@ -288,7 +288,7 @@ json run_config(const EvalOptions& o, const std::string& method) {
             {"base_seed", o.base_seed.value},
             {"split", tasks::to_string(o.split)},
             {"label", o.label},
-            {"group", o.group == Group::kMain ? "" : to_string(o.group)},
+            {"group", group_field(o.group)},
             {"params", o.params},
             // PROTOCOL.md: an unreachable target or a failed plan ends the episode (PerAct)
             {"failed_step", "ends the episode"}};

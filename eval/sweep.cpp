@@ -366,10 +366,9 @@ std::string training_job_id(const std::string& policy, Setting setting, const js
                             const std::vector<std::string>& tasks) {
   json differs = without_defaults(resolved);
   // the other method's section trains nothing here
-  const policy::Method method = policy::parse_method(policy);
-  if (differs.is_object())
-    differs.erase(
-        policy::to_string(method == policy::Method::kDdpm ? policy::Method::kTudp : policy::Method::kDdpm));
+  const policy::Method other =
+      policy::parse_method(policy) == policy::Method::kTudp ? policy::Method::kDdpm : policy::Method::kTudp;
+  if (differs.is_object()) differs.erase(policy::to_string(other));
   std::string key = differs.dump();
   for (const auto& t : tasks) key += "|" + t;
   return policy + "_" + to_string(setting) + "_" + hex64(fnv1a(key)).substr(0, 8);
