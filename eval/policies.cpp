@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <mutex>
 
+#include "policy/ensemble.h"
 #include "sim/error.h"
 #include "tasks/env.h"
 #include "tasks/task.h"
@@ -196,6 +197,8 @@ std::unique_ptr<EvalPolicy> make_policy(const PolicySpec& spec) {
   lo.early_termination = spec.early_termination;
   lo.tudp_step = spec.tudp_step;
   lo.method = spec.method;
+  const std::vector<std::filesystem::path> checkpoints = policy::split_checkpoints(spec.policy);
+  if (checkpoints.size() > 1) return std::make_unique<LearnedPolicy>(policy::load_ensemble(checkpoints, lo));
   return std::make_unique<LearnedPolicy>(policy::load_policy(spec.policy, lo));
 }
 

@@ -8,8 +8,10 @@
 //
 // The registry maps a name ("oracle", "random", or one added by register_policy) to a factory;
 // anything else given as --policy is a checkpoint file, loaded by policy::load_policy, whose method
-// ("tudp" or "ddpm") is registered too, for its display name. Records keep the policy's method name;
-// reports show a registered method by its display name and any other by the name itself.
+// ("tudp" or "ddpm") is registered too, for its display name; several checkpoint files separated by
+// commas are an ensemble of them (policy/ensemble.h), whose records name the members' method.
+// Records keep the policy's method name; reports show a registered method by its display name and
+// any other by the name itself.
 #pragma once
 
 #include <functional>

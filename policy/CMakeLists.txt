@@ -1,6 +1,6 @@
 tudp_add_library(tudp_policy
   SOURCES torch_runtime.cpp config.cpp vocabulary.cpp nn.cpp data.cpp algorithms.cpp trainer.cpp train.cpp
-          inference.cpp predict.cpp probe.cpp field.cpp bench.cpp
+          inference.cpp ensemble.cpp predict.cpp probe.cpp field.cpp bench.cpp
   DEPS tudp_sim ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json yaml-cpp)
 # tudp_torch_standard(target): clang 14 cannot compile Debian's LibTorch headers as C++20 (libstdc++ 12's
 # constexpr std::vector of the then incomplete c10::IValue), so under clang (tools/sanitize.sh's tree)

@@ -148,7 +148,9 @@ void add_eval_command(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand(
       "eval", "evaluate a checkpoint, the scripted expert or random poses on the test split");
   auto a = std::make_shared<EvalArgs>();
-  cmd->add_option("--checkpoint", a->checkpoint, "a checkpoint written by train");
+  cmd->add_option("--checkpoint", a->checkpoint,
+                  "a checkpoint written by train, or several separated by commas: an ensemble of them "
+                  "(each step the member action whose position is the members' medoid)");
   std::string named;
   for (const eval::PolicyInfo& p : eval::registered_policies()) {
     if (!p.checkpoint) named += (named.empty() ? "" : "; ") + p.name + ": " + p.description;

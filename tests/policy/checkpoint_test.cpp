@@ -10,7 +10,9 @@
 
 #include "eval/field_plot.h"
 #include "eval/observations.h"
+#include "eval/policies.h"
 #include "policy/data.h"
+#include "policy/ensemble.h"
 #include "policy/field.h"
 #include "policy/policy.h"
 #include "policy/probe.h"
@@ -310,6 +312,55 @@ TEST(TrainTest, TheScoreBranchTrainsInPhaseTwoOnlyWhenAskedTo) {
   ASSERT_EQ(on.size(), off.size());
   for (double v : off) EXPECT_EQ(v, 0.0);
   for (double v : on) EXPECT_GT(v, 0.0);
+}
+
+// an ensemble of checkpoints takes, each step, the action of the member at the medoid, each member
+// with its own seed; a checkpoint of the other method is refused with both files named, and eval's
+// registry makes the ensemble from a comma-separated --checkpoint
+TEST(TrainTest, AnEnsembleOfCheckpointsActsAsItsMedoidMember) {
+  const auto data = samples();
+  std::vector<fs::path> ckpts;
+  for (const auto& [method, seed] : std::vector<std::pair<std::string, std::uint64_t>>{
+           {"tudp", 0}, {"tudp", 1}, {"tudp", 2}, {"ddpm", 0}}) {
+    PolicyConfig c = small_config(method, 4);
+    c.train.seed = seed;
+    TrainOptions o;
+    o.progress = false;
+    o.out = scratch("ensemble_" + method + std::to_string(seed));
+    ckpts.push_back(train_policy(data, eval::task_vocabulary(), c, o).checkpoint);
+  }
+  const std::vector<fs::path> tudp(ckpts.begin(), ckpts.begin() + 3);
+  auto ensemble = load_ensemble(tudp);
+  EXPECT_EQ(ensemble->name(), "tudp");
+  for (const size_t k : {size_t{0}, size_t{7}}) {
+    const Observation& obs = data[k].observation;
+    const Seed seed{100 + k};
+    std::vector<PolicyOutput> alone;
+    std::vector<sim::Vec3> positions;
+    for (size_t i = 0; i < tudp.size(); ++i) {
+      alone.push_back(load_policy(tudp[i])->act(obs, seed_hash(seed, "ensemble member", {i})));
+      positions.push_back(alone.back().action.position);
+    }
+    const PolicyOutput out = ensemble->act(obs, seed);
+    const PolicyOutput& chosen = alone[static_cast<size_t>(medoid(positions))];
+    EXPECT_EQ(out.action.position, chosen.action.position) << "sample " << k;
+    EXPECT_EQ(out.action.quat_xyzw, chosen.action.quat_xyzw);
+    EXPECT_EQ(out.iterations, chosen.iterations);
+  }
+  try {
+    load_ensemble({ckpts[0], ckpts[3]});
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("ensemble member 1 is a ddpm policy; member 0 is tudp"), std::string::npos) << m;
+    EXPECT_NE(m.find(ckpts[3].string()), std::string::npos) << m;
+  }
+  eval::PolicySpec spec;
+  spec.policy = tudp[0].string() + "," + tudp[1].string() + "," + tudp[2].string();
+  auto from_eval = eval::make_policy(spec);
+  EXPECT_EQ(from_eval->method(), "tudp");
+  spec.method = Method::kDdpm;
+  EXPECT_THROW(eval::make_policy(spec), InputError) << "--method applies to every member";
 }
 
 }  // namespace

@@ -1,0 +1,102 @@
+#include "policy/ensemble.h"
+
+#include <chrono>
+#include <utility>
+
+#include "sim/error.h"
+
+namespace tudp::policy {
+
+namespace {
+
+class EnsemblePolicy final : public Policy {
+ public:
+  explicit EnsemblePolicy(std::vector<std::unique_ptr<Policy>> members) : members_(std::move(members)) {}
+  std::string name() const override { return members_.front()->name(); }
+  std::vector<std::string> cameras() const override { return members_.front()->cameras(); }
+  int image_size() const override { return members_.front()->image_size(); }
+
+  // each member draws its own noise from the step's seed and its index; the reported iterations are
+  // the chosen member's, the time is the whole ensemble's
+  PolicyOutput act(const Observation& observation, Seed seed) override {
+    const auto start = std::chrono::steady_clock::now();
+    std::vector<PolicyOutput> outputs;
+    std::vector<sim::Vec3> positions;
+    for (size_t i = 0; i < members_.size(); ++i) {
+      outputs.push_back(members_[i]->act(observation, seed_hash(seed, "ensemble member", {i})));
+      positions.push_back(outputs.back().action.position);
+    }
+    PolicyOutput out = std::move(outputs[static_cast<size_t>(medoid(positions))]);
+    out.inference_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    return out;
+  }
+
+ private:
+  std::vector<std::unique_ptr<Policy>> members_;
+};
+
+}  // namespace
+
+int medoid(const std::vector<sim::Vec3>& positions) {
+  if (positions.empty()) throw std::logic_error("medoid of no positions");
+  int best = 0;
+  double best_sum = 0;
+  for (size_t i = 0; i < positions.size(); ++i) {
+    double sum = 0;
+    for (const sim::Vec3& p : positions) sum += (positions[i] - p).norm();
+    if (i == 0 || sum < best_sum) {
+      best = static_cast<int>(i);
+      best_sum = sum;
+    }
+  }
+  return best;
+}
+
+std::unique_ptr<Policy> make_ensemble(std::vector<std::unique_ptr<Policy>> members) {
+  if (members.size() < 2)
+    throw InputError("an ensemble needs at least two members, got " + std::to_string(members.size()));
+  const Policy& first = *members.front();
+  for (size_t i = 1; i < members.size(); ++i) {
+    const Policy& m = *members[i];
+    const std::string which = "ensemble member " + std::to_string(i);
+    if (m.name() != first.name())
+      throw InputError(which + " is a " + m.name() + " policy; member 0 is " + first.name());
+    if (m.cameras() != first.cameras()) throw InputError(which + " observes other cameras than member 0");
+    if (m.image_size() != first.image_size())
+      throw InputError(which + " observes " + std::to_string(m.image_size()) + " px images; member 0 " +
+                       std::to_string(first.image_size()));
+  }
+  return std::make_unique<EnsemblePolicy>(std::move(members));
+}
+
+std::unique_ptr<Policy> load_ensemble(const std::vector<std::filesystem::path>& checkpoints,
+                                      const LoadOptions& options) {
+  std::vector<std::unique_ptr<Policy>> members;
+  for (const auto& c : checkpoints) members.push_back(load_policy(c, options));
+  try {
+    return make_ensemble(std::move(members));
+  } catch (const InputError& e) {
+    std::string names;
+    for (const auto& c : checkpoints) names += (names.empty() ? "" : ", ") + c.string();
+    throw InputError(std::string(e.what()) + " (checkpoints " + names + ")");
+  }
+}
+
+std::vector<std::filesystem::path> split_checkpoints(const std::string& value) {
+  std::vector<std::filesystem::path> out;
+  size_t begin = 0;
+  while (true) {
+    const size_t comma = value.find(',', begin);
+    const std::string part =
+        value.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin);
+    if (part.empty())
+      throw InputError("checkpoint list '" + value + "': an empty name (expected files separated by commas)");
+    out.emplace_back(part);
+    if (comma == std::string::npos) break;
+    begin = comma + 1;
+  }
+  return out;
+}
+
+}  // namespace tudp::policy

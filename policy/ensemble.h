@@ -1,0 +1,35 @@
+// An ensemble of trained policies of one method (for example one recipe trained from several
+// seeds) that acts as one policy: every member predicts the keyframe action from the same
+// observation, and the ensemble takes the member action whose position is the medoid of the
+// members' positions (the one with the least summed distance to the others; the first such member
+// on a tie). A member that chose another object than the rest is outvoted, where the mean of the
+// positions would land between the two; with two members the first member's action is always the
+// one taken, so an ensemble is three or more. Torch-free: it composes policy/policy.h's interface.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "policy/policy.h"
+
+namespace tudp::policy {
+
+// Throws InputError when there are fewer than two members, or when the members differ in method,
+// cameras or image size (naming the first member that differs).
+std::unique_ptr<Policy> make_ensemble(std::vector<std::unique_ptr<Policy>> members);
+
+// the ensemble of checkpoints, each loaded by load_policy with the same options
+std::unique_ptr<Policy> load_ensemble(const std::vector<std::filesystem::path>& checkpoints,
+                                      const LoadOptions& options = {});
+
+// The index of the medoid of `positions` (at least one): the least summed Euclidean distance to the
+// others, the lowest index among equals.
+int medoid(const std::vector<sim::Vec3>& positions);
+
+// A --checkpoint value split at its commas ("a.ckpt,b.ckpt,c.ckpt" is an ensemble of three; a value
+// without a comma is one checkpoint). Throws InputError naming the value for an empty part.
+std::vector<std::filesystem::path> split_checkpoints(const std::string& value);
+
+}  // namespace tudp::policy

@@ -1,0 +1,111 @@
+// The ensemble of policies (policy/ensemble.h) over members that return fixed actions: the medoid
+// vote, the seeds each member is given, and what is refused. Checkpoints: checkpoint_test.cpp.
+#include "policy/ensemble.h"
+
+#include <gtest/gtest.h>
+
+#include "sim/error.h"
+
+namespace tudp::policy {
+namespace {
+
+// a member that always proposes `position` and remembers the seed it was given
+class Fixed final : public Policy {
+ public:
+  Fixed(sim::Vec3 position, std::vector<std::string> cameras = {"front"}, int size = 64)
+      : position_(position), cameras_(std::move(cameras)), size_(size) {}
+  std::string name() const override { return name_; }
+  std::vector<std::string> cameras() const override { return cameras_; }
+  int image_size() const override { return size_; }
+  PolicyOutput act(const Observation&, Seed seed) override {
+    last_seed = seed;
+    PolicyOutput o;
+    o.action.position = position_;
+    o.iterations = iterations;
+    return o;
+  }
+  std::string name_ = "tudp";
+  int iterations = 3;
+  Seed last_seed{0};
+
+ private:
+  sim::Vec3 position_;
+  std::vector<std::string> cameras_;
+  int size_;
+};
+
+TEST(EnsembleTest, TheMedoidIsTheMajoritysPointNotTheMean) {
+  // two members at the middle drawer, one at the bottom one: the middle wins, not a point between
+  EXPECT_EQ(medoid({{0.3, 0, 0.9}, {0.3, 0, 1.0}, {0.31, 0, 1.0}}), 1);
+  EXPECT_EQ(medoid({{0.3, 0, 1.0}, {0.31, 0, 1.0}, {0.3, 0, 0.9}}), 0);
+  EXPECT_EQ(medoid({{0, 0, 0}}), 0);
+  // equal sums: the lowest index (two members always give the first)
+  EXPECT_EQ(medoid({{0, 0, 0}, {1, 0, 0}}), 0);
+  EXPECT_EQ(medoid({{1, 0, 0}, {0, 0, 0}}), 0);
+}
+
+TEST(EnsembleTest, EachMemberDrawsItsOwnSeedAndTheChosenOneActs) {
+  std::vector<std::unique_ptr<Policy>> members;
+  std::vector<Fixed*> raw;
+  for (const sim::Vec3& p : {sim::Vec3(0.3, 0, 0.9), sim::Vec3(0.3, 0, 1.0), sim::Vec3(0.3, 0.01, 1.0)}) {
+    auto m = std::make_unique<Fixed>(p);
+    raw.push_back(m.get());
+    members.push_back(std::move(m));
+  }
+  raw[1]->iterations = 7;
+  auto e = make_ensemble(std::move(members));
+  EXPECT_EQ(e->name(), "tudp");
+  EXPECT_EQ(e->cameras(), std::vector<std::string>{"front"});
+  EXPECT_EQ(e->image_size(), 64);
+  const PolicyOutput out = e->act(Observation{}, Seed{5});
+  EXPECT_EQ(out.action.position, sim::Vec3(0.3, 0, 1.0));
+  EXPECT_EQ(out.iterations, 7) << "the chosen member's iterations";
+  for (std::uint64_t i = 0; i < 3; ++i)
+    EXPECT_EQ(raw[i]->last_seed, seed_hash(Seed{5}, "ensemble member", {i}));
+  EXPECT_FALSE(raw[0]->last_seed == raw[1]->last_seed);
+}
+
+TEST(EnsembleTest, MembersThatDoNotMatchAreRefusedByIndex) {
+  auto two = [](std::unique_ptr<Fixed> second) {
+    std::vector<std::unique_ptr<Policy>> m;
+    m.push_back(std::make_unique<Fixed>(sim::Vec3::Zero()));
+    m.push_back(std::move(second));
+    return m;
+  };
+  auto expect_refused = [](std::vector<std::unique_ptr<Policy>> m, const std::string& words) {
+    try {
+      make_ensemble(std::move(m));
+      FAIL() << "expected an InputError with " << words;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+    }
+  };
+  auto ddpm = std::make_unique<Fixed>(sim::Vec3::Zero());
+  ddpm->name_ = "ddpm";
+  expect_refused(two(std::move(ddpm)), "ensemble member 1 is a ddpm policy; member 0 is tudp");
+  expect_refused(two(std::make_unique<Fixed>(sim::Vec3::Zero(), std::vector<std::string>{"wrist"})),
+                 "ensemble member 1 observes other cameras");
+  expect_refused(two(std::make_unique<Fixed>(sim::Vec3::Zero(), std::vector<std::string>{"front"}, 128)),
+                 "ensemble member 1 observes 128 px images; member 0 64");
+  std::vector<std::unique_ptr<Policy>> one;
+  one.push_back(std::make_unique<Fixed>(sim::Vec3::Zero()));
+  expect_refused(std::move(one), "at least two members, got 1");
+}
+
+TEST(EnsembleTest, ACheckpointListIsSplitAtItsCommas) {
+  EXPECT_EQ(split_checkpoints("runs/a/last.ckpt"), std::vector<std::filesystem::path>{"runs/a/last.ckpt"});
+  EXPECT_EQ(split_checkpoints("a.ckpt,b.ckpt,c.ckpt"),
+            (std::vector<std::filesystem::path>{"a.ckpt", "b.ckpt", "c.ckpt"}));
+  for (const std::string bad : {"", "a.ckpt,", ",a.ckpt", "a.ckpt,,b.ckpt"}) {
+    try {
+      split_checkpoints(bad);
+      FAIL() << "expected an InputError for '" << bad << "'";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("checkpoint list '" + bad + "': an empty name"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
+}  // namespace
+}  // namespace tudp::policy
