@@ -112,13 +112,11 @@ std::string index_html(const Report& report) {
   for (const Table& t : report.tables) {
     h += "<h2>" + escape_html(view_name(t.setting)) + ": " + escape_html(to_string(t.group)) + "</h2>\n";
     if (t.group == Group::kMain) h += averages_chart_svg(t) + tasks_chart_svg(t);
-    if (t.group == Group::kComponents) h += to_html(components_grid(t));
-    if (t.group == Group::kRadius) h += to_html(param_grid(t, "radius", "l"));
-    if (t.group == Group::kVariance) h += to_html(param_grid(t, "sigma", "σ"));
     if (t.group == Group::kIterations) {
       h += "<div class=\"plots\">\n" + plot_svg(iterations_plot(t, false)) +
-           plot_svg(iterations_plot(t, true)) + "</div>\n" + to_html(iterations_grid(t));
+           plot_svg(iterations_plot(t, true)) + "</div>\n";
     }
+    if (const auto g = group_grid(t)) h += to_html(g->grid);
     h += "<div class=\"wide\">" + to_html(success_grid(t)) + "</div>\n";
     if (t.group == Group::kMain) {
       h += "<details><summary>Failure breakdown</summary>\n<div class=\"wide\">" + to_html(failures_grid(t)) +

@@ -83,11 +83,9 @@ void write_files(const Report& report, const fs::path& dir) {
     write_file(dir / (stem + ".csv"), success_csv(t));
     if (t.group != Group::kMain) ablations = true;
     if (t.group == Group::kMain) write_grid(dir, "failures_" + s, failures_grid(t), false, all);
-    if (t.group == Group::kComponents) write_grid(dir, "components_" + s, components_grid(t), true, all);
-    if (t.group == Group::kRadius) write_grid(dir, "radius_" + s, param_grid(t, "radius", "l"), true, all);
-    if (t.group == Group::kVariance) write_grid(dir, "variance_" + s, param_grid(t, "sigma", "σ"), true, all);
+    if (const auto g = group_grid(t))
+      write_grid(dir, file_part(to_string(t.group)) + "_" + s, g->grid, g->latex, all);
     if (t.group == Group::kIterations) {
-      write_grid(dir, "iterations_" + s, iterations_grid(t), false, all);
       for (const bool time : {false, true}) {
         const LinePlot plot = iterations_plot(t, time);
         const std::string name = std::string(time ? "iterations_time_" : "iterations_success_") + s;

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cstdio>
 #include <set>
+#include <stdexcept>
 
 #include "eval/policies.h"
 #include "eval/stats.h"
@@ -161,6 +162,22 @@ Grid iterations_grid(const Table& t) {
                         {row->steps > 0 ? fixed(row->inference_s_per_action, 3) : kDash}});
     }
   return g;
+}
+
+std::optional<GroupGrid> group_grid(const Table& t) {
+  switch (t.group) {
+    case Group::kMain:
+      return std::nullopt;
+    case Group::kComponents:
+      return GroupGrid{components_grid(t), true};
+    case Group::kRadius:
+      return GroupGrid{param_grid(t, "radius", "l"), true};
+    case Group::kVariance:
+      return GroupGrid{param_grid(t, "sigma", "σ"), true};
+    case Group::kIterations:
+      return GroupGrid{iterations_grid(t), false};
+  }
+  throw std::logic_error("group_grid: a group without its grid");
 }
 
 Grid failures_grid(const Table& t) {

@@ -6,6 +6,7 @@
 // the 95 % intervals that the grids leave out.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,14 @@ Grid components_grid(const Table& table);
 Grid param_grid(const Table& table, const std::string& key, const std::string& symbol);
 // iterations: method, label, N/K, average success %, inference s per action (ascending N per method)
 Grid iterations_grid(const Table& table);
+// The one grid an ablation group's table has besides its success grid, by group: components_grid,
+// radius and variance param_grid, iterations_grid; none for the main table. `latex`: whether the
+// report writes a .tex of it besides the Markdown.
+struct GroupGrid {
+  Grid grid;
+  bool latex = true;
+};
+std::optional<GroupGrid> group_grid(const Table& table);
 // failures: task, label, unsuccessful of episodes, a count per failure reason, the unmet conditions
 Grid failures_grid(const Table& table);
 
