@@ -54,8 +54,10 @@ int medoid(const std::vector<sim::Vec3>& positions) {
 }
 
 std::unique_ptr<Policy> make_ensemble(std::vector<std::unique_ptr<Policy>> members) {
-  if (members.size() < 2)
-    throw InputError("an ensemble needs at least two members, got " + std::to_string(members.size()));
+  if (members.size() < 3)
+    throw InputError(
+        "an ensemble needs at least three members (of two the medoid is always the first), got " +
+        std::to_string(members.size()));
   const Policy& first = *members.front();
   for (size_t i = 1; i < members.size(); ++i) {
     const Policy& m = *members[i];

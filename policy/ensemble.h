@@ -3,8 +3,8 @@
 // observation, and the ensemble takes the member action whose position is the medoid of the
 // members' positions (the one with the least summed distance to the others; the first such member
 // on a tie). A member that chose another object than the rest is outvoted, where the mean of the
-// positions would land between the two; with two members the first member's action is always the
-// one taken, so an ensemble is three or more. Torch-free: it composes policy/policy.h's interface.
+// positions would land between the two; of two members the first would always be the one taken,
+// so an ensemble is three or more. Torch-free: it composes policy/policy.h's interface.
 #pragma once
 
 #include <filesystem>
@@ -16,7 +16,7 @@
 
 namespace tudp::policy {
 
-// Throws InputError when there are fewer than two members, or when the members differ in method,
+// Throws InputError when there are fewer than three members, or when the members differ in method,
 // cameras or image size (naming the first member that differs).
 std::unique_ptr<Policy> make_ensemble(std::vector<std::unique_ptr<Policy>> members);
 

@@ -149,7 +149,7 @@ void add_eval_command(CLI::App& app, Action& action) {
       "eval", "evaluate a checkpoint, the scripted expert or random poses on the test split");
   auto a = std::make_shared<EvalArgs>();
   cmd->add_option("--checkpoint", a->checkpoint,
-                  "a checkpoint written by train, or several separated by commas: an ensemble of them "
+                  "a checkpoint written by train, or three or more separated by commas: an ensemble of them "
                   "(each step the member action whose position is the members' medoid)");
   std::string named;
   for (const eval::PolicyInfo& p : eval::registered_policies()) {

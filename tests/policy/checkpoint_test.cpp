@@ -348,11 +348,11 @@ TEST(TrainTest, AnEnsembleOfCheckpointsActsAsItsMedoidMember) {
     EXPECT_EQ(out.iterations, chosen.iterations);
   }
   try {
-    load_ensemble({ckpts[0], ckpts[3]});
+    load_ensemble({ckpts[0], ckpts[1], ckpts[3]});
     FAIL() << "expected an InputError";
   } catch (const InputError& e) {
     const std::string m = e.what();
-    EXPECT_NE(m.find("ensemble member 1 is a ddpm policy; member 0 is tudp"), std::string::npos) << m;
+    EXPECT_NE(m.find("ensemble member 2 is a ddpm policy; member 0 is tudp"), std::string::npos) << m;
     EXPECT_NE(m.find(ckpts[3].string()), std::string::npos) << m;
   }
   eval::PolicySpec spec;

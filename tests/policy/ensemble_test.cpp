@@ -66,10 +66,11 @@ TEST(EnsembleTest, EachMemberDrawsItsOwnSeedAndTheChosenOneActs) {
 }
 
 TEST(EnsembleTest, MembersThatDoNotMatchAreRefusedByIndex) {
-  auto two = [](std::unique_ptr<Fixed> second) {
+  auto three = [](std::unique_ptr<Fixed> last) {
     std::vector<std::unique_ptr<Policy>> m;
     m.push_back(std::make_unique<Fixed>(sim::Vec3::Zero()));
-    m.push_back(std::move(second));
+    m.push_back(std::make_unique<Fixed>(sim::Vec3::Zero()));
+    m.push_back(std::move(last));
     return m;
   };
   auto expect_refused = [](std::vector<std::unique_ptr<Policy>> m, const std::string& words) {
@@ -82,14 +83,17 @@ TEST(EnsembleTest, MembersThatDoNotMatchAreRefusedByIndex) {
   };
   auto ddpm = std::make_unique<Fixed>(sim::Vec3::Zero());
   ddpm->name_ = "ddpm";
-  expect_refused(two(std::move(ddpm)), "ensemble member 1 is a ddpm policy; member 0 is tudp");
-  expect_refused(two(std::make_unique<Fixed>(sim::Vec3::Zero(), std::vector<std::string>{"wrist"})),
-                 "ensemble member 1 observes other cameras");
-  expect_refused(two(std::make_unique<Fixed>(sim::Vec3::Zero(), std::vector<std::string>{"front"}, 128)),
-                 "ensemble member 1 observes 128 px images; member 0 64");
-  std::vector<std::unique_ptr<Policy>> one;
-  one.push_back(std::make_unique<Fixed>(sim::Vec3::Zero()));
-  expect_refused(std::move(one), "at least two members, got 1");
+  expect_refused(three(std::move(ddpm)), "ensemble member 2 is a ddpm policy; member 0 is tudp");
+  expect_refused(three(std::make_unique<Fixed>(sim::Vec3::Zero(), std::vector<std::string>{"wrist"})),
+                 "ensemble member 2 observes other cameras");
+  expect_refused(three(std::make_unique<Fixed>(sim::Vec3::Zero(), std::vector<std::string>{"front"}, 128)),
+                 "ensemble member 2 observes 128 px images; member 0 64");
+  for (const int n : {1, 2}) {
+    std::vector<std::unique_ptr<Policy>> few;
+    for (int i = 0; i < n; ++i) few.push_back(std::make_unique<Fixed>(sim::Vec3::Zero()));
+    expect_refused(std::move(few), "at least three members (of two the medoid is always the first), got " +
+                                       std::to_string(n));
+  }
 }
 
 TEST(EnsembleTest, ACheckpointListIsSplitAtItsCommas) {
