@@ -22,20 +22,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// the params key an ablation family's table is ordered by (nullptr: none)
-const char* group_param(Group g) {
-  switch (g) {
-    case Group::kRadius:
-      return "radius";
-    case Group::kVariance:
-      return "sigma";
-    case Group::kIterations:
-      return "iterations";
-    default:
-      return nullptr;
-  }
-}
-
 // ranks compare means rounded to 1e-6 %, so equal counts reached by different sums still tie
 double rank_key(double percent) {
   return std::round(percent * 1e6) / 1e6;
@@ -190,6 +176,19 @@ std::string row_name(const Row& row) {
 }
 
 }  // namespace
+
+const char* group_param(Group g) {
+  switch (g) {
+    case Group::kRadius:
+      return "radius";
+    case Group::kVariance:
+      return "sigma";
+    case Group::kIterations:
+      return "iterations";
+    default:
+      return nullptr;
+  }
+}
 
 const Table* Report::find(Setting setting, Group group) const {
   for (const Table& t : tables)

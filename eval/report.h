@@ -88,6 +88,10 @@ struct Table {
   std::vector<Row> rows;           // ranked rows in order of first appearance, then the references
 };
 
+// the params key a group's table reads and is ordered by: radius, sigma, iterations (nullptr for
+// main and components, whose rows are not a family of one param)
+const char* group_param(Group g);
+
 struct RunSummary {
   std::filesystem::path dir;
   int records = 0;        // records used from this run

@@ -171,9 +171,9 @@ std::optional<GroupGrid> group_grid(const Table& t) {
     case Group::kComponents:
       return GroupGrid{components_grid(t), true};
     case Group::kRadius:
-      return GroupGrid{param_grid(t, "radius", "l"), true};
+      return GroupGrid{param_grid(t, group_param(t.group), "l"), true};
     case Group::kVariance:
-      return GroupGrid{param_grid(t, "sigma", "σ"), true};
+      return GroupGrid{param_grid(t, group_param(t.group), "σ"), true};
     case Group::kIterations:
       return GroupGrid{iterations_grid(t), false};
   }
