@@ -255,6 +255,8 @@ void run_data_job(const Plan& plan, const fs::path& out, const fs::path& urdf, b
   g.base_seed = Seed{plan.seed};
   g.write.image_size = plan.data_size;
   g.write.cameras = plan.data_cameras;
+  g.demo.perturb_m = plan.data_perturb_m;
+  g.approaches = plan.data_approaches;
   int failed = 0;
   for (const auto& [task, tr] : tasks::generate_demos(g).tasks) failed += tr.failed;
   if (plan.data_val_episodes > 0) {
@@ -262,6 +264,8 @@ void run_data_job(const Plan& plan, const fs::path& out, const fs::path& urdf, b
     g.out = val_data_dir(out);
     g.split = tasks::Split::kVal;
     g.episodes = plan.data_val_episodes;
+    g.demo.perturb_m = 0;  // the demos as the expert shows them
+    g.approaches = 1;
     for (const auto& [task, tr] : tasks::generate_demos(g).tasks) failed += tr.failed;
   }
   if (failed > 0) throw InputError(std::to_string(failed) + " demo episode(s) failed; rerun to retry them");

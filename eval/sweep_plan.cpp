@@ -49,6 +49,18 @@ int int_field(const json& j, const char* key, int fallback, int lo, const std::s
   return j[key].get<int>();
 }
 
+// a number in [lo, hi] (`where` is the key's path, for messages)
+double number_field(const json& j, const char* key, double fallback, double lo, double hi,
+                    const std::string& where) {
+  if (!j.contains(key)) return fallback;
+  if (!j[key].is_number() || !(j[key].get<double>() >= lo && j[key].get<double>() <= hi)) {
+    std::ostringstream m;
+    m << where << "." << key << " must be a number in [" << lo << ", " << hi << "], got " << j[key].dump();
+    throw InputError(m.str());
+  }
+  return j[key].get<double>();
+}
+
 void check_keys(const json& j, const std::set<std::string>& known, const std::string& where) {
   if (!j.is_object()) throw InputError(where + " must be a mapping");
   for (const auto& [k, v] : j.items()) {
@@ -154,10 +166,20 @@ Plan parse_plan(const std::string& text, const std::string& source) {
   }
   if (j.contains("settings")) p.settings = setting_list(j["settings"], where + ".settings");
   const json data = j.value("data", json::object());
-  check_keys(data, {"episodes", "val_episodes", "size", "cameras"}, where + ".data");
+  check_keys(data, {"episodes", "val_episodes", "size", "cameras", "perturb", "approaches"}, where + ".data");
   p.data_episodes = int_field(data, "episodes", 10, 1, where + ".data");
   p.data_val_episodes = int_field(data, "val_episodes", 0, 0, where + ".data");
   p.data_size = int_field(data, "size", 128, 16, where + ".data");
+  p.data_perturb_m = number_field(data, "perturb", 0.0, 0.0, 0.1, where + ".data");
+  p.data_approaches = int_field(data, "approaches", 1, 1, where + ".data");
+  if (p.data_approaches > 100) throw InputError(where + ".data.approaches must be at most 100");
+  if (p.data_approaches > 1 && !(p.data_perturb_m > 0))
+    throw InputError(where + ".data.approaches: " + std::to_string(p.data_approaches) +
+                     " approaches per scene need data.perturb (m) above 0");
+  if (p.data_episodes % p.data_approaches != 0)
+    throw InputError(where + ".data.episodes (" + std::to_string(p.data_episodes) +
+                     ") must be a multiple of data.approaches (" + std::to_string(p.data_approaches) +
+                     "): episodes per task are scenes x approaches");
   p.data_cameras = data.contains("cameras") ? string_list(data["cameras"], where + ".data.cameras")
                                             : setting_cameras(Setting::kMulti);
   if (j.contains("policy")) {

@@ -4,6 +4,7 @@
 #include "eval/sweep.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -13,6 +14,7 @@
 #include "policy/config.h"
 #include "sim/error.h"
 #include "tasks/registry.h"
+#include "tests/sim/test_assets.h"
 
 namespace tudp::eval {
 namespace {
@@ -206,6 +208,63 @@ TEST(SweepTest, BadPlansAreRefusedNamingThePlanAndTheKey) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot read plan '/nonexistent/plan.yaml'"), std::string::npos);
   }
+}
+
+TEST(SweepTest, PerturbedApproachesInAPlanAreCheckedWhenItIsRead) {
+  const Plan p = parse_plan(
+      "name: t\ntasks: [open_drawer]\ndata: {episodes: 6, perturb: 0.03, approaches: 3}\n"
+      "rows: [{label: a, policy: oracle}]\n",
+      "'t'");
+  EXPECT_DOUBLE_EQ(p.data_perturb_m, 0.03);
+  EXPECT_EQ(p.data_approaches, 3);
+  const Plan plain = parse_plan(std::string(kHead) + "rows: [{label: a, policy: oracle}]\n", "'t'");
+  EXPECT_EQ(plain.data_perturb_m, 0.0);
+  EXPECT_EQ(plain.data_approaches, 1);
+  const std::string rows = "rows: [{label: a, policy: oracle}]\n";
+  EXPECT_NE(error_of("name: t\ndata: {perturb: 0.5}\n" + rows)
+                .find("plan 'test.yaml'.data.perturb must be a number in [0, 0.1], got 0.5"),
+            std::string::npos);
+  EXPECT_NE(error_of("name: t\ndata: {perturb: far}\n" + rows).find("data.perturb must be a number"),
+            std::string::npos);
+  EXPECT_NE(error_of("name: t\ndata: {episodes: 10, approaches: 5}\n" + rows)
+                .find("data.approaches: 5 approaches per scene need data.perturb (m) above 0"),
+            std::string::npos);
+  EXPECT_NE(error_of("name: t\ndata: {episodes: 10, perturb: 0.03, approaches: 3}\n" + rows)
+                .find("data.episodes (10) must be a multiple of data.approaches (3)"),
+            std::string::npos);
+  EXPECT_NE(error_of("name: t\ndata: {episodes: 200, perturb: 0.03, approaches: 200}\n" + rows)
+                .find("data.approaches must be at most 100"),
+            std::string::npos);
+}
+
+TEST(SweepTest, ThePlansDataJobPerturbsTheTrainSplitOnlyScenesTimesApproaches) {
+  const fs::path out = fs::temp_directory_path() / ("tudp_sweep_perturb_" + std::to_string(getpid()));
+  fs::remove_all(out);
+  const Plan p = parse_plan(
+      "name: t\nworkers: 1\ntasks: [open_drawer]\n"
+      "data: {episodes: 2, val_episodes: 1, size: 32, perturb: 0.03, approaches: 2}\n"
+      "rows: [{label: a, policy: oracle}]\n",
+      "'t'");
+  const Jobs jobs = expand(p);
+  run_job(p, jobs, out, testing::panda_urdf(), Stage::kData, 0, false);
+  auto config_of = [](const fs::path& episode) {
+    std::ifstream f(episode / "meta.json");
+    return nlohmann::json::parse(f).at("config");
+  };
+  for (int k = 0; k < 2; ++k) {
+    const nlohmann::json c = config_of(data_dir(out) / "open_drawer" / ("episode" + std::to_string(k)));
+    EXPECT_DOUBLE_EQ(c.at("demo_perturb_m").get<double>(), 0.03);
+    EXPECT_EQ(c.at("demo_perturb_approaches"), 2);
+  }
+  // one scene shown twice: the same seed, two approaches
+  std::ifstream m0(data_dir(out) / "open_drawer" / "episode0" / "meta.json");
+  std::ifstream m1(data_dir(out) / "open_drawer" / "episode1" / "meta.json");
+  const nlohmann::json a = nlohmann::json::parse(m0), b = nlohmann::json::parse(m1);
+  EXPECT_EQ(a.at("seed"), b.at("seed"));
+  const nlohmann::json val = config_of(val_data_dir(out) / "open_drawer" / "episode0");
+  EXPECT_FALSE(val.contains("demo_perturb_m")) << val.dump();
+  EXPECT_FALSE(val.contains("demo_perturb_approaches"));
+  fs::remove_all(out);
 }
 
 TEST(SweepTest, AJobOutsideItsStageIsRefused) {
