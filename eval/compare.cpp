@@ -10,6 +10,7 @@
 #include "eval/report.h"
 #include "eval/stats.h"
 #include "sim/error.h"
+#include "sim/names.h"
 
 namespace tudp::eval {
 namespace {
@@ -100,17 +101,12 @@ json difference_json(const Difference& d) {
 }  // namespace
 
 const char* to_string(Verdict v) {
-  switch (v) {
-    case Verdict::kSame:
-      return "ok";
-    case Verdict::kImproved:
-      return "improved";
-    case Verdict::kDropNotSignificant:
-      return "drop, not significant";
-    case Verdict::kRegression:
-      return "REGRESSION";
-  }
-  return "?";
+  static constexpr NameTable<Verdict, 4> kVerdictNames = {
+      {{Verdict::kSame, "ok"},
+       {Verdict::kImproved, "improved"},
+       {Verdict::kDropNotSignificant, "drop, not significant"},
+       {Verdict::kRegression, "REGRESSION"}}};
+  return name_in(kVerdictNames, v);
 }
 
 bool CompareResult::regression() const {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -16,6 +17,7 @@
 #include "policy/train.h"
 #include "sim/error.h"
 #include "sim/files.h"
+#include "sim/names.h"
 #include "tasks/generate.h"
 #include "tasks/registry.h"
 
@@ -98,23 +100,19 @@ std::string slug(const std::string& s) {
   return out.empty() ? "row" : out;
 }
 
+namespace {
+constexpr NameTable<Stage, 3> kStageNames = {
+    {{Stage::kData, "data"}, {Stage::kTrain, "train"}, {Stage::kEval, "eval"}}};
+}  // namespace
+
 const char* stage_name(Stage s) {
-  switch (s) {
-    case Stage::kData:
-      return "data";
-    case Stage::kTrain:
-      return "train";
-    case Stage::kEval:
-      return "eval";
-  }
-  return "?";
+  return name_in(kStageNames, s);
 }
 
 Stage stage_from_name(const std::string& n) {
-  if (n == "data") return Stage::kData;
-  if (n == "train") return Stage::kTrain;
-  if (n == "eval") return Stage::kEval;
-  throw InputError("stage '" + n + "': expected data, train or eval (sweep --stage also takes report)");
+  if (const std::optional<Stage> s = find_name(kStageNames, n)) return *s;
+  throw InputError("stage '" + n + "': expected one of " + names_of(kStageNames) +
+                   " (sweep --stage also takes report)");
 }
 
 int Jobs::count(Stage s) const {

@@ -272,7 +272,15 @@ TEST(SweepTest, AJobOutsideItsStageIsRefused) {
   const Jobs jobs = expand(p);
   EXPECT_EQ(jobs.count(Stage::kTrain), 0);
   EXPECT_THROW(run_job(p, jobs, "/tmp/unused", "/tmp/unused.urdf", Stage::kTrain, 0), InputError);
-  EXPECT_THROW(stage_from_name("deploy"), InputError);
+  for (const Stage s : {Stage::kData, Stage::kTrain, Stage::kEval})
+    EXPECT_EQ(stage_from_name(stage_name(s)), s);
+  try {
+    stage_from_name("deploy");
+    ADD_FAILURE() << "stage 'deploy' was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "stage 'deploy': expected one of data, train, eval (sweep --stage also takes report)");
+  }
 }
 
 }  // namespace
