@@ -270,9 +270,10 @@ void run_data_job(const Plan& plan, const fs::path& out, const fs::path& urdf, b
 }
 
 // one training, resumed from its last checkpoint; its done.json, figures and field figure
-void run_train_job(const Plan& plan, const TrainJob& job, const fs::path& out, bool progress) {
+void run_train_job(const Plan& plan, const TrainJob& job, const fs::path& out, bool progress, int threads) {
   if (fs::exists(report_file(out, job))) return;  // finished (the run directory holds one plan)
-  const policy::PolicyConfig c = policy::config_from_json(job.config, "training job " + job.id);
+  policy::PolicyConfig c = policy::config_from_json(job.config, "training job " + job.id);
+  if (threads > 0) c.train.threads = threads;
   const SampleOptions so = sample_options(c.model, job.tasks);
   if (!fs::exists(data_dir(out)))
     throw InputError("training job " + job.id + " needs the data of " + data_dir(out).string() +
@@ -281,6 +282,10 @@ void run_train_job(const Plan& plan, const TrainJob& job, const fs::path& out, b
   policy::TrainOptions to;
   to.out = out / "train" / job.id;
   to.progress = progress;
+  if (threads > 0) {  // beside other trainings
+    to.progress_label = "train " + job.id;
+    to.progress_lines = true;
+  }
   to.resume = true;
   if (plan.data_val_episodes > 0) to.validation = load_training_samples(val_data_dir(out), so);
   const policy::TrainReport r = policy::train_policy(samples, task_vocabulary(), c, to);
@@ -344,17 +349,22 @@ void run_eval_job(const Plan& plan, const Jobs& jobs, const EvalJob& job, const 
 }  // namespace
 
 void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::path& urdf, Stage stage,
-             int index, bool progress) {
+             int index, bool progress, int train_threads) {
   if (index < 0 || index >= jobs.count(stage))
     throw InputError(std::string("job ") + std::to_string(index) + " of stage " + stage_name(stage) +
                      " does not exist (the plan has " + std::to_string(jobs.count(stage)) + ")");
   if (stage == Stage::kData) {
     run_data_job(plan, out, urdf, progress);
   } else if (stage == Stage::kTrain) {
-    run_train_job(plan, jobs.train[static_cast<size_t>(index)], out, progress);
+    run_train_job(plan, jobs.train[static_cast<size_t>(index)], out, progress, train_threads);
   } else {
     run_eval_job(plan, jobs, jobs.eval[static_cast<size_t>(index)], out, urdf, progress);
   }
+}
+
+int concurrent_train_threads(const Plan& plan, int cores) {
+  if (plan.train_workers <= 1) return 0;
+  return std::max(1, cores / plan.train_workers);
 }
 
 std::vector<fs::path> eval_runs(const fs::path& out, const Jobs& jobs) {

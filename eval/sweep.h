@@ -9,6 +9,9 @@
 //   name: quick                      # required
 //   seed: 0                          # base seed of the dataset (train split) and of every training
 //   workers: 2                       # worker processes of demos and evaluation
+//   train_workers: 1                 # trainings run at once by sweep and run (default 1), each with
+//                                    # cores / train_workers torch threads: on a CPU, where one
+//                                    # training's threads leave cores idle (results/bench)
 //   tasks: all                       # or a list; the single setting keeps the single-view ones
 //   settings: [multi]                # default of every row (multi: 4 cameras, single: front only)
 //   data: {episodes: 10, size: 128, cameras: [front, left_shoulder, right_shoulder, wrist]}
@@ -61,6 +64,7 @@ struct Plan {
   std::string name, text, source;
   std::uint64_t seed = 0;
   int workers = 2;
+  int train_workers = 1;           // trainings at once (a local run), each with cores / train_workers threads
   std::vector<std::string> tasks;  // resolved against the registry
   std::vector<Setting> settings = {Setting::kMulti};
   int data_episodes = 10, data_size = 128;
@@ -113,8 +117,16 @@ Jobs expand(const Plan& plan);
 // The data job generates OUT/data; a training job needs it, an evaluation job its training job's
 // checkpoint. Throws InputError when what a job needs is missing.
 // `progress`: the job's progress lines on stderr (sim/progress.h); false is --quiet.
+// `train_threads` > 0: a training job runs with that many torch threads (its config's train.threads
+// and its name are left as they are) and, as it shares the terminal with other trainings then, its
+// progress comes as whole lines that begin with its name; 0 = its config's threads.
 void run_job(const Plan& plan, const Jobs& jobs, const std::filesystem::path& out,
-             const std::filesystem::path& urdf, Stage stage, int index, bool progress = true);
+             const std::filesystem::path& urdf, Stage stage, int index, bool progress = true,
+             int train_threads = 0);
+
+// the torch threads of each training when `plan.train_workers` run at once on `cores` cores
+// (at least 1); 0 when they run one at a time (each then as its config says)
+int concurrent_train_threads(const Plan& plan, int cores);
 
 // a label as a folder name: lower case letters, digits and '_'
 std::string slug(const std::string& label);

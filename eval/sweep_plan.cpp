@@ -142,7 +142,9 @@ PlanRow parse_row(const json& r, const std::string& where, const Plan& plan) {
 Plan parse_plan(const std::string& text, const std::string& source) {
   const json j = policy::yaml_text_to_json(text, "plan " + source);
   const std::string where = "plan " + source;
-  check_keys(j, {"name", "seed", "workers", "tasks", "settings", "data", "policy", "eval", "rows"}, where);
+  check_keys(
+      j, {"name", "seed", "workers", "train_workers", "tasks", "settings", "data", "policy", "eval", "rows"},
+      where);
   Plan p;
   p.text = text;
   p.source = source;
@@ -155,6 +157,7 @@ Plan parse_plan(const std::string& text, const std::string& source) {
     p.seed = j["seed"].get<std::uint64_t>();
   }
   p.workers = int_field(j, "workers", 2, 1, where);
+  p.train_workers = int_field(j, "train_workers", 1, 1, where);
   const std::vector<std::string> names =
       j.contains("tasks") ? string_list(j["tasks"], where + ".tasks") : std::vector<std::string>{"all"};
   try {

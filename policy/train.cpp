@@ -264,7 +264,9 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   report.device = device.str();
   if (begun.finished) run_probe(start);  // the same figures as the first time: the same weights and samples
   const auto t0 = Clock::now();
-  Progress progress("train", "steps", config.train.steps, start, progress_options(options.progress));
+  ProgressOptions shown = progress_options(options.progress);
+  if (options.progress_lines && shown.mode != ProgressMode::kQuiet) shown.mode = ProgressMode::kLines;
+  Progress progress(options.progress_label, "steps", config.train.steps, start, shown);
   for (int step = start; step < config.train.steps; ++step) {
     const auto s0 = Clock::now();
     const torch::Tensor rows = batch_rows(data.image.size(0), config.train.batch, config.train.seed, step);

@@ -18,6 +18,11 @@ struct TrainOptions {
   std::filesystem::path out;  // checkpoints, curve.csv, config.json
   bool resume = false;        // continue from out/last.ckpt
   bool progress = true;
+  // what begins each progress line ("train"; a plan's concurrent trainings add their job's name), and
+  // whether those are whole lines every few seconds, never a redrawn bar, as where several trainings
+  // share a terminal
+  std::string progress_label = "train";
+  bool progress_lines = false;
   // stop after this many steps of this invocation (a time-boxed run, resumed later); -1 = never
   int stop_after = -1;
   // samples of the validation split (demos --split val) that train.probe_every predicts; may be empty

@@ -5,6 +5,7 @@
 // --job I` (the command a Slurm array task runs too), so a crash costs one job, and this process never
 // starts torch's thread pools before it forks. Every
 // stage is resumable: running the same command again continues where a killed run stopped.
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 #include <utility>
 
 #include "eval/machine.h"
@@ -74,20 +76,22 @@ std::string job_name(const eval::Jobs& jobs, eval::Stage s, int i) {
   return jobs.eval[i].id;
 }
 
-// The time the jobs not yet run will take, from the mean of each stage's finished jobs: "about 12m
-// left", or what is not known yet ("the rest known after the first train job")
-std::string eta_text(const eval::Jobs& jobs, eval::Stage stage, int next,
-                     const std::map<eval::Stage, std::pair<double, int>>& spent) {
+// The time the jobs not yet finished will take, from the mean of each stage's finished jobs (the
+// trainings' divided by how many run at once): "about 12m left", or what is not known yet ("the rest
+// known after the first train job"). `finished`: the jobs of `stage` finished so far
+std::string eta_text(const eval::Jobs& jobs, eval::Stage stage, int finished,
+                     const std::map<eval::Stage, std::pair<double, int>>& spent, int train_at_once) {
   double left = 0;
   bool any = false;
   for (eval::Stage s : {eval::Stage::kData, eval::Stage::kTrain, eval::Stage::kEval}) {
     if (s < stage) continue;
-    const int remaining = jobs.count(s) - (s == stage ? next : 0);
+    const int remaining = jobs.count(s) - (s == stage ? finished : 0);
     if (remaining <= 0) continue;
     const auto it = spent.find(s);
     if (it == spent.end() || it->second.second == 0)
       return std::string("the rest known after the first ") + eval::stage_name(s) + " job";
-    left += remaining * it->second.first / it->second.second;
+    const int at_once = s == eval::Stage::kTrain ? std::max(1, std::min(train_at_once, remaining)) : 1;
+    left += remaining * it->second.first / it->second.second / at_once;
     any = true;
   }
   return any ? "about " + human_duration(left) + " left" : "the last job";
@@ -105,13 +109,15 @@ void write_plan_report(const fs::path& out, const eval::Jobs& jobs, const fs::pa
 // What a plan's run has done so far, for its job lines and summary: jobs started, the time each stage's
 // finished jobs took, which trainings failed, the jobs that failed
 struct PlanRun {
-  PlanRun(const eval::Jobs& j, fs::path file, fs::path dir, bool q)
-      : jobs(j),
+  PlanRun(const eval::Plan& p, const eval::Jobs& j, fs::path file, fs::path dir, bool q)
+      : plan(p),
+        jobs(j),
         plan_file(std::move(file)),
         out(std::move(dir)),
         quiet(q),
         total(1 + static_cast<int>(j.train.size() + j.eval.size())),
         train_ok(j.train.size(), true) {}
+  const eval::Plan& plan;
   const eval::Jobs& jobs;
   fs::path plan_file, out;
   bool quiet = false;
@@ -142,16 +148,28 @@ json run_stage(PlanRun& run, eval::Stage s) {
   pool.name = "plan";
   pool.process_per_job = true;
   pool.parent_death_signal = SIGTERM;  // a killed run takes its job with it
+  // trainings side by side (the plan's train_workers), each with its share of the cores
+  const int threads =
+      s == eval::Stage::kTrain && runnable.size() > 1
+          ? eval::concurrent_train_threads(run.plan, static_cast<int>(std::thread::hardware_concurrency()))
+          : 0;
+  if (threads > 0) pool.workers = std::min(run.plan.train_workers, static_cast<int>(runnable.size()));
   pool.run = [&](size_t k) {
     std::vector<std::string> args{"sweep",   run.plan_file.string(), "--out", run.out.string(),
                                   "--stage", eval::stage_name(s),    "--job", std::to_string(runnable[k])};
+    if (threads > 0) {
+      args.emplace_back("--threads");
+      args.emplace_back(std::to_string(threads));
+    }
     if (run.quiet) args.emplace_back("--quiet");
     exec_self(args);
   };
+  std::vector<int> number(runnable.size(), 0);  // each job's place among the run's jobs, as it started
+  const int skipped = static_cast<int>(jobs.count(s) - runnable.size());
   pool.started = [&](size_t k) {
-    ++run.step;
+    number[k] = ++run.step;
     if (!run.quiet)
-      std::cout << "[" << run.step << "/" << run.total << "] " << eval::stage_name(s) << " "
+      std::cout << "[" << number[k] << "/" << run.total << "] " << eval::stage_name(s) << " "
                 << job_name(jobs, s, runnable[k]) << "\n"
                 << std::flush;
   };
@@ -162,10 +180,10 @@ json run_stage(PlanRun& run, eval::Stage s) {
     run.spent[s].first += took;
     run.spent[s].second += 1;
     if (!run.quiet) {
-      std::cout << "[" << run.step << "/" << run.total << "] " << name << ": "
+      std::cout << "[" << number[k] << "/" << run.total << "] " << name << ": "
                 << (rc == 0 ? "done" : "failed") << " in " << human_duration(took) << "; "
-                << human_duration(seconds_since(run.t0)) << " so far, " << eta_text(jobs, s, i + 1, run.spent)
-                << "\n"
+                << human_duration(seconds_since(run.t0)) << " so far, "
+                << eta_text(jobs, s, skipped + run.spent[s].second, run.spent, pool.workers) << "\n"
                 << std::flush;
     }
     if (rc == 0) return;
@@ -182,7 +200,7 @@ json run_stage(PlanRun& run, eval::Stage s) {
 
 int execute_plan(const eval::Plan& plan, const fs::path& out, const fs::path& report_out, bool quiet) {
   const eval::Jobs jobs = eval::expand(plan);
-  PlanRun run(jobs, claim_run_dir(plan, out), out, quiet);
+  PlanRun run(plan, jobs, claim_run_dir(plan, out), out, quiet);
   std::cout << "plan " << plan.name << ": " << plan.tasks.size() << " tasks, 1 data job, "
             << jobs.train.size() << " training job(s), " << jobs.eval.size() << " evaluation job(s) in "
             << out.string() << "\n";
@@ -236,7 +254,7 @@ void print_jobs(const eval::Plan& plan, const eval::Jobs& jobs) {
 
 struct SweepArgs {
   std::string plan, out, stage;
-  int job = -1, slurm_gpus = 1;
+  int job = -1, slurm_gpus = 1, threads = 0;
   bool emit_slurm = false, list = false, quiet = false;
 };
 
@@ -256,7 +274,9 @@ int sweep_main(const SweepArgs& a) {
   }
   if (!a.stage.empty()) {  // one job, in this process (a local child or a Slurm array task)
     if (a.job < 0) throw InputError("--stage needs --job I");
-    eval::run_job(plan, jobs, out, urdf_path(), eval::stage_from_name(a.stage), a.job, !a.quiet);
+    const eval::Stage stage = eval::stage_from_name(a.stage);
+    if (a.threads > 0 && stage != eval::Stage::kTrain) throw InputError("--threads is for --stage train");
+    eval::run_job(plan, jobs, out, urdf_path(), stage, a.job, !a.quiet, a.threads);
     return 0;
   }
   if (a.job >= 0) throw InputError("--job needs --stage data|train|eval");
@@ -313,6 +333,11 @@ void add_run_command(CLI::App& app, Action& action) {
                     "run one job of this stage only (data, train, eval), or write the report (report)");
   sweep->add_option("--job", a->job, "the job's index within its stage (with --stage)")
       ->check(CLI::NonNegativeNumber);
+  sweep
+      ->add_option("--threads", a->threads,
+                   "with --stage train: torch threads of the training (what a run of train_workers > 1 "
+                   "gives each), its progress as lines that name the job")
+      ->check(CLI::Range(1, 1024));
   sweep->callback([&action, a] { action = [a] { return sweep_main(*a); }; });
 }
 

@@ -210,6 +210,24 @@ TEST(SweepTest, BadPlansAreRefusedNamingThePlanAndTheKey) {
   }
 }
 
+TEST(SweepTest, TrainingsSideBySideShareTheCores) {
+  const std::string rows = "rows: [{label: a, policy: tudp}]\n";
+  const Plan one = parse_plan(std::string(kHead) + rows, "'t'");
+  EXPECT_EQ(one.train_workers, 1);
+  EXPECT_EQ(concurrent_train_threads(one, 2), 0);  // one at a time: the config's threads
+  const Plan two = parse_plan(std::string(kHead) + "train_workers: 2\n" + rows, "'t'");
+  EXPECT_EQ(two.train_workers, 2);
+  EXPECT_EQ(concurrent_train_threads(two, 2), 1);
+  EXPECT_EQ(concurrent_train_threads(two, 16), 8);
+  const Plan three = parse_plan(std::string(kHead) + "train_workers: 3\n" + rows, "'t'");
+  EXPECT_EQ(concurrent_train_threads(three, 2), 1);  // never 0 threads
+  EXPECT_NE(error_of(std::string(kHead) + "train_workers: 0\n" + rows)
+                .find("plan 'test.yaml'.train_workers must be an integer of at least 1"),
+            std::string::npos);
+  // the threads given change neither the job's name nor its config
+  EXPECT_EQ(expand(one).train[0].id, expand(two).train[0].id);
+}
+
 TEST(SweepTest, PerturbedApproachesInAPlanAreCheckedWhenItIsRead) {
   const Plan p = parse_plan(
       "name: t\ntasks: [open_drawer]\ndata: {episodes: 6, perturb: 0.03, approaches: 3}\n"
