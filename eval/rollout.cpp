@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <tuple>
 
 #include "eval/observations.h"
 #include "eval/policies.h"
@@ -460,6 +461,52 @@ EvalSummary run_evaluation(const EvalOptions& o) {
   }
   s.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   s.episodes_per_min = s.wall_s > 0 ? 60.0 * static_cast<double>(jobs.size()) / s.wall_s : 0.0;
+  return s;
+}
+
+std::optional<EvalSummary> copy_evaluation(const EvalOptions& o, const fs::path& from) {
+  const std::string method = checked_method(o);
+  const fs::path records = o.out / "episodes.jsonl";
+  if (fs::exists(records) && fs::file_size(records) > 0)
+    throw InputError("run directory '" + o.out.string() +
+                     "' already holds records; they are not overwritten");
+  json theirs;
+  {
+    std::ifstream in(from / "config.json");
+    if (!in) return std::nullopt;
+    theirs = json::parse(in, nullptr, false);
+  }
+  const json mine = run_config(o, method);
+  for (const char* key : {"method", "setting", "max_steps", "base_seed", "split", "failed_step"}) {
+    if (!theirs.is_object() || theirs.value(key, json()) != mine[key])
+      throw InputError("evaluation '" + from.string() + "' is another evaluation than " + o.out.string() +
+                       " asks for (" + key + ")");
+  }
+  if (theirs.value("policy", json()) != mine["policy"] &&
+      !same_file(theirs.value("policy", json()), mine["policy"]))
+    throw InputError("evaluation '" + from.string() + "' rolled out another policy than " + o.out.string());
+  if (!fs::exists(from / "episodes.jsonl")) return std::nullopt;
+  const RecordFile source = read_records(from / "episodes.jsonl");
+  const std::set<std::string> wanted(o.tasks.begin(), o.tasks.end());
+  std::set<std::tuple<std::string, int, int>> have;
+  std::string text;
+  EvalSummary s;
+  for (EpisodeRecord r : source.records) {
+    if (!wanted.count(r.task) || r.episode >= o.episodes || r.repeat >= o.repeats) continue;
+    if (!have.insert({r.task, r.episode, r.repeat}).second) continue;  // a rerun's second record
+    r.run = o.out.filename().string();
+    r.label = o.label;
+    r.group = o.group;
+    r.params = o.params;
+    text += json(r).dump() + "\n";
+    ++s.episodes;
+    s.successes += r.success ? 1 : 0;
+  }
+  if (have.size() != wanted.size() * static_cast<size_t>(o.episodes) * static_cast<size_t>(o.repeats))
+    return std::nullopt;  // not finished
+  create_output_directory(o.out, "run directory (--out)");
+  write_file_atomic(o.out / "config.json", merged_config(o.out / "config.json", mine).dump(2) + "\n");
+  write_file_atomic(records, text);
   return s;
 }
 

@@ -63,6 +63,15 @@ struct EvalSummary {
 
 EvalSummary run_evaluation(const EvalOptions& options);
 
+// The evaluation `options` asks for, from the finished run `from` of the same episodes (the same
+// policy, setting, split, seed and step limit; that its iterations and early termination give the
+// same actions is the caller's to know): its records of options' tasks, episodes and repeats,
+// relabelled with options' run, label, group and params, in their order and otherwise to the byte,
+// and config.json as run_evaluation writes it. Their inference and wall times stay those measured in
+// `from`. Nothing is written and nullopt returned when `from` lacks one of those episodes; InputError
+// when it is another evaluation or options' run directory already holds records.
+std::optional<EvalSummary> copy_evaluation(const EvalOptions& options, const std::filesystem::path& from);
+
 // the cameras of a setting: multi, the four of PROTOCOL.md; single, the front camera
 std::vector<std::string> setting_cameras(Setting setting);
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <optional>
 #include <set>
@@ -189,6 +190,32 @@ EvalJob eval_job(const PlanRow& row, Setting setting, const std::vector<std::str
   return e;
 }
 
+// the iterations an evaluation job rolls out with: its own, else its checkpoint's default
+int resolved_iterations(const Jobs& jobs, const EvalJob& e) {
+  if (e.iterations > 0) return e.iterations;
+  const json& c = jobs.train[static_cast<size_t>(e.train)].config;
+  return find_name(policy::kMethodNames, e.policy) == policy::Method::kDdpm
+             ? c["ddpm"]["inference_steps"].get<int>()
+             : c["tudp"]["iterations"].get<int>();
+}
+
+// EvalJob::copy_of: each trained job that films nothing is a copy of the first job of the same episodes
+void mark_copies(const Plan& plan, Jobs& jobs) {
+  for (size_t j = 0; j < jobs.eval.size(); ++j) {
+    EvalJob& e = jobs.eval[j];
+    if (e.train < 0 || (e.group == Group::kMain && plan.eval_video > 0)) continue;
+    for (size_t i = 0; i < j; ++i) {
+      const EvalJob& o = jobs.eval[i];
+      if (o.train == e.train && o.policy == e.policy && o.setting == e.setting && o.tasks == e.tasks &&
+          o.early_termination == e.early_termination &&
+          resolved_iterations(jobs, o) == resolved_iterations(jobs, e)) {
+        e.copy_of = static_cast<int>(i);
+        break;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 Jobs expand(const Plan& plan) {
@@ -223,6 +250,7 @@ Jobs expand(const Plan& plan) {
       }
     }
   }
+  mark_copies(plan, jobs);
   return jobs;
 }
 
@@ -343,6 +371,15 @@ void run_eval_job(const Plan& plan, const Jobs& jobs, const EvalJob& job, const 
   o.group = job.group;
   o.params = job.params;
   if (job.group == Group::kMain) o.video.episodes = plan.eval_video;
+  if (job.copy_of >= 0 && !fs::exists(o.out / "episodes.jsonl")) {
+    const EvalJob& same = jobs.eval[static_cast<size_t>(job.copy_of)];
+    if (const std::optional<EvalSummary> copied = copy_evaluation(o, eval_dir(out, same))) {
+      if (progress)
+        std::cerr << "eval " << job.id << ": the " << copied->episodes << " episodes of " << same.id
+                  << " (the same checkpoint, iterations and early termination), relabelled\n";
+      return;
+    }
+  }
   run_evaluation(o);
 }
 

@@ -103,6 +103,12 @@ struct EvalJob {
   int iterations = 0;
   bool early_termination = true;
   nlohmann::json params = nlohmann::json::object();
+  // An earlier job that rolls out the same episodes (the same training, setting and tasks, the same
+  // iterations once the checkpoint's default is resolved, the same early termination: the
+  // components row of the full model, TUDP N = 10 or DDPM K = 100 beside the main row), or -1.
+  // Once that one has finished this job's records are its records relabelled (copy_evaluation),
+  // not a second rollout; a job that films (a main row of a plan with eval.video) is never a copy
+  int copy_of = -1;
 };
 
 struct Jobs {

@@ -248,7 +248,10 @@ void print_jobs(const eval::Plan& plan, const eval::Jobs& jobs) {
     std::cout << "eval  " << i << "  " << e.id << ": " << e.label << " (" << eval::to_string(e.group) << ", "
               << eval::to_string(e.setting)
               << (e.train >= 0 ? ", from " + jobs.train[e.train].id : std::string()) << ") params "
-              << e.params.dump() << "\n";
+              << e.params.dump()
+              << (e.copy_of >= 0 ? ": the episodes of " + jobs.eval[static_cast<size_t>(e.copy_of)].id
+                                 : std::string())
+              << "\n";
   }
 }
 

@@ -8,7 +8,9 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <fstream>
 #include <map>
+#include <optional>
 #include <thread>
 
 #include "sim/error.h"
@@ -125,6 +127,60 @@ TEST(RolloutTest, RecordsDoNotDependOnWorkersAndSurviveAKill) {
   fs::remove_all(one);
   fs::remove_all(two);
   fs::remove_all(killed);
+}
+
+TEST(RolloutTest, ACopiedEvaluationIsTheSourcesRecordsRelabelled) {
+  const fs::path source = scratch("copy_source"), copy = scratch("copy"), part = scratch("copy_part");
+  EvalOptions a = options("oracle", source, 2, 1);
+  a.tasks = {"open_drawer", "turn_tap"};
+  run_evaluation(a);
+  EvalOptions c = a;
+  c.out = copy;
+  c.label = "oracle N=10";
+  c.group = Group::kIterations;
+  c.params = {{"iterations", 10}};
+  const std::optional<EvalSummary> s = copy_evaluation(c, source);
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(s->episodes, 4);
+  const RecordFile from = read_records(source / "episodes.jsonl"), to = read_records(copy / "episodes.jsonl");
+  ASSERT_EQ(to.records.size(), from.records.size());
+  for (size_t i = 0; i < from.records.size(); ++i) {
+    nlohmann::json want = from.records[i];
+    want["run"] = copy.filename().string();
+    want["label"] = "oracle N=10";
+    want["group"] = "iterations";
+    want["params"] = {{"iterations", 10}};
+    EXPECT_EQ(nlohmann::json(to.records[i]), want) << i;  // timings included: the source's
+  }
+  std::ifstream config(copy / "config.json");
+  const nlohmann::json cfg = nlohmann::json::parse(config);
+  EXPECT_EQ(cfg["label"], "oracle N=10");
+  EXPECT_EQ(cfg["group"], "iterations");
+  EXPECT_EQ(cfg["episodes"], 2);
+  EXPECT_THROW(copy_evaluation(c, source), InputError);  // records there are never overwritten
+  // a subset: one task; more episodes than the source has: nothing
+  EvalOptions one = c;
+  one.out = part;
+  one.tasks = {"turn_tap"};
+  ASSERT_TRUE(copy_evaluation(one, source).has_value());
+  EXPECT_EQ(read_records(part / "episodes.jsonl").records.size(), 2u);
+  fs::remove_all(part);
+  one.episodes = 3;
+  EXPECT_FALSE(copy_evaluation(one, source).has_value());
+  EXPECT_FALSE(fs::exists(part));
+  // another evaluation is refused, named
+  one.episodes = 2;
+  one.max_steps = 5;
+  try {
+    copy_evaluation(one, source);
+    ADD_FAILURE() << "a copy with another step limit was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("(max_steps)"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(part / "episodes.jsonl"));
+  fs::remove_all(source);
+  fs::remove_all(copy);
+  fs::remove_all(part);
 }
 
 TEST(RolloutTest, BadInputIsNamed) {

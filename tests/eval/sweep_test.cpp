@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 #include "policy/config.h"
 #include "sim/error.h"
@@ -172,6 +173,46 @@ TEST(SweepTest, TheStandardPresetHasBothMethodsTheComponentsAndTheIterationSweep
   EXPECT_TRUE(groups.count(Group::kComponents) && groups.count(Group::kIterations));
   EXPECT_EQ(iterations["tudp"], (std::set<int>{1, 2, 5, 10}));
   EXPECT_EQ(iterations["ddpm"], (std::set<int>{1, 2, 5, 100}));
+}
+
+// the job of `label` in `group` (the presets' rows are unique by the two)
+const EvalJob& job_of(const Jobs& jobs, const std::string& label, Group group) {
+  for (const auto& e : jobs.eval)
+    if (e.label == label && e.group == group) return e;
+  throw std::runtime_error("no job " + label);
+}
+
+TEST(SweepTest, AJobOfTheSameEpisodesAsAnEarlierOneIsItsCopy) {
+  const Jobs q = expand(load_plan_file(kSource / "eval" / "presets" / "quick.yaml"));
+  const int tudp = q.eval[static_cast<size_t>(job_of(q, "TUDP N=10", Group::kIterations).copy_of)].train;
+  EXPECT_EQ(q.eval[static_cast<size_t>(job_of(q, "TUDP N=10", Group::kIterations).copy_of)].label, "TUDP");
+  EXPECT_EQ(q.eval[static_cast<size_t>(job_of(q, "DDPM K=100", Group::kIterations).copy_of)].label, "DDPM");
+  EXPECT_GE(tudp, 0);
+  for (const char* label : {"TUDP N=1", "TUDP N=2", "TUDP N=5", "DDPM K=1", "DDPM K=5"})
+    EXPECT_EQ(job_of(q, label, Group::kIterations).copy_of, -1) << label;
+  // the main rows film (eval.video), so they are rolled out themselves
+  EXPECT_EQ(job_of(q, "TUDP", Group::kMain).copy_of, -1);
+  const Jobs st = expand(load_plan_file(kSource / "eval" / "presets" / "standard.yaml"));
+  const EvalJob& full = job_of(st, "TUDP", Group::kComponents);
+  ASSERT_GE(full.copy_of, 0);
+  EXPECT_EQ(st.eval[static_cast<size_t>(full.copy_of)].label, "TUDP");
+  EXPECT_EQ(st.eval[static_cast<size_t>(full.copy_of)].group, Group::kMain);
+  // another training, or early termination off: episodes of their own
+  for (const char* label : {"w/o action-wise training", "w/o velocity limit", "w/o early termination",
+                            "w/o velocity limit and early termination"})
+    EXPECT_EQ(job_of(st, label, Group::kComponents).copy_of, -1) << label;
+  // iterations given equal to the checkpoint's default are the same episodes as none given
+  const Plan p =
+      parse_plan(std::string(kHead) +
+                     "rows: [{label: a, policy: tudp, config: {tudp: {iterations: 4}}}, "
+                     "{label: a, policy: tudp, group: iterations, config: {tudp: {iterations: 4}}, "
+                     "iterations: [3, 4]}, {label: b, policy: oracle}, {label: c, policy: oracle}]\n",
+                 "'t'");
+  const Jobs jobs = expand(p);
+  ASSERT_EQ(jobs.eval.size(), 5u);
+  EXPECT_EQ(jobs.eval[1].copy_of, -1);  // N = 3
+  EXPECT_EQ(jobs.eval[2].copy_of, 0);   // N = 4, the checkpoint's own
+  EXPECT_EQ(jobs.eval[4].copy_of, -1);  // references are cheap: never copies
 }
 
 TEST(SweepTest, BadPlansAreRefusedNamingThePlanAndTheKey) {
