@@ -5,8 +5,8 @@
 name: quick
 seed: 0
 workers: 2
-train_workers: 2       # the two trainings at once, one torch thread each (a training's two threads use
-                       # about one core here: results/learning round 14)
+train_workers: 2       # the two trainings at once, one torch thread each (on 2 cores a fifth faster than one
+                       # after the other: results/learning round 14)
 tasks: all
 settings: [multi]
 data:
