@@ -5,7 +5,7 @@
 name: quick
 seed: 0
 workers: 2
-train_workers: 2       # the two trainings at once, one torch thread each (on 2 cores a fifth faster than one
+train_workers: 2       # the two trainings at once, one torch thread each (on 2 cores 1.2-1.8x faster than one
                        # after the other: results/learning round 14)
 tasks: all
 settings: [multi]

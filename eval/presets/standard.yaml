@@ -8,7 +8,7 @@
 name: standard
 seed: 0
 workers: 2
-train_workers: 2       # two trainings at a time, one torch thread each (on 2 cores a fifth faster than one
+train_workers: 2       # two trainings at a time, one torch thread each (on 2 cores 1.2-1.8x faster than one
                        # after the other: results/learning round 14)
 tasks: all
 settings: [multi]
