@@ -7,6 +7,7 @@
 #include "sim/camera.h"
 #include "sim/error.h"
 #include "tasks/dataset.h"
+#include "tasks/env.h"
 #include "tasks/image_io.h"
 #include "tasks/registry.h"
 
@@ -23,13 +24,28 @@ SampleOptions sample_options(const policy::ModelConfig& model, std::vector<std::
 
 namespace fs = std::filesystem;
 
+SampleOptions training_sample_options(const policy::PolicyConfig& config, std::vector<std::string> tasks,
+                                      const fs::path& urdf) {
+  SampleOptions so = sample_options(config.model, std::move(tasks));
+  if (config.train.object_yaw_deg > 0 || config.train.object_shift_m > 0) {
+    so.object_ids_from = tasks::first_object_id(
+        std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(urdf)));
+  }
+  return so;
+}
+
 namespace {
 
 policy::CameraObservation camera_from_disk(const tasks::CameraRecord& rec,
-                                           tasks::ObservationImages::Camera& img, int size) {
+                                           tasks::ObservationImages::Camera& img, int size,
+                                           std::int32_t object_ids_from) {
   policy::CameraObservation c;
   c.name = rec.name;
   c.size = size;
+  if (object_ids_from > 0) {
+    c.object.resize(img.mask.size());
+    for (size_t i = 0; i < img.mask.size(); ++i) c.object[i] = img.mask[i] >= object_ids_from ? 1 : 0;
+  }
   c.rgb = std::move(img.rgb);
   c.depth = std::move(img.depth);
   for (float& d : c.depth) d = tasks::observed_depth(d, rec.far_m);
@@ -95,8 +111,8 @@ void append_episode_samples(const tasks::Episode& e, const fs::path& dir, const 
     s.episode = e.meta.index;
     s.target = e.actions[static_cast<size_t>(next - e.keyframes.begin())];
     for (size_t ci : order) {
-      s.observation.cameras.push_back(
-          camera_from_disk(e.observations[oi].cameras[ci], images.cameras[ci], o.image_size));
+      s.observation.cameras.push_back(camera_from_disk(e.observations[oi].cameras[ci], images.cameras[ci],
+                                                       o.image_size, o.object_ids_from));
     }
     s.observation.gripper_history = past_poses(e, frame, o.history);
     s.observation.gripper_open = e.frames[static_cast<size_t>(frame)].gripper_open;

@@ -21,10 +21,19 @@ struct SampleOptions {
   int image_size = 128;
   int max_episodes = -1;  // per task; -1 = all
   int history = 3;        // keyframe gripper poses kept
+  // > 0: each camera's CameraObservation::object from its mask, the pixels of ids from this one on
+  // (tasks::first_object_id of the robot the dataset was made with); 0: none (what training needs
+  // only for train.object_yaw_deg and object_shift_m)
+  std::int32_t object_ids_from = 0;
 };
 
 // the samples a model of `model` reads (its cameras, image size and history), of `tasks` (empty: all)
 SampleOptions sample_options(const policy::ModelConfig& model, std::vector<std::string> tasks = {});
+
+// What a training of `config` reads: sample_options of its model, and the object masks (from the ids
+// of tasks::first_object_id of the robot at `urdf`) when its augmentation needs them
+SampleOptions training_sample_options(const policy::PolicyConfig& config, std::vector<std::string> tasks,
+                                      const std::filesystem::path& urdf);
 
 // Every stored observation that has a next keyframe, paired with that keyframe's action. The
 // instruction of each sample is one of its episode's paraphrases, chosen by a hash of (episode seed,

@@ -298,11 +298,12 @@ void run_data_job(const Plan& plan, const fs::path& out, const fs::path& urdf, b
 }
 
 // one training, resumed from its last checkpoint; its done.json, figures and field figure
-void run_train_job(const Plan& plan, const TrainJob& job, const fs::path& out, bool progress, int threads) {
+void run_train_job(const Plan& plan, const TrainJob& job, const fs::path& out, const fs::path& urdf,
+                   bool progress, int threads) {
   if (fs::exists(report_file(out, job))) return;  // finished (the run directory holds one plan)
   policy::PolicyConfig c = policy::config_from_json(job.config, "training job " + job.id);
   if (threads > 0) c.train.threads = threads;
-  const SampleOptions so = sample_options(c.model, job.tasks);
+  const SampleOptions so = training_sample_options(c, job.tasks, urdf);
   if (!fs::exists(data_dir(out)))
     throw InputError("training job " + job.id + " needs the data of " + data_dir(out).string() +
                      " (stage data)");
@@ -393,7 +394,7 @@ void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::
   if (stage == Stage::kData) {
     run_data_job(plan, out, urdf, progress);
   } else if (stage == Stage::kTrain) {
-    run_train_job(plan, jobs.train[static_cast<size_t>(index)], out, progress, train_threads);
+    run_train_job(plan, jobs.train[static_cast<size_t>(index)], out, urdf, progress, train_threads);
   } else {
     run_eval_job(plan, jobs, jobs.eval[static_cast<size_t>(index)], out, urdf, progress);
   }

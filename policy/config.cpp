@@ -189,6 +189,8 @@ void each_field(S& t, F&& f) {
   f("per_phase", t.per_phase);
   f("shift_m", t.shift_m);
   f("yaw_deg", t.yaw_deg);
+  f("object_yaw_deg", t.object_yaw_deg);
+  f("object_shift_m", t.object_shift_m);
   f("history_noise_m", t.history_noise_m);
   f("paraphrases", t.paraphrases);
   f("ema", t.ema);
@@ -388,6 +390,9 @@ void validate_training(const PolicyConfig& c, const Need& need) {
        "train.schedule must be cosine or constant");
   need(c.train.shift_m >= 0 && c.train.yaw_deg >= 0 && c.train.yaw_deg <= 180,
        "train: shift_m >= 0 and yaw_deg in [0, 180]");
+  need(c.train.object_shift_m >= 0 && c.train.object_shift_m <= 0.5 && c.train.object_yaw_deg >= 0 &&
+           c.train.object_yaw_deg <= 180,
+       "train: object_shift_m in [0, 0.5] (metres) and object_yaw_deg in [0, 180]");
   need(c.train.history_noise_m >= 0 && c.train.history_noise_m <= 0.5,
        "train.history_noise_m must be in [0, 0.5] (metres)");
   need(c.train.ema >= 0 && c.train.ema < 1, "train.ema must be in [0, 1) (0 = off)");

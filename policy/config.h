@@ -237,6 +237,17 @@ struct TrainConfig {
   // base by up to +-yaw_deg (the images' colours stay; the points move). 0 = off
   double shift_m = 0.0;
   double yaw_deg = 0.0;
+  // augmentation of the task's objects alone: each step turns the objects' points of every sample at
+  // an episode's start (before its first keyframe, the arm at its start pose) about the vertical
+  // through their centroid by up to +-object_yaw_deg and shifts them by up to +-object_shift_m on x
+  // and y, the target (and its focus) with them; the robot's, the table's and the floor's points and
+  // the start pose stay, and so do the images' colours. Where the whole scene turns (yaw_deg), the
+  // objects keep their pose relative to the robot; this draws new ones, which 10 demos cover sparsely
+  // (on open_drawer's 10 scenes, two of them turned to +yaw, and the rollouts of such scenes failed
+  // most: results/learning round 15). Needs the samples' object masks (eval::SampleOptions); later
+  // samples are left alone because the arm stands among the objects there (our choice; 0 = off)
+  double object_yaw_deg = 0.0;
+  double object_shift_m = 0.0;
   // augmentation of proprioception: each step moves every past pose's position (the current one
   // included) by its own offset, uniform in +-history_noise_m on each axis (metres); the images and
   // the target stay. A policy that places its next action from where the hand is (a fixed offset from

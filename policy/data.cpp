@@ -80,6 +80,37 @@ void observation_image(const Observation& o, const ModelConfig& c, float* out) {
   }
 }
 
+namespace {
+// Batch::object, when every camera of every observation has its mask: an encoder pixel is an
+// object's when most of the image pixels it averages are
+void object_masks(const std::vector<const Observation*>& obs, const ModelConfig& c, nn::Batch& b) {
+  const size_t px = static_cast<size_t>(c.image_size) * static_cast<size_t>(c.image_size);
+  for (const Observation* o : obs) {
+    for (const CameraObservation& cam : o->cameras)
+      if (cam.object.size() != px) return;
+  }
+  const int64_t B = static_cast<int64_t>(obs.size()), C = static_cast<int64_t>(c.cameras.size());
+  const int S = c.encoder_size, F = c.image_size / c.encoder_size;
+  b.object = torch::zeros({B, C, S, S}, torch::kBool);
+  auto m = b.object.accessor<bool, 4>();
+  for (int64_t i = 0; i < B; ++i) {
+    for (int64_t ci = 0; ci < C; ++ci) {
+      const std::vector<std::uint8_t>& object =
+          obs[static_cast<size_t>(i)]->cameras[static_cast<size_t>(ci)].object;
+      for (int v = 0; v < S; ++v) {
+        for (int u = 0; u < S; ++u) {
+          int n = 0;
+          for (int dv = 0; dv < F; ++dv)
+            for (int du = 0; du < F; ++du)
+              n += object[static_cast<size_t>((v * F + dv) * c.image_size + (u * F + du))];
+          m[i][ci][v][u] = 2 * n > F * F;
+        }
+      }
+    }
+  }
+}
+}  // namespace
+
 nn::Batch make_batch(const std::vector<const Observation*>& obs,
                      const std::vector<const sim::Action*>& targets, const Vocabulary& vocabulary,
                      const ModelConfig& c) {
@@ -111,6 +142,9 @@ nn::Batch make_batch(const std::vector<const Observation*>& obs,
     b.collide = torch::empty({B});
     b.focus = torch::empty({B, 3});
     b.has_focus = torch::zeros({B});
+    b.at_start = torch::zeros({B}, torch::kBool);
+    for (int64_t i = 0; i < B; ++i) b.at_start[i] = obs[static_cast<size_t>(i)]->gripper_history.size() <= 1;
+    object_masks(obs, c, b);
     for (int64_t i = 0; i < B; ++i) {
       const sim::Action& a = *targets[static_cast<size_t>(i)];
       const auto y = normalize_pose(a.pose(), c);

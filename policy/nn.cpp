@@ -20,6 +20,8 @@ Batch Batch::to(const torch::Device& d) const {
   if (has_focus.defined()) b.has_focus = has_focus.to(d);
   if (paraphrase_words.defined()) b.paraphrase_words = paraphrase_words.to(d);
   if (paraphrase_count.defined()) b.paraphrase_count = paraphrase_count.to(d);
+  if (object.defined()) b.object = object.to(d);
+  if (at_start.defined()) b.at_start = at_start.to(d);
   return b;
 }
 
@@ -35,6 +37,8 @@ Batch Batch::index(const torch::Tensor& rows) const {
   if (has_focus.defined()) b.has_focus = has_focus.index_select(0, rows);
   if (paraphrase_words.defined()) b.paraphrase_words = paraphrase_words.index_select(0, rows);
   if (paraphrase_count.defined()) b.paraphrase_count = paraphrase_count.index_select(0, rows);
+  if (object.defined()) b.object = object.index_select(0, rows);
+  if (at_start.defined()) b.at_start = at_start.index_select(0, rows);
   return b;
 }
 

@@ -27,6 +27,10 @@ struct Batch {
   // training only, when the samples carry their episodes' paraphrases: [B, P, L] word ids of each
   // and [B] how many each has (the rest of P is padding)
   torch::Tensor paraphrase_words, paraphrase_count;
+  // training only, when every camera of every sample has its object mask: [B, C, S, S] bool, whether
+  // an encoder pixel shows one of the task's objects (the most of its image pixels do); with targets:
+  // [B] bool, whether the observation is the episode's start (its only past pose the start pose)
+  torch::Tensor object, at_start;
   Batch to(const torch::Device& d) const;
   Batch index(const torch::Tensor& rows) const;
 };

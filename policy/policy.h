@@ -28,6 +28,9 @@ struct CameraObservation {
   std::vector<std::uint8_t> rgb;  // (size x size x 3)
   std::vector<float> depth;       // (size x size) m along the optical axis
   std::vector<float> points_W;    // (size x size x 3) m, world frame
+  // (size x size) 1 where the pixel shows one of the task's objects (not the robot, the table or the
+  // floor); training samples only, for train.object_yaw_deg and object_shift_m. Empty: not known
+  std::vector<std::uint8_t> object;
 };
 
 struct Observation {

@@ -85,9 +85,75 @@ double Trainer::lr_at(int step) const {
   return t.lr * (t.lr_floor + (1.0 - t.lr_floor) * 0.5 * (1.0 + std::cos(sim::kPi * progress)));
 }
 
+namespace {
+// TrainConfig::object_yaw_deg and object_shift_m: on the rows at an episode's start, the objects'
+// points, the target and its focus turned about the vertical through the objects' centroid and shifted
+void augment_objects(nn::Batch& b, const PolicyConfig& c, at::Generator& gen) {
+  const TrainConfig& t = c.train;
+  if (t.object_yaw_deg <= 0 && t.object_shift_m <= 0) return;
+  if (!b.object.defined() || !b.at_start.defined())
+    throw InputError("train.object_yaw_deg and object_shift_m need the samples' object masks");
+  const auto opts = torch::TensorOptions().dtype(torch::kFloat32);
+  const int64_t B = b.image.size(0);
+  // drawn for every row, so that a row's draw does not depend on which rows are at a start
+  const torch::Tensor yaw = (torch::rand({B}, gen, opts) * 2 - 1) * sim::deg_to_rad(t.object_yaw_deg);
+  const torch::Tensor shift = (torch::rand({B, 2}, gen, opts) * 2 - 1) * t.object_shift_m;
+  const sim::Vec3 lo = c.model.workspace_lo, hi = c.model.workspace_hi;
+  const sim::Vec3 centre = (lo + hi) / 2, half = (hi - lo) / 2;
+  // the points in metres, [B, C, S, S] per axis
+  const torch::Tensor pts = b.image.narrow(2, 3, 3);
+  const torch::Tensor X = pts.select(2, 0) * half.x() + centre.x();
+  const torch::Tensor Y = pts.select(2, 1) * half.y() + centre.y();
+  const torch::Tensor on = b.object & b.at_start.view({B, 1, 1, 1});
+  const torch::Tensor w = on.to(torch::kFloat32);
+  const torch::Tensor count = w.sum({1, 2, 3});                          // [B]
+  const torch::Tensor moved = count > 0;                                 // rows that change
+  const torch::Tensor px = (X * w).sum({1, 2, 3}) / count.clamp_min(1);  // [B] the pivot
+  const torch::Tensor py = (Y * w).sum({1, 2, 3}) / count.clamp_min(1);
+  const torch::Tensor cs = torch::where(moved, torch::cos(yaw), torch::ones_like(yaw));
+  const torch::Tensor sn = torch::where(moved, torch::sin(yaw), torch::zeros_like(yaw));
+  const torch::Tensor dx = torch::where(moved, shift.select(1, 0), torch::zeros_like(yaw));
+  const torch::Tensor dy = torch::where(moved, shift.select(1, 1), torch::zeros_like(yaw));
+  // x, y (m) of any shape [B, ...] turned about the row's pivot and shifted
+  auto turn = [&](const torch::Tensor& x, const torch::Tensor& y) {
+    std::vector<int64_t> shape(static_cast<size_t>(x.dim()), 1);
+    shape[0] = B;
+    const torch::Tensor c1 = cs.view(shape), s1 = sn.view(shape);
+    const torch::Tensor ux = x - px.view(shape), uy = y - py.view(shape);
+    return std::make_pair(c1 * ux - s1 * uy + px.view(shape) + dx.view(shape),
+                          s1 * ux + c1 * uy + py.view(shape) + dy.view(shape));
+  };
+  {
+    auto [xr, yr] = turn(X, Y);
+    torch::Tensor image = b.image.clone();
+    image.select(2, 3).copy_(torch::where(on, (xr - centre.x()) / half.x(), pts.select(2, 0)));
+    image.select(2, 4).copy_(torch::where(on, (yr - centre.y()) / half.y(), pts.select(2, 1)));
+    b.image = image;
+  }
+  auto turn_position = [&](const torch::Tensor& p) {  // [B, >= 3] normalised
+    torch::Tensor out = p.clone();
+    auto [xr, yr] = turn(p.select(1, 0) * half.x() + centre.x(), p.select(1, 1) * half.y() + centre.y());
+    out.select(1, 0).copy_((xr - centre.x()) / half.x());
+    out.select(1, 1).copy_((yr - centre.y()) / half.y());
+    return out;
+  };
+  torch::Tensor target = turn_position(b.target);
+  for (int col : {3, 6}) {  // the rotation's two columns
+    const torch::Tensor x = b.target.select(1, col), y = b.target.select(1, col + 1);
+    target.select(1, col).copy_(cs * x - sn * y);
+    target.select(1, col + 1).copy_(sn * x + cs * y);
+  }
+  // rows that stay keep their values exactly (the turn by 0 about the pivot rounds)
+  const torch::Tensor rows = moved.view({B, 1});
+  b.target = torch::where(rows, target, b.target);
+  if (b.focus.defined()) b.focus = torch::where(rows, turn_position(b.focus), b.focus);
+}
+}  // namespace
+
 void augment_batch(nn::Batch& b, const PolicyConfig& c, at::Generator& gen) {
   const TrainConfig& t = c.train;
   const auto opts = torch::TensorOptions().dtype(torch::kFloat32);
+  augment_objects(b, c, gen);
   if (t.history_noise_m > 0) {
     // every past pose's position by its own offset, in normalised units per axis
     const sim::Vec3 half = (c.model.workspace_hi - c.model.workspace_lo) / 2;

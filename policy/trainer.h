@@ -93,7 +93,9 @@ void check_checkpoint_method(const nlohmann::json& meta, Method expected, const 
 
 // The training augmentation of TrainConfig (shift_m, yaw_deg) applied in place to a batch: per row
 // one random turn about the vertical axis through the robot's base and one shift in x and y, applied
-// to the points of the images, the past poses and the target.
+// to the points of the images, the past poses and the target; before it, the objects alone on the
+// rows at an episode's start (object_yaw_deg, object_shift_m: about their centroid, the target and
+// focus with them; InputError when the batch has no object masks); and proprioception noise.
 void augment_batch(nn::Batch& b, const PolicyConfig& c, at::Generator& gen);
 
 }  // namespace tudp::policy

@@ -21,6 +21,11 @@ sim::VecX start_configuration(const sim::RobotModel& model, const sim::RobotConf
   return r.q;
 }
 
+std::int32_t first_object_id(std::shared_ptr<const sim::RobotModel> robot, const EnvConfig& config) {
+  const sim::World world(config.physics, config.table, std::move(robot), config.robot);
+  return world.num_parts() + 1;
+}
+
 TaskEnv::TaskEnv(const Task& task, std::shared_ptr<const sim::RobotModel> robot, const EnvConfig& config)
     : task_(task), config_(config) {
   if (config_.robot.start_q.size() == 0) {

@@ -69,6 +69,11 @@ class TaskEnv {
   std::unique_ptr<TaskScene> scene_;
 };
 
+// The first ObjectId that a task's own parts carry in segmentation masks: sim::World numbers the
+// robot's links first, then the table and the floor, then what Task::build adds. A dataset's masks
+// hold these ids (tasks/dataset.h), so ids from this one on are the task's objects
+std::int32_t first_object_id(std::shared_ptr<const sim::RobotModel> robot, const EnvConfig& config = {});
+
 // the start configuration: IK of a TCP at `p` pointing down, from the ready pose
 sim::VecX start_configuration(const sim::RobotModel& model, const sim::RobotConfig& robot, const Vec3& p);
 

@@ -1,6 +1,7 @@
 // A rollout's observation of a state is the observation training loads for it from the dataset: the
 // same colours, the same millimetre depth and the same points (round 7 of results/learning: with the
-// renderer's continuous depth instead, a trained policy put the same state's grasp 2 cm off).
+// renderer's continuous depth instead, a trained policy put the same state's grasp 2 cm off); the
+// object masks training can load are the task's own parts.
 #include "eval/observations.h"
 
 #include <gtest/gtest.h>
@@ -32,15 +33,16 @@ TEST(ObservationsTest, ALiveObservationIsWhatTheDatasetHoldsForTheSameState) {
   g.write.image_size = 48;
   g.progress = false;
   tasks::generate_demos(g);
+  auto robot =
+      std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(testing::panda_urdf()));
   SampleOptions so;
   so.cameras = sim::default_camera_names();
   so.image_size = 48;
+  so.object_ids_from = tasks::first_object_id(robot);
   const std::vector<policy::Sample> samples = load_training_samples(data, so);
   const tasks::Episode e = tasks::read_episode(tasks::episode_dir(data, "open_drawer", 0));
   ASSERT_EQ(samples.size() + 1, e.observations.size()) << "a sample per observation but the last";
 
-  auto robot =
-      std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(testing::panda_urdf()));
   tasks::TaskEnv env(tasks::find_task("open_drawer"), robot);
   const auto demo = tasks::record_demo(env, e.meta.variation, e.meta.seed);
   ASSERT_TRUE(demo);
@@ -66,6 +68,22 @@ TEST(ObservationsTest, ALiveObservationIsWhatTheDatasetHoldsForTheSameState) {
       for (size_t k = 0; k < a.points_W.size(); ++k)
         worst = std::max(worst, std::abs(static_cast<double>(a.points_W[k]) - b.points_W[k]));
       EXPECT_LT(worst, 1e-5) << a.name << " at observation " << i << ": points " << worst << " m apart";
+      // the object mask (SampleOptions::object_ids_from) is the pixels of the task's own parts: the
+      // chest, not the robot, the table or the floor
+      ASSERT_EQ(b.object.size(), frames[c].mask.size());
+      int wrong = 0, objects = 0;
+      for (size_t k = 0; k < b.object.size(); ++k) {
+        const std::int32_t id = frames[c].mask[k];
+        const sim::PartInfo* part = id > 0 ? &env.world().part(sim::PartId{id - 1}) : nullptr;
+        const bool own =
+            part && part->kind != sim::PartKind::kRobotLink && part->name != "table" && part->name != "floor";
+        wrong += (b.object[k] == 1) != own ? 1 : 0;
+        objects += own ? 1 : 0;
+      }
+      EXPECT_EQ(wrong, 0) << a.name << " at observation " << i;
+      if (a.name == "front") {
+        EXPECT_GT(objects, 50) << "the chest is in the front camera's view";
+      }
     }
   }
   fs::remove_all(data);

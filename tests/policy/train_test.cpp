@@ -17,9 +17,12 @@
 #include "policy/policy.h"
 #include "policy/probe.h"
 #include "policy/trainer.h"
+#include "sim/angles.h"
 #include "sim/error.h"
+#include "tasks/env.h"
 #include "tasks/generate.h"
 #include "tests/policy/train_fixture.h"
+#include "tests/sim/test_assets.h"
 
 namespace tudp::policy {
 namespace {
@@ -209,6 +212,85 @@ TEST(TrainTest, AugmentationMovesWhatItSaysAndNothingElse) {
     EXPECT_LT((di - d.view({d.size(0), 1, 2, 1, 1})).abs().max().item<double>(), 1e-5);
     EXPECT_TRUE(torch::equal(a.history.narrow(-1, 2, 1), b.history.narrow(-1, 2, 1))) << "heights stay";
   }
+  {
+    // without the samples' object masks the objects' augmentation is refused, not skipped
+    PolicyConfig c = base;
+    c.train.object_yaw_deg = 10;
+    nn::Batch a = b.index(torch::arange(b.image.size(0)));
+    EXPECT_THROW(augment_batch(a, c, gen), InputError);
+  }
+}
+
+// train.object_yaw_deg and object_shift_m: on the rows at an episode's start the objects' points turn
+// rigidly and shift, the target (position and rotation) with them; the robot's, the table's and the
+// floor's points, the heights, the past poses and every later row stay
+TEST(TrainTest, TheObjectsAugmentationMovesTheObjectsAndTheTargetAlone) {
+  eval::SampleOptions so;
+  so.cameras = {"front", "wrist"};
+  so.image_size = 64;
+  so.object_ids_from = tasks::first_object_id(
+      std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(testing::panda_urdf())));
+  const auto data = eval::load_training_samples(dataset(), so);
+  PolicyConfig c = small_config("tudp", 1);
+  c.train.object_yaw_deg = 30;
+  c.train.object_shift_m = 0.05;
+  const nn::Batch b = sample_batch(data, c.model);
+  ASSERT_TRUE(b.object.defined());
+  ASSERT_TRUE(b.at_start.defined());
+  const int64_t B = b.image.size(0);
+  ASSERT_EQ(b.at_start.sum().item<int64_t>(), 10) << "one start per episode";
+  at::Generator gen = at::detail::createCPUGenerator(11);
+  nn::Batch a = b.index(torch::arange(B));
+  augment_batch(a, c, gen);
+  EXPECT_TRUE(torch::equal(a.history, b.history));
+  EXPECT_TRUE(torch::equal(a.image.narrow(2, 0, 3), b.image.narrow(2, 0, 3))) << "colours stay";
+  EXPECT_TRUE(torch::equal(a.image.select(2, 5), b.image.select(2, 5))) << "heights stay";
+  int turned = 0;
+  for (int64_t i = 0; i < B; ++i) {
+    const torch::Tensor before = b.image[i].narrow(1, 3, 2).permute({0, 2, 3, 1}).reshape({-1, 2});
+    const torch::Tensor after = a.image[i].narrow(1, 3, 2).permute({0, 2, 3, 1}).reshape({-1, 2});
+    const torch::Tensor on = b.object[i].reshape({-1});
+    if (!b.at_start[i].item<bool>()) {
+      EXPECT_TRUE(torch::equal(a.image[i], b.image[i])) << "row " << i;
+      EXPECT_TRUE(torch::equal(a.target[i], b.target[i])) << "row " << i;
+      continue;
+    }
+    ASSERT_GT(on.sum().item<int64_t>(), 20) << "row " << i << ": the chest is in view";
+    EXPECT_TRUE(torch::equal(after.index({~on}), before.index({~on}))) << "row " << i << ": the rest stays";
+    const torch::Tensor p = before.index({on}), q = after.index({on});  // [n, 2] normalised (0.5 m)
+    // rigid: every object point keeps its distance to the target's position, and to the first point
+    const torch::Tensor t = b.target[i].narrow(0, 0, 2), u = a.target[i].narrow(0, 0, 2);
+    EXPECT_LT(((q - u).norm(2, 1) - (p - t).norm(2, 1)).abs().max().item<double>(), 1e-4) << "row " << i;
+    EXPECT_LT(((q - q[0]).norm(2, 1) - (p - p[0]).norm(2, 1)).abs().max().item<double>(), 1e-4)
+        << "row " << i;
+    // the centroid moves by the shift alone (<= 5 cm a side: 0.1 normalised units)
+    const torch::Tensor moved = q.mean(0) - p.mean(0);
+    EXPECT_LE(moved.abs().max().item<double>(), 0.1 + 1e-4) << "row " << i;
+    // the turn: the angle of the farthest point seen from the first, within +-30 deg, and the target's
+    // rotation turned by it
+    const int64_t far = (p - p[0]).norm(2, 1).argmax().item<int64_t>();
+    const torch::Tensor d0 = p[far] - p[0], d1 = q[far] - q[0];
+    const double angle =
+        std::atan2(d0[0].item<double>() * d1[1].item<double>() - d0[1].item<double>() * d1[0].item<double>(),
+                   (d0 * d1).sum().item<double>());
+    EXPECT_LE(std::abs(angle), sim::deg_to_rad(30) + 1e-3) << "row " << i;
+    for (int col : {3, 6}) {
+      const double x = b.target[i][col].item<double>(), y = b.target[i][col + 1].item<double>();
+      EXPECT_NEAR(a.target[i][col].item<double>(), std::cos(angle) * x - std::sin(angle) * y, 1e-3)
+          << "row " << i;
+      EXPECT_NEAR(a.target[i][col + 1].item<double>(), std::sin(angle) * x + std::cos(angle) * y, 1e-3)
+          << "row " << i;
+    }
+    EXPECT_EQ(a.target[i][2].item<double>(), b.target[i][2].item<double>()) << "row " << i << ": height";
+    turned += std::abs(angle) > sim::deg_to_rad(1) ? 1 : 0;
+  }
+  EXPECT_GE(turned, 7) << "the turns are drawn, not zero";
+  // the same generator state gives the same batch
+  at::Generator again = at::detail::createCPUGenerator(11);
+  nn::Batch a2 = b.index(torch::arange(B));
+  augment_batch(a2, c, again);
+  EXPECT_TRUE(torch::equal(a2.image, a.image));
+  EXPECT_TRUE(torch::equal(a2.target, a.target));
 }
 
 TEST(TrainTest, EarlyTerminationReportsTheIterationsUsed) {
