@@ -84,6 +84,7 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   c.ddpm.inference_steps = 10;
   c.train.method = Method::kDdpm;
   c.train.seed = 18446744073709551557ull;  // beyond int64
+  c.train.object_yaw_deg = 15;
   const json j = to_json(c);
   // the four sections in order, each with its fields, none twice
   ASSERT_EQ(j.size(), 4u);
@@ -91,10 +92,11 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   EXPECT_EQ(j["model"].size(), 27u);
   EXPECT_EQ(j["tudp"].size(), 25u);
   EXPECT_EQ(j["ddpm"].size(), 7u);
-  EXPECT_EQ(j["train"].size(), 21u);
+  EXPECT_EQ(j["train"].size(), 23u);
   const PolicyConfig back = config_from_json(j, "test");
   EXPECT_EQ(to_json(back), j);
   EXPECT_EQ(back.train.seed, c.train.seed);
+  EXPECT_EQ(back.train.object_yaw_deg, 15);
   EXPECT_EQ(back.model.workspace_lo, c.model.workspace_lo);
   EXPECT_EQ(back.model.cameras, c.model.cameras);
   EXPECT_EQ(back.model.anchor_target, "interaction");
@@ -194,7 +196,7 @@ TEST(ConfigYamlTest, TheMethodIsOneOfTwoNamesReadOnce) {
   }
 }
 
-TEST(ConfigYamlTest, TheAverageAndTheProprioceptionNoiseAreBounded) {
+TEST(ConfigYamlTest, TheAverageTheProprioceptionNoiseAndTheObjectsAugmentationAreBounded) {
   PolicyConfig c;
   c.train.ema = 0.999;
   c.train.history_noise_m = 0.05;
@@ -204,6 +206,15 @@ TEST(ConfigYamlTest, TheAverageAndTheProprioceptionNoiseAreBounded) {
   c.train.ema = 0;
   c.train.history_noise_m = -0.01;
   expect_refused(c, "train.history_noise_m must be in [0, 0.5]");
+  c.train.history_noise_m = 0;
+  c.train.object_yaw_deg = 20;
+  c.train.object_shift_m = 0.05;
+  EXPECT_NO_THROW(validate(c, "test"));
+  c.train.object_shift_m = 0.6;
+  expect_refused(c, "train: object_shift_m in [0, 0.5] (metres) and object_yaw_deg in [0, 180]");
+  c.train.object_shift_m = 0;
+  c.train.object_yaw_deg = -1;
+  expect_refused(c, "train: object_shift_m in [0, 0.5] (metres) and object_yaw_deg in [0, 180]");
 }
 
 }  // namespace
