@@ -283,8 +283,11 @@ void run_data_job(const Plan& plan, const fs::path& out, const fs::path& urdf, b
   g.write.cameras = plan.data_cameras;
   g.demo.perturb_m = plan.data_perturb_m;
   g.approaches = plan.data_approaches;
-  int failed = 0;
-  for (const auto& [task, tr] : tasks::generate_demos(g).tasks) failed += tr.failed;
+  std::vector<DemoTally> tallies;
+  auto tally = [&](const tasks::GenerateReport& r, const char* split) {
+    for (const auto& [task, tr] : r.tasks) tallies.push_back({split, task, tr.complete, tr.failures});
+  };
+  tally(tasks::generate_demos(g), "train");
   if (plan.data_val_episodes > 0) {
     // the validation split, for the keyframe errors training writes (never the test split)
     g.out = val_data_dir(out);
@@ -292,9 +295,9 @@ void run_data_job(const Plan& plan, const fs::path& out, const fs::path& urdf, b
     g.episodes = plan.data_val_episodes;
     g.demo.perturb_m = 0;  // the demos as the expert shows them
     g.approaches = 1;
-    for (const auto& [task, tr] : tasks::generate_demos(g).tasks) failed += tr.failed;
+    tally(tasks::generate_demos(g), "val");
   }
-  if (failed > 0) throw InputError(std::to_string(failed) + " demo episode(s) failed; rerun to retry them");
+  check_demos(tallies, std::cerr);
 }
 
 // one training, resumed from its last checkpoint; its done.json, figures and field figure
@@ -385,6 +388,22 @@ void run_eval_job(const Plan& plan, const Jobs& jobs, const EvalJob& job, const 
 }
 
 }  // namespace
+
+void check_demos(const std::vector<DemoTally>& tallies, std::ostream& warnings) {
+  std::string failures, empty;
+  size_t failed = 0;
+  for (const DemoTally& t : tallies) {
+    failed += t.failures.size();
+    for (const std::string& f : t.failures) failures += "\n  " + t.split + " " + t.task + " " + f;
+    if (t.complete == 0 && t.split == "train") empty += (empty.empty() ? "" : ", ") + t.task;
+  }
+  if (!empty.empty())
+    throw InputError("no train demo of " + empty + " succeeded: nothing to train on" + failures);
+  if (failed > 0) {
+    warnings << "warning: " << failed
+             << " demo episode(s) failed and are left out (the others are used):" << failures << "\n";
+  }
+}
 
 void run_job(const Plan& plan, const Jobs& jobs, const fs::path& out, const fs::path& urdf, Stage stage,
              int index, bool progress, int train_threads) {

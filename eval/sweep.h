@@ -40,6 +40,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <iosfwd>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -129,6 +130,18 @@ Jobs expand(const Plan& plan);
 void run_job(const Plan& plan, const Jobs& jobs, const std::filesystem::path& out,
              const std::filesystem::path& urdf, Stage stage, int index, bool progress = true,
              int train_threads = 0);
+
+// What the data job made of one task's demos in one split (from tasks::TaskReport)
+struct DemoTally {
+  std::string split, task;
+  int complete = 0;                   // episodes on disk
+  std::vector<std::string> failures;  // "episode k: why", every try failed or the worker crashed
+};
+// The data job's verdict on its demos. A failed demo costs its episode, not the run (training reads
+// the complete episodes on disk; demos are deterministic, so a rerun would fail it again): one
+// warning on `warnings` names every failure (a task left without val demos has no val figures).
+// Throws InputError naming each task left without a complete train episode, and the failures
+void check_demos(const std::vector<DemoTally>& tallies, std::ostream& warnings);
 
 // the torch threads of each training when `plan.train_workers` run at once on `cores` cores
 // (at least 1); 0 when they run one at a time (each then as its config says)

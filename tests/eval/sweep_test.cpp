@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "policy/config.h"
@@ -294,6 +295,32 @@ TEST(SweepTest, PerturbedApproachesInAPlanAreCheckedWhenItIsRead) {
   EXPECT_NE(error_of("name: t\ndata: {episodes: 200, perturb: 0.03, approaches: 200}\n" + rows)
                 .find("data.approaches must be at most 100"),
             std::string::npos);
+}
+
+// a demo that fails every try costs its episode, not the run; a task without any train demo stops it
+TEST(SweepTest, AFailedDemoIsLeftOutWithAWarningAndATaskWithoutDemosStopsTheRun) {
+  std::ostringstream warnings;
+  check_demos({{"train", "open_drawer", 50, {}}, {"val", "open_drawer", 10, {}}}, warnings);
+  EXPECT_EQ(warnings.str(), "");
+  check_demos({{"train", "place_cups", 49, {"episode 44: every try of the scripted demo failed"}},
+               {"train", "open_drawer", 50, {}},
+               {"val", "push_buttons", 0, {"episode 0: the worker process crashed"}}},
+              warnings);
+  EXPECT_EQ(warnings.str(),
+            "warning: 2 demo episode(s) failed and are left out (the others are used):\n"
+            "  train place_cups episode 44: every try of the scripted demo failed\n"
+            "  val push_buttons episode 0: the worker process crashed\n");
+  try {
+    check_demos({{"train", "place_cups", 0, {"episode 0: every try of the scripted demo failed"}},
+                 {"train", "open_drawer", 3, {}},
+                 {"train", "stack_blocks", 0, {}}},
+                warnings);
+    FAIL() << "a task without train demos was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "no train demo of place_cups, stack_blocks succeeded: nothing to train on\n"
+              "  train place_cups episode 0: every try of the scripted demo failed");
+  }
 }
 
 TEST(SweepTest, ThePlansDataJobPerturbsTheTrainSplitOnlyScenesTimesApproaches) {
