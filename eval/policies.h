@@ -77,6 +77,7 @@ struct PolicySpec {
   int iterations = 0;                         // > 0 overrides a checkpoint's N or K
   bool early_termination = true;              // TUDP only
   std::optional<policy::TudpStep> tudp_step;  // TUDP only: policy::LoadOptions::tudp_step
+  std::optional<double> anchor_window;        // policy::LoadOptions::anchor_window
   std::optional<policy::Method> method;       // a checkpoint of another method is refused (none = any)
 };
 

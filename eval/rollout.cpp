@@ -137,6 +137,7 @@ PolicySpec policy_spec(const EvalOptions& o) {
   p.iterations = o.iterations;
   p.early_termination = o.early_termination;
   p.tudp_step = o.tudp_step;
+  p.anchor_window = o.anchor_window;
   p.method = o.method;
   return p;
 }
@@ -296,6 +297,7 @@ json run_config(const EvalOptions& o, const std::string& method) {
   // only when set, so that the config.json of every other run keeps its bytes
   if (o.follow_expert) j["follow_expert"] = true;
   if (o.tudp_step) j["tudp_step"] = policy::to_string(*o.tudp_step);
+  if (o.anchor_window) j["anchor_window"] = *o.anchor_window;
   return j;
 }
 

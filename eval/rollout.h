@@ -35,7 +35,8 @@ struct EvalOptions {
   std::optional<policy::Method> method;  // a checkpoint of another method is refused (none = any)
   bool early_termination = true;
   std::optional<policy::TudpStep>
-      tudp_step;  // TUDP only: policy::LoadOptions::tudp_step (none = the checkpoint's)
+      tudp_step;                        // TUDP only: policy::LoadOptions::tudp_step (none = the checkpoint's)
+  std::optional<double> anchor_window;  // policy::LoadOptions::anchor_window (none = the checkpoint's)
   // the scripted expert acts while the policy predicts; records hold the predictions (teacher
   // forcing, eval/policies.h's following_the_expert), their success the expert's
   bool follow_expert = false;

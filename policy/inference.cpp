@@ -108,6 +108,10 @@ std::unique_ptr<Policy> load_policy(const std::filesystem::path& checkpoint, con
   Vocabulary vocabulary = Vocabulary::from_words(meta.at("vocabulary").get<std::vector<std::string>>());
   prepare_cpu_runtime(config.train.threads);
   // the trainer builds the same network and reads the archive into it
+  if (options.anchor_window) {
+    config.model.anchor_window = *options.anchor_window;
+    validate(config, "the checkpoint with --anchor-window " + std::to_string(*options.anchor_window));
+  }
   Trainer trainer(config, vocabulary.size(), choose_device(config.train.device));
   trainer.load_for_inference(checkpoint);
   if (config.train.method == Method::kTudp)

@@ -75,6 +75,10 @@ struct LoadOptions {
   // each step at most the velocity limit v) or kTarget (y <- D(y), the point the field leads to, at
   // once; needs a checkpoint with tudp.field_output target)
   std::optional<TudpStep> tudp_step;
+  // overrides the checkpoint's model.anchor_window (normalised units) when set: the anchored readout
+  // then averages only the anchors within it of the most attended one, where it was trained with
+  // whatever the checkpoint says (0 = over every anchor)
+  std::optional<double> anchor_window;
 };
 std::unique_ptr<Policy> load_policy(const std::filesystem::path& checkpoint, const LoadOptions& options = {});
 

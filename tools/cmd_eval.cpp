@@ -20,6 +20,7 @@ struct EvalArgs {
   std::string checkpoint, policy, method, tasks = "all", setting = "multi", out, label, group, split = "test",
                                           tudp_step;
   int episodes = 25, repeats = 1, iterations = 0, workers = 1, max_steps = 25;
+  double anchor_window = -1;
   eval::VideoOptions video;
   std::uint64_t seed = 0;
   bool no_early_termination = false, quiet = false, follow_expert = false;
@@ -45,6 +46,7 @@ int run_eval(const EvalArgs& a) {
   o.iterations = a.iterations;
   o.early_termination = !a.no_early_termination;
   if (!a.tudp_step.empty()) o.tudp_step = parse_name(policy::kTudpStepNames, a.tudp_step, "--tudp-step");
+  if (a.anchor_window >= 0) o.anchor_window = a.anchor_window;
   o.follow_expert = a.follow_expert;
   o.workers = a.workers;
   o.max_steps = a.max_steps;
@@ -173,6 +175,11 @@ void add_eval_command(CLI::App& app, Action& action) {
          "TUDP: field (the paper's step, at most the velocity limit) or target (to the field's point "
          "D(y) at once); default: the checkpoint's tudp.step")
       ->check(CLI::IsMember({"field", "target"}));
+  cmd->add_option("--anchor-window", a->anchor_window,
+                  "the anchored readout averages the anchors within this distance (normalised units, 0.1 = "
+                  "5 cm; 0 = every anchor) of the most attended one; default: the checkpoint's "
+                  "model.anchor_window")
+      ->check(CLI::Range(0.0, 4.0));
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
   cmd->add_flag("--follow-expert", a->follow_expert,
                 "the scripted expert acts while the policy predicts; records hold the predictions (read them "

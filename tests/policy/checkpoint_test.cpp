@@ -86,6 +86,15 @@ TEST(TrainTest, SaveLoadGivesIdenticalOutputsAndResumeEqualsOneRun) {
     EXPECT_EQ(x, y) << method << ": the same checkpoint and seed give the same action";
     EXPECT_EQ(x, z) << method << ": the resumed run equals the uninterrupted one";
     EXPECT_NE(x, pa->act(o, Seed{43}).action.to_array()) << method << ": another seed, another draw";
+    // LoadOptions::anchor_window: the readout of the same weights averages fewer anchors, and a
+    // window of 0 is the checkpoint's own readout (trained without one)
+    LoadOptions windowed;
+    windowed.anchor_window = 0.05;
+    EXPECT_NE(load_policy(a.checkpoint, windowed)->act(o, Seed{42}).action.to_array(), x) << method;
+    windowed.anchor_window = 0.0;
+    EXPECT_EQ(load_policy(a.checkpoint, windowed)->act(o, Seed{42}).action.to_array(), x) << method;
+    windowed.anchor_window = -1.0;
+    EXPECT_THROW(load_policy(a.checkpoint, windowed), InputError) << method;
   }
 }
 
