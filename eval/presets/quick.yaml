@@ -23,6 +23,8 @@ policy:                 # over policy/config.h's defaults
     probe_every: 500
     shift_m: 0.1        # augmentation, as in results/learning's E10
     yaw_deg: 20
+    object_yaw_deg: 20  # the task's objects alone turned and shifted at each episode's start (results/learning
+    object_shift_m: 0.05  # round 15: on open_drawer's 10 scenes 51 -> 62 % of val episodes per seed)
   tudp:
     phase1_fraction: 0.2
     iterations: 10
