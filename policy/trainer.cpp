@@ -352,6 +352,56 @@ StepLosses Trainer::step(const nn::Batch& data, const torch::Tensor& rows, int s
   return out;
 }
 
+namespace {
+// AdamW's state in a checkpoint, by the index of each parameter: LibTorch's Optimizer::save keys it by
+// the parameters' memory addresses, so two runs of the same training wrote checkpoints of different
+// bytes (the same weights). The learning rate is set at every step and the rest comes from the config
+constexpr const char* kOptimizerByIndex = "adamw_by_index";
+std::string optimizer_key(size_t i, const char* what) {
+  char key[48];
+  std::snprintf(key, sizeof key, "p%zu_%s", i, what);
+  return key;
+}
+}  // namespace
+
+void Trainer::save_optimizer(torch::serialize::OutputArchive& out) const {
+  out.write(kOptimizerByIndex, torch::tensor(static_cast<int64_t>(params_.size())));
+  for (size_t i = 0; i < params_.size(); ++i) {
+    const auto it = opt_->state().find(c10::guts::to_string(params_[i].unsafeGetTensorImpl()));
+    if (it == opt_->state().end()) continue;  // no step has reached it yet
+    const auto& s = static_cast<const torch::optim::AdamWParamState&>(*it->second);
+    out.write(optimizer_key(i, "step"), torch::tensor(s.step()));
+    out.write(optimizer_key(i, "exp_avg"), s.exp_avg());
+    out.write(optimizer_key(i, "exp_avg_sq"), s.exp_avg_sq());
+    if (s.max_exp_avg_sq().defined()) out.write(optimizer_key(i, "max_exp_avg_sq"), s.max_exp_avg_sq());
+  }
+}
+
+void Trainer::load_optimizer(torch::serialize::InputArchive& in) {
+  torch::Tensor count;
+  if (!in.try_read(kOptimizerByIndex, count)) {
+    opt_->load(in);  // a checkpoint written before: LibTorch's own layout
+    return;
+  }
+  if (count.item<int64_t>() != static_cast<int64_t>(params_.size())) {
+    throw InputError("the checkpoint's optimizer holds " + std::to_string(count.item<int64_t>()) +
+                     " parameters, this model has " + std::to_string(params_.size()));
+  }
+  opt_->state().clear();
+  for (size_t i = 0; i < params_.size(); ++i) {
+    torch::Tensor step, avg, avg_sq, max_sq;
+    if (!in.try_read(optimizer_key(i, "step"), step)) continue;
+    in.read(optimizer_key(i, "exp_avg"), avg);
+    in.read(optimizer_key(i, "exp_avg_sq"), avg_sq);
+    auto s = std::make_unique<torch::optim::AdamWParamState>();
+    s->step(step.item<int64_t>());
+    s->exp_avg(avg.to(device_));
+    s->exp_avg_sq(avg_sq.to(device_));
+    if (in.try_read(optimizer_key(i, "max_exp_avg_sq"), max_sq)) s->max_exp_avg_sq(max_sq.to(device_));
+    opt_->state()[c10::guts::to_string(params_[i].unsafeGetTensorImpl())] = std::move(s);
+  }
+}
+
 void Trainer::save(const fs::path& path, int step, const Vocabulary& vocabulary) const {
   torch::serialize::OutputArchive archive, model, average, optim;
   if (tudp_net) {
@@ -365,7 +415,7 @@ void Trainer::save(const fs::path& path, int step, const Vocabulary& vocabulary)
     for (size_t i = 0; i < average_.size(); ++i) average.write(average_key(i), average_[i]);
     archive.write("average", average);
   }
-  opt_->save(optim);
+  save_optimizer(optim);
   archive.write("model", model);
   archive.write("optimizer", optim);
   const json meta = {{"format", kCheckpointFormat},
@@ -498,7 +548,7 @@ json Trainer::load(const fs::path& path) {
         }
       }
     }
-    opt_->load(optim);
+    load_optimizer(optim);
   } catch (const c10::Error& e) {
     throw InputError("checkpoint '" + path.string() +
                      "' does not fit this model's config: " + e.what_without_backtrace());

@@ -56,6 +56,10 @@ class Trainer {
   torch::Device device_;
   std::unique_ptr<torch::optim::AdamW> opt_;
   int phase1_ = 0;
+  // AdamW's state by parameter index (a checkpoint's same bytes for the same run); load also reads
+  // the layout of checkpoints written before, LibTorch's Optimizer::save
+  void save_optimizer(torch::serialize::OutputArchive& out) const;
+  void load_optimizer(torch::serialize::InputArchive& in);
   // each method's loss of a step (filling `out`'s parts)
   torch::Tensor tudp_loss(const nn::Batch& b, int step, at::Generator& gen, StepLosses& out);
   torch::Tensor ddpm_loss(const nn::Batch& b, at::Generator& gen, StepLosses& out);

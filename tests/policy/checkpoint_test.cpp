@@ -28,6 +28,13 @@ namespace {
 namespace fs = std::filesystem;
 using namespace train_fixture;
 
+std::string bytes(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
 // a checkpoint written before a setting existed loads as what it was trained with, not as today's default
 TEST(TrainTest, OlderCheckpointsKeepTheSettingsTheyWereTrainedWith) {
   const nlohmann::json meta = {
@@ -85,6 +92,14 @@ TEST(TrainTest, SaveLoadGivesIdenticalOutputsAndResumeEqualsOneRun) {
     const auto z = pb->act(o, Seed{42}).action.to_array();
     EXPECT_EQ(x, y) << method << ": the same checkpoint and seed give the same action";
     EXPECT_EQ(x, z) << method << ": the resumed run equals the uninterrupted one";
+    // the same run twice writes the same checkpoint, byte for byte (the optimizer's state by
+    // parameter index, not by the parameters' memory addresses)
+    TrainOptions twice = whole;
+    twice.out = scratch("twice_" + method);
+    train_policy(data, vocab, small_config(method, 12), twice);
+    const std::string written = bytes(a.checkpoint);
+    EXPECT_GT(written.size(), 1000U);
+    EXPECT_TRUE(bytes(twice.out / "last.ckpt") == written) << method << ": the same bytes";
     EXPECT_NE(x, pa->act(o, Seed{43}).action.to_array()) << method << ": another seed, another draw";
     // LoadOptions::anchor_window: the readout of the same weights averages fewer anchors, and a
     // window of 0 is the checkpoint's own readout (trained without one)
