@@ -27,7 +27,7 @@ namespace fs = std::filesystem;
 SampleOptions training_sample_options(const policy::PolicyConfig& config, std::vector<std::string> tasks,
                                       const fs::path& urdf) {
   SampleOptions so = sample_options(config.model, std::move(tasks));
-  if (config.train.object_yaw_deg > 0 || config.train.object_shift_m > 0) {
+  if (config.train.turns_objects()) {
     so.object_ids_from = tasks::first_object_id(
         std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(urdf)));
   }

@@ -248,6 +248,7 @@ struct TrainConfig {
   // samples are left alone because the arm stands among the objects there (our choice; 0 = off)
   double object_yaw_deg = 0.0;
   double object_shift_m = 0.0;
+  bool turns_objects() const { return object_yaw_deg > 0 || object_shift_m > 0; }
   // augmentation of proprioception: each step moves every past pose's position (the current one
   // included) by its own offset, uniform in +-history_noise_m on each axis (metres); the images and
   // the target stay. A policy that places its next action from where the hand is (a fixed offset from

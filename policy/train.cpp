@@ -226,7 +226,7 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   const torch::Device device = choose_device(config.train.device);
   create_output_directory(options.out, "training directory (--out)");
   const nn::Batch data = whole_dataset(samples, vocabulary, config.model);
-  if ((config.train.object_yaw_deg > 0 || config.train.object_shift_m > 0) && !data.object.defined()) {
+  if (config.train.turns_objects() && !data.object.defined()) {
     throw InputError(
         "train.object_yaw_deg and object_shift_m need every training sample's object masks "
         "(eval::training_sample_options loads them)");

@@ -90,7 +90,7 @@ namespace {
 // points, the target and its focus turned about the vertical through the objects' centroid and shifted
 void augment_objects(nn::Batch& b, const PolicyConfig& c, at::Generator& gen) {
   const TrainConfig& t = c.train;
-  if (t.object_yaw_deg <= 0 && t.object_shift_m <= 0) return;
+  if (!t.turns_objects()) return;
   if (!b.object.defined() || !b.at_start.defined())
     throw InputError("train.object_yaw_deg and object_shift_m need the samples' object masks");
   const auto opts = torch::TensorOptions().dtype(torch::kFloat32);
@@ -110,10 +110,10 @@ void augment_objects(nn::Batch& b, const PolicyConfig& c, at::Generator& gen) {
   const torch::Tensor moved = count > 0;                                 // rows that change
   const torch::Tensor px = (X * w).sum({1, 2, 3}) / count.clamp_min(1);  // [B] the pivot
   const torch::Tensor py = (Y * w).sum({1, 2, 3}) / count.clamp_min(1);
-  const torch::Tensor cs = torch::where(moved, torch::cos(yaw), torch::ones_like(yaw));
-  const torch::Tensor sn = torch::where(moved, torch::sin(yaw), torch::zeros_like(yaw));
-  const torch::Tensor dx = torch::where(moved, shift.select(1, 0), torch::zeros_like(yaw));
-  const torch::Tensor dy = torch::where(moved, shift.select(1, 1), torch::zeros_like(yaw));
+  // every row is turned here; only the object pixels of the rows at a start, and those rows' target
+  // and focus, take the result (the `where`s below)
+  const torch::Tensor cs = torch::cos(yaw), sn = torch::sin(yaw);
+  const torch::Tensor dx = shift.select(1, 0), dy = shift.select(1, 1);
   // x, y (m) of any shape [B, ...] turned about the row's pivot and shifted
   auto turn = [&](const torch::Tensor& x, const torch::Tensor& y) {
     std::vector<int64_t> shape(static_cast<size_t>(x.dim()), 1);
