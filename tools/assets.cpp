@@ -17,4 +17,8 @@ std::filesystem::path assets_dir() {
   return TUDP_ASSETS_DIR;  // the source tree this binary was built from
 }
 
+std::filesystem::path panda_urdf() {
+  return assets_dir() / "panda" / "panda.urdf";
+}
+
 }  // namespace tudp::tools

@@ -87,7 +87,7 @@ void add_bench_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(1, 100));
   physics->callback([&action, opts, json] {
     action = [opts, json] {
-      opts->urdf = assets_dir() / "panda" / "panda.urdf";
+      opts->urdf = panda_urdf();
       return run_bench_physics(*opts, *json);
     };
   });
@@ -100,7 +100,7 @@ void add_bench_command(CLI::App& app, Action& action) {
   motion->add_option("--targets", mopts->targets, "number of targets")->check(CLI::Range(1, 100000));
   motion->callback([&action, mopts, mjson] {
     action = [mopts, mjson] {
-      mopts->urdf = assets_dir() / "panda" / "panda.urdf";
+      mopts->urdf = panda_urdf();
       return run_bench_motion(*mopts, *mjson);
     };
   });

@@ -14,7 +14,7 @@ namespace tudp::tools {
 namespace {
 
 int run_bench_render(sim::RenderBenchOptions options, bool json) {
-  options.urdf = assets_dir() / "panda" / "panda.urdf";
+  options.urdf = panda_urdf();
   options.egl = egl_options_from_env();
   // the machine's load before the run: other processes share its cores
   double load[1] = {-1};

@@ -60,7 +60,7 @@ tasks::GenerateOptions options_from(const DemosArgs& a) {
   o.write.every_nth = a.every_nth;
   o.demo.perturb_m = a.perturb;
   o.approaches = a.approaches;
-  o.urdf = assets_dir() / "panda" / "panda.urdf";
+  o.urdf = panda_urdf();
   o.progress = !a.quiet;
   return o;
 }

@@ -53,7 +53,7 @@ int run_eval(const EvalArgs& a) {
   o.base_seed = Seed{a.seed};
   o.split = tasks::parse_split(a.split);
   o.out = a.out;
-  o.urdf = assets_dir() / "panda" / "panda.urdf";
+  o.urdf = panda_urdf();
   o.label = a.label;
   if (!a.group.empty()) o.group = eval::parse_group(a.group);
   if (a.iterations > 0) o.params["iterations"] = a.iterations;
@@ -100,7 +100,7 @@ int bench_eval(const BenchEvalArgs& a) {
     o.episodes = a.episodes;
     o.workers = a.workers;
     o.out = scratch / key;
-    o.urdf = assets_dir() / "panda" / "panda.urdf";
+    o.urdf = panda_urdf();
     o.progress = !a.json;
     if (!a.json) std::cout << "bench eval: " << key << " (" << policy << ")\n";
     const eval::EvalSummary s = eval::run_evaluation(o);

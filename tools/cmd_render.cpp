@@ -78,8 +78,7 @@ int run_render(const RenderArgs& args) {
   const sim::EglOptions egl = egl_options_from_env();
 
   // the scene: a task's first observation, or the robot at its start pose, the table, five objects
-  const auto robot = std::make_shared<const sim::RobotModel>(
-      sim::RobotModel::from_urdf_file(assets_dir() / "panda" / "panda.urdf"));
+  const auto robot = std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(panda_urdf()));
   const sim::TableConfig table;
   std::unique_ptr<tasks::TaskEnv> env;
   std::unique_ptr<sim::World> demo;

@@ -49,10 +49,6 @@ eval::Plan load_named_plan(const std::string& name) {
   return eval::load_plan_file(name);
 }
 
-fs::path urdf_path() {
-  return assets_dir() / "panda" / "panda.urdf";
-}
-
 // OUT/plan.yaml holds the plan a run directory belongs to; a different plan is refused, not mixed in
 fs::path claim_run_dir(const eval::Plan& plan, const fs::path& out) {
   create_output_directory(out, "run directory (--out)");
@@ -279,7 +275,7 @@ int sweep_main(const SweepArgs& a) {
     if (a.job < 0) throw InputError("--stage needs --job I");
     const eval::Stage stage = eval::stage_from_name(a.stage);
     if (a.threads > 0 && stage != eval::Stage::kTrain) throw InputError("--threads is for --stage train");
-    eval::run_job(plan, jobs, out, urdf_path(), stage, a.job, !a.quiet, a.threads);
+    eval::run_job(plan, jobs, out, panda_urdf(), stage, a.job, !a.quiet, a.threads);
     return 0;
   }
   if (a.job >= 0) throw InputError("--job needs --stage data|train|eval");

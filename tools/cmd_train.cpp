@@ -36,8 +36,7 @@ int run_train(const TrainArgs& a) {
   if (a.steps > 0) c.train.steps = a.steps;
   if (a.probe_every >= 0) c.train.probe_every = a.probe_every;
   policy::validate(c, "the training config");
-  const eval::SampleOptions so =
-      eval::training_sample_options(c, names(a.tasks), assets_dir() / "panda" / "panda.urdf");
+  const eval::SampleOptions so = eval::training_sample_options(c, names(a.tasks), panda_urdf());
   int episodes = 0;
   const auto samples = eval::load_training_samples(a.data, so, &episodes);
   std::cout << "training " << policy::to_string(c.train.method) << " on " << samples.size()

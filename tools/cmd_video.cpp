@@ -24,7 +24,7 @@ int run_video(const VideoArgs& a) {
           : fs::path(a.out);
   if (out.extension() != ".mp4")
     throw InputError("--out '" + out.string() + "': expected a file name ending in .mp4");
-  const int frames = eval::film_demo(episode, out, a.video, assets_dir() / "panda" / "panda.urdf");
+  const int frames = eval::film_demo(episode, out, a.video, panda_urdf());
   std::cout << frames << " frames (" << frames / a.video.fps << " s at " << a.video.fps << " Hz) from the "
             << a.video.camera << " camera into " << out.string() << ", its first frame in "
             << eval::video_still_path(out).string() << "\n";

@@ -36,6 +36,8 @@ void add_bench_render(CLI::App* bench, Action& action);
 // the project's assets: $TUDP_ASSETS if set; else, for an installed binary (PREFIX/bin), the assets
 // installed beside it (PREFIX/share/tudp-bench/assets); else the source tree's assets/ it was built from.
 std::filesystem::path assets_dir();
+// the robot every command loads: assets_dir()'s panda/panda.urdf
+std::filesystem::path panda_urdf();
 
 // the samples of a dataset as `checkpoint` reads them (its cameras, image size and history), of the
 // tasks of `tasks` ("a,b,c", "all" or empty: every task the dataset holds)
