@@ -309,10 +309,19 @@ torch::Tensor anchor_loss(const torch::Tensor& logits, const Encoded& e, const t
 AnchorReadoutImpl::Out AnchorReadoutImpl::forward(const torch::Tensor& h, const Encoded& e,
                                                   torch::Tensor* out_logits) {
   // each anchor's key from its feature and its position, so that a query can prefer "the lowest
-  // handle" as well as "a handle"
-  const torch::Tensor k = wk(e.anchor) + pos2(torch::gelu(pos1(without_xy(e.anchor_pos, e.equivariant))));
-  torch::Tensor logits =
-      torch::matmul(wq(h), k.transpose(1, 2)) / std::sqrt(static_cast<double>(h.size(2)));  // [B, M, A]
+  // handle" as well as "a handle": k = wk(anchor) + pos2(g), g = gelu(pos1(position)). The two
+  // linear maps are applied to the M queries instead of the A anchors (q . (W a + b) = (W^T q) . a +
+  // q . b): the same logits to float rounding, without two [A, W] x [W, W] products per sample and
+  // their gradients (a tenth of a TUDP training step at 1,032 anchors and 16 queries)
+  const torch::Tensor q = wq(h);                                                       // [B, M, W]
+  const torch::Tensor g = torch::gelu(pos1(without_xy(e.anchor_pos, e.equivariant)));  // [B, A, W]
+  // g's term as [B, A, M] turned round: with g as the second factor (q' g^T), LibTorch 1.13's
+  // gradient for g read memory it had not written (NaN losses that came and went from run to run);
+  // q . b by a product and a sum, not a matrix-vector product
+  const torch::Tensor position_term = torch::matmul(g, torch::matmul(q, pos2->weight).transpose(1, 2));
+  torch::Tensor logits = (torch::matmul(torch::matmul(q, wk->weight), e.anchor.transpose(1, 2)) +
+                          position_term.transpose(1, 2) + (q * (wk->bias + pos2->bias)).sum(-1, true)) /
+                         std::sqrt(static_cast<double>(h.size(2)));  // [B, M, A]
   if (e.anchor_off.defined()) logits = logits.masked_fill(e.anchor_off.unsqueeze(1), -1e9);
   torch::Tensor weights;
   if (window > 0) {

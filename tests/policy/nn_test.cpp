@@ -1,5 +1,6 @@
 // The networks' pieces that have mathematics of their own: the rotary 3-D position encoding, the
-// surface normals of a point map, and the instruction's modulation of the scene (model.language_film).
+// surface normals of a point map, the instruction's modulation of the scene (model.language_film) and
+// the anchored readout's logits.
 #include "policy/nn.h"
 
 #include <gtest/gtest.h>
@@ -108,6 +109,53 @@ TEST(NnTest, LanguageFilmStartsAsTheIdentityAndThenMakesTheSceneDependOnTheInstr
   film->language_film->weight.normal_(0.0, 0.5);
   EXPECT_FALSE(torch::allclose(film->forward(top).scene, film->forward(middle).scene));
   EXPECT_FALSE(torch::allclose(film->forward(top).anchor, film->forward(middle).anchor));
+}
+
+TEST(NnTest, TheReadoutsLogitsAreTheQueriesAgainstEachAnchorsKeyAndRepeatTheirGradientsExactly) {
+  // the readout applies the keys' two linear maps to the queries instead of the anchors; the logits
+  // and every gradient must be those of the keys written out, k = wk(a) + pos2(gelu(pos1(p))), and
+  // the same bits each time whatever the freed memory held (an earlier form of the product read
+  // memory LibTorch had not written: NaN losses that came and went)
+  torch::manual_seed(5);
+  AnchorReadout r(16, 0.5, true);
+  at::Generator gen = at::detail::createCPUGenerator(2);
+  const torch::Tensor h0 = torch::randn({3, 4, 16}, gen), a0 = torch::randn({3, 40, 16}, gen);
+  Encoded e;
+  e.anchor_pos = torch::randn({3, 40, 3}, gen);
+  e.equivariant = true;
+  auto run = [&](bool explicit_keys, bool with_position) {
+    {
+      // freed memory full of NaN, for the next allocations to find
+      const torch::Tensor junk = torch::full({3, 4, 40 * 64}, NAN);
+    }
+    const torch::Tensor h = h0.clone().requires_grad_(), a = a0.clone().requires_grad_();
+    e.anchor = a;
+    for (auto& p : r->parameters()) p.mutable_grad() = torch::Tensor();
+    torch::Tensor logits;
+    const AnchorReadout::Impl::Out o = r->forward(h, e, &logits);
+    if (explicit_keys) {
+      const torch::Tensor k = r->wk(a) + r->pos2(torch::gelu(r->pos1(without_xy(e.anchor_pos, true))));
+      logits = torch::matmul(r->wq(h), k.transpose(1, 2)) / 4.0;
+    }
+    torch::Tensor loss = logits.pow(2).sum();
+    if (with_position) loss = loss + o.position.sum();
+    loss.backward();
+    std::vector<torch::Tensor> out = {logits.detach(), h.grad(), a.grad()};
+    for (auto& p : r->parameters()) out.push_back(p.grad().defined() ? p.grad() : torch::zeros_like(p));
+    return out;
+  };
+  const std::vector<torch::Tensor> folded = run(false, false), keys = run(true, false);
+  ASSERT_EQ(folded.size(), keys.size());
+  for (size_t i = 0; i < folded.size(); ++i)
+    EXPECT_TRUE(torch::allclose(folded[i], keys[i], 1e-4, 1e-5)) << "tensor " << i;
+  const std::vector<torch::Tensor> first = run(false, true);
+  for (int rep = 0; rep < 5; ++rep) {
+    const std::vector<torch::Tensor> again = run(false, true);
+    for (size_t i = 0; i < first.size(); ++i) {
+      ASSERT_FALSE(again[i].isnan().any().item<bool>()) << "tensor " << i << ", repeat " << rep;
+      EXPECT_TRUE(torch::equal(again[i], first[i])) << "tensor " << i << ", repeat " << rep;
+    }
+  }
 }
 
 }  // namespace
