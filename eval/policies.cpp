@@ -197,6 +197,7 @@ std::unique_ptr<EvalPolicy> make_policy(const PolicySpec& spec) {
   lo.early_termination = spec.early_termination;
   lo.tudp_step = spec.tudp_step;
   lo.anchor_window = spec.anchor_window;
+  lo.candidates = spec.candidates;
   lo.method = spec.method;
   const std::vector<std::filesystem::path> checkpoints = policy::split_checkpoints(spec.policy);
   if (checkpoints.size() > 1) return std::make_unique<LearnedPolicy>(policy::load_ensemble(checkpoints, lo));

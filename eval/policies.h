@@ -78,6 +78,7 @@ struct PolicySpec {
   bool early_termination = true;              // TUDP only
   std::optional<policy::TudpStep> tudp_step;  // TUDP only: policy::LoadOptions::tudp_step
   std::optional<double> anchor_window;        // policy::LoadOptions::anchor_window
+  int candidates = 1;                         // policy::LoadOptions::candidates
   std::optional<policy::Method> method;       // a checkpoint of another method is refused (none = any)
 };
 

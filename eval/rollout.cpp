@@ -138,6 +138,7 @@ PolicySpec policy_spec(const EvalOptions& o) {
   p.early_termination = o.early_termination;
   p.tudp_step = o.tudp_step;
   p.anchor_window = o.anchor_window;
+  p.candidates = o.candidates;
   p.method = o.method;
   return p;
 }
@@ -298,6 +299,7 @@ json run_config(const EvalOptions& o, const std::string& method) {
   if (o.follow_expert) j["follow_expert"] = true;
   if (o.tudp_step) j["tudp_step"] = policy::to_string(*o.tudp_step);
   if (o.anchor_window) j["anchor_window"] = *o.anchor_window;
+  if (o.candidates > 1) j["candidates"] = o.candidates;
   return j;
 }
 

@@ -37,6 +37,7 @@ struct EvalOptions {
   std::optional<policy::TudpStep>
       tudp_step;                        // TUDP only: policy::LoadOptions::tudp_step (none = the checkpoint's)
   std::optional<double> anchor_window;  // policy::LoadOptions::anchor_window (none = the checkpoint's)
+  int candidates = 1;                   // policy::LoadOptions::candidates
   // the scripted expert acts while the policy predicts; records hold the predictions (teacher
   // forcing, eval/policies.h's following_the_expert), their success the expert's
   bool follow_expert = false;

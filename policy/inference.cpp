@@ -28,6 +28,7 @@ class TorchPolicy : public Policy {
     iterations_ = o.iterations > 0
                       ? o.iterations
                       : (c_.train.method == Method::kTudp ? c_.tudp.iterations : c_.ddpm.inference_steps);
+    candidates_ = o.candidates;
   }
   std::vector<std::string> cameras() const override { return c_.model.cameras; }
   int image_size() const override { return c_.model.image_size; }
@@ -50,6 +51,7 @@ class TorchPolicy : public Policy {
   torch::Device device_;
   bool early_ = true;
   int iterations_ = 5;
+  int candidates_ = 1;  // LoadOptions::candidates
 };
 
 class TudpPolicy : public TorchPolicy {
@@ -64,7 +66,8 @@ class TudpPolicy : public TorchPolicy {
     torch::NoGradGuard g;
     const nn::Encoded e = net_->encoder(batch(o));
     at::Generator gen = at::detail::createCPUGenerator(seed.value);
-    const Predicted p = predict_tudp(net_, c_.tudp, e, iterations_, early_, c_.tudp.delta, gen, device_);
+    const Predicted p =
+        predict_tudp(net_, c_.tudp, e, iterations_, early_, c_.tudp.delta, gen, device_, candidates_);
     PolicyOutput out = output(p);
     const torch::Tensor steps = p.steps.select(1, 0).cpu();
     for (int t = 0; t < out.iterations; ++t) out.steps.push_back(steps[t].item<double>());
@@ -112,6 +115,16 @@ std::unique_ptr<Policy> load_policy(const std::filesystem::path& checkpoint, con
     config.model.anchor_window = *options.anchor_window;
     validate(config, "the checkpoint with --anchor-window " + std::to_string(*options.anchor_window));
   }
+  if (options.candidates < 1 || options.candidates > kMaxCandidates)
+    throw InputError("candidates " + std::to_string(options.candidates) + " for checkpoint '" +
+                     checkpoint.string() + "': expected 1 to " + std::to_string(kMaxCandidates));
+  if (options.candidates > 1 && (config.train.method != Method::kTudp || !config.tudp.action_wise))
+    throw InputError("candidates " + std::to_string(options.candidates) + ": checkpoint '" +
+                     checkpoint.string() + "' has no trained score branch to choose among them (" +
+                     (config.train.method != Method::kTudp
+                          ? std::string("a ") + to_string(config.train.method) + " checkpoint"
+                          : std::string("TUDP trained without tudp.action_wise")) +
+                     "); expected a TUDP checkpoint with the action-wise score");
   Trainer trainer(config, vocabulary.size(), choose_device(config.train.device));
   trainer.load_for_inference(checkpoint);
   if (config.train.method == Method::kTudp)

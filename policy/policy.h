@@ -79,7 +79,12 @@ struct LoadOptions {
   // then averages only the anchors within it of the most attended one, where it was trained with
   // whatever the checkpoint says (0 = over every anchor)
   std::optional<double> anchor_window;
+  // TUDP only: each action starts from this many draws and keeps the end point its score branch
+  // (the action discrimination) rates highest; 1 = one draw, as trained and as the paper. A
+  // checkpoint without a trained score branch (the baseline, tudp.action_wise off) refuses more
+  int candidates = 1;
 };
+inline constexpr int kMaxCandidates = 64;
 std::unique_ptr<Policy> load_policy(const std::filesystem::path& checkpoint, const LoadOptions& options = {});
 
 // Checks an observation against what a policy expects; throws InputError with the expected and the

@@ -5,11 +5,12 @@
 namespace tudp::policy {
 
 Predicted predict_tudp(nn::TudpNet& net, const TudpConfig& c, const nn::Encoded& e, int iterations,
-                       bool early, double delta, at::Generator& gen, const torch::Device& device) {
+                       bool early, double delta, at::Generator& gen, const torch::Device& device,
+                       int candidates) {
   const bool target_step = c.step == TudpStep::kTarget;
-  const int64_t B = e.scene.size(0);
-  torch::Tensor y = c.init_normal ? torch::randn({B, 1, nn::kActionDim}, gen)
-                                  : torch::rand({B, 1, nn::kActionDim}, gen) * 2 - 1;
+  const int64_t B = e.scene.size(0), K = candidates;
+  torch::Tensor y = c.init_normal ? torch::randn({B, K, nn::kActionDim}, gen)
+                                  : torch::rand({B, K, nn::kActionDim}, gen) * 2 - 1;
   y = y.to(device);
   torch::Tensor active = torch::ones({B}, torch::TensorOptions().dtype(torch::kBool).device(device));
   torch::Tensor used = torch::zeros({B}, torch::TensorOptions().dtype(torch::kLong).device(device));
@@ -23,14 +24,22 @@ Predicted predict_tudp(nn::TudpNet& net, const TudpConfig& c, const nn::Encoded&
     // a stopped sample keeps its action and its gripper logits
     y = torch::where(on, c.clip_sample ? torch::clamp(y - eps, -1.0, 1.0) : y - eps, y);
     grip = grip.defined() ? torch::where(on, g, grip) : g;
+    // a sample's step: its candidates' longest
     const torch::Tensor step =
-        torch::where(active, eps.norm(2, -1).squeeze(1), torch::zeros({B}, y.options()));
+        torch::where(active, std::get<0>(eps.norm(2, -1).max(1)), torch::zeros({B}, y.options()));
     steps.push_back(step);
     used = used + active.to(torch::kLong);
     if (early) {
       active = active & step.ge(delta);
       if (!active.any().item<bool>()) break;
     }
+  }
+  if (K > 1) {
+    // the candidate the score branch rates highest, per sample
+    const torch::Tensor best = net->score_logits(e, y).argmax(1);  // [B]
+    const torch::Tensor rows = torch::arange(B, best.options());
+    y = y.index({rows, best}).unsqueeze(1);
+    grip = grip.index({rows, best}).unsqueeze(1);
   }
   return {y.squeeze(1), grip.squeeze(1), used, torch::stack(steps)};
 }

@@ -22,8 +22,13 @@ struct Predicted {
 // times; with `early` each sample stops at its first step shorter than `delta` (the batch runs until
 // every sample has stopped). One draw of the start per sample from `gen`. With c.step "target" an
 // iteration goes to the field's point, y_{t+1} = D(x, y_t), not at most v towards it.
+// With `candidates` K > 1 each sample starts K times (K draws, one batch of queries: the fusion
+// modules attend from each query alone), stops when all K have, and keeps the end point the score
+// branch rates highest (its gripper logits with it); `iterations` and `steps` are the sample's
+// longest candidate's. K = 1 draws and returns exactly what it did before K existed.
 Predicted predict_tudp(nn::TudpNet& net, const TudpConfig& c, const nn::Encoded& e, int iterations,
-                       bool early, double delta, at::Generator& gen, const torch::Device& device);
+                       bool early, double delta, at::Generator& gen, const torch::Device& device,
+                       int candidates = 1);
 
 // The baseline: K DDPM/DDIM steps from x_T ~ N(0, I) (ddpm.prediction decides how the network's
 // output is read), the gripper heads at t = 0 on the result.

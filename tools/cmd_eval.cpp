@@ -19,7 +19,7 @@ namespace {
 struct EvalArgs {
   std::string checkpoint, policy, method, tasks = "all", setting = "multi", out, label, group, split = "test",
                                           tudp_step;
-  int episodes = 25, repeats = 1, iterations = 0, workers = 1, max_steps = 25;
+  int episodes = 25, repeats = 1, iterations = 0, workers = 1, max_steps = 25, candidates = 1;
   double anchor_window = -1;
   eval::VideoOptions video;
   std::uint64_t seed = 0;
@@ -47,6 +47,7 @@ int run_eval(const EvalArgs& a) {
   o.early_termination = !a.no_early_termination;
   if (!a.tudp_step.empty()) o.tudp_step = parse_name(policy::kTudpStepNames, a.tudp_step, "--tudp-step");
   if (a.anchor_window >= 0) o.anchor_window = a.anchor_window;
+  o.candidates = a.candidates;
   o.follow_expert = a.follow_expert;
   o.workers = a.workers;
   o.max_steps = a.max_steps;
@@ -180,6 +181,10 @@ void add_eval_command(CLI::App& app, Action& action) {
                   "5 cm; 0 = every anchor) of the most attended one; default: the checkpoint's "
                   "model.anchor_window")
       ->check(CLI::Range(0.0, 4.0));
+  cmd->add_option("--candidates", a->candidates,
+                  "TUDP: start each action from K draws and keep the end point the score branch rates "
+                  "highest (1 = one draw, the paper's)")
+      ->check(CLI::Range(1, policy::kMaxCandidates));
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
   cmd->add_flag("--follow-expert", a->follow_expert,
                 "the scripted expert acts while the policy predicts; records hold the predictions (read them "

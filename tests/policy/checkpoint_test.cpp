@@ -1,5 +1,6 @@
 // Checkpoints of policies trained on a small real dataset (train_fixture.h): what they keep, save/load,
-// resume, the weights' average, bad input, the field figure, the score branch's phases.
+// resume, the weights' average, bad input, the field figure, the score branch's phases and its choice
+// among candidates.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -15,6 +16,7 @@
 #include "policy/ensemble.h"
 #include "policy/field.h"
 #include "policy/policy.h"
+#include "policy/predict.h"
 #include "policy/probe.h"
 #include "policy/train.h"
 #include "policy/trainer.h"
@@ -385,6 +387,73 @@ TEST(TrainTest, AnEnsembleOfCheckpointsActsAsItsMedoidMember) {
   EXPECT_EQ(from_eval->method(), "tudp");
   spec.method = Method::kDdpm;
   EXPECT_THROW(eval::make_policy(spec), InputError) << "--method applies to every member";
+}
+
+// LoadOptions::candidates: K starts per action, the end point the score branch rates highest kept;
+// written out here as the loop it is (the field's point K times from K draws, then the scores'
+// argmax) it gives the same bits. One candidate is the one draw of before; checkpoints without a
+// trained score branch refuse more
+TEST(TrainTest, CandidatesKeepTheEndPointTheScoreBranchRatesHighest) {
+  const auto data = samples();
+  PolicyConfig c = small_config("tudp", 4);
+  ASSERT_EQ(c.tudp.step, TudpStep::kTarget);
+  TrainOptions o;
+  o.progress = false;
+  o.out = scratch("candidates_tudp");
+  const fs::path ckpt = train_policy(data, eval::task_vocabulary(), c, o).checkpoint;
+  Trainer trainer(c, eval::task_vocabulary().size(), torch::kCPU);
+  trainer.load_for_inference(ckpt);
+  trainer.tudp_net->eval();
+  {
+    torch::NoGradGuard no_grad;
+    const nn::Batch b = make_batch({&data[3].observation}, {}, eval::task_vocabulary(), c.model);
+    const nn::Encoded e = trainer.tudp_net->encoder(b);
+    const int K = 5, N = 4;
+    at::Generator g1 = at::detail::createCPUGenerator(9);
+    const Predicted chosen = predict_tudp(trainer.tudp_net, c.tudp, e, N, false, 0.0, g1, torch::kCPU, K);
+    at::Generator g2 = at::detail::createCPUGenerator(9);
+    torch::Tensor y = torch::randn({1, K, nn::kActionDim}, g2), grip;
+    for (int t = 0; t < N; ++t) {
+      torch::Tensor out;
+      std::tie(out, grip) = trainer.tudp_net->field(e, y);
+      y = y - (y - out);  // the step to the field's point, as predict_tudp writes it
+    }
+    const torch::Tensor scores = trainer.tudp_net->score_logits(e, y);  // [1, K]
+    const int64_t best = scores.argmax(1).item<int64_t>();
+    EXPECT_TRUE(torch::equal(chosen.y, y.select(1, best))) << "candidate " << best;
+    EXPECT_TRUE(torch::equal(chosen.grip, grip.select(1, best)));
+    EXPECT_EQ(chosen.iterations.item<int64_t>(), N);
+    // the candidates differ, and the one kept is rated at least as high as every other
+    EXPECT_GT((y.select(1, 0) - y.select(1, 1)).abs().max().item<double>(), 1e-4);
+    EXPECT_EQ(scores.max().item<float>(), scores[0][best].item<float>());
+  }
+  // one candidate: the policy acts as without the option
+  LoadOptions one;
+  one.candidates = 1;
+  const Seed seed{4};
+  EXPECT_EQ(load_policy(ckpt, one)->act(data[3].observation, seed).action.position,
+            load_policy(ckpt)->act(data[3].observation, seed).action.position);
+  // refusals: out of range, and a checkpoint with no trained score branch (the baseline)
+  LoadOptions none;
+  none.candidates = 0;
+  EXPECT_THROW(load_policy(ckpt, none), InputError);
+  PolicyConfig d = small_config("ddpm", 4);
+  o.out = scratch("candidates_ddpm");
+  const fs::path ddpm = train_policy(data, eval::task_vocabulary(), d, o).checkpoint;
+  LoadOptions two;
+  two.candidates = 2;
+  try {
+    load_policy(ddpm, two);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& err) {
+    const std::string m = err.what();
+    EXPECT_NE(m.find("no trained score branch"), std::string::npos) << m;
+    EXPECT_NE(m.find(ddpm.string()), std::string::npos) << m;
+  }
+  eval::PolicySpec spec;
+  spec.policy = ddpm.string();
+  spec.candidates = 2;
+  EXPECT_THROW(eval::make_policy(spec), InputError) << "eval passes the option on";
 }
 
 }  // namespace
