@@ -36,7 +36,8 @@ Predicted predict_ddpm(nn::DdpmNet& net, const DdpmConfig& c, const torch::Tenso
                        const nn::Encoded& e, int steps, at::Generator& gen, const torch::Device& device);
 
 // One prediction per row of `data` (observations only), `batch` rows at a time, with the trainer's
-// networks in eval mode; the noise of each chunk is drawn from (seed, chunk).
+// networks in eval mode; the noise of each chunk is drawn from (seed, chunk). `load` gives the
+// iterations, early termination, delta and (TUDP) candidates, as it does a loaded policy.
 std::vector<PolicyOutput> predict_rows(Trainer& trainer, const PolicyConfig& c, const nn::Batch& data,
                                        const LoadOptions& load, std::uint64_t seed, int batch);
 

@@ -43,7 +43,7 @@ std::vector<PolicyOutput> predict_rows(Trainer& trainer, const PolicyConfig& c, 
     Predicted p;
     if (tudp) {
       p = predict_tudp(trainer.tudp_net, c.tudp, trainer.tudp_net->encoder(b), iterations, early, delta, gen,
-                       device);
+                       device, load.candidates);
     } else {
       p = predict_ddpm(trainer.ddpm_net, c.ddpm, trainer.table, trainer.ddpm_net->encoder(b), iterations, gen,
                        device);
