@@ -24,6 +24,31 @@ torch::Tensor noisy_actions(const torch::Tensor& y_hat, int m, const TudpConfig&
   return y_hat.unsqueeze(-2) + (s * n).to(y_hat.device());
 }
 
+torch::Tensor field_actions(const torch::Tensor& y_hat, int m, const TudpConfig& c, at::Generator& gen) {
+  TudpConfig plain = c;
+  plain.near_fraction = c.field_near_fraction;
+  torch::Tensor y = noisy_actions(y_hat, m, plain, gen);
+  const int64_t B = y_hat.size(0);
+  const int64_t D = y_hat.size(1);
+  const int starts = static_cast<int>(std::lround(c.start_fraction * m));
+  const int others = static_cast<int>(std::lround(c.field_other_fraction * m));
+  if (others > 0) {
+    // another sample's action (another drawer's handle, another keyframe of the task) that the field
+    // must leave for this row's label, which only its observation and instruction tell apart
+    TudpConfig near = c;
+    near.near_fraction = 1.0;
+    const torch::Tensor pair = torch::randperm(B, gen, torch::TensorOptions().dtype(torch::kLong));
+    y.narrow(1, m - starts - others, others).copy_(noisy_actions(y_hat.index({pair}), others, near, gen));
+  }
+  if (starts > 0) {
+    const auto opts = torch::TensorOptions().dtype(y_hat.dtype());
+    const torch::Tensor y0 = c.init_normal ? torch::randn({B, starts, D}, gen, opts)
+                                           : torch::rand({B, starts, D}, gen, opts) * 2 - 1;
+    y.narrow(1, m - starts, starts).copy_(y0);
+  }
+  return y;
+}
+
 torch::Tensor conditional_field(const torch::Tensor& y, const torch::Tensor& y_hat, const TudpConfig& c) {
   const torch::Tensor d = y - y_hat;
   if (!c.velocity_limited) return d;

@@ -16,6 +16,12 @@ namespace tudp::policy::alg {
 // or, for a near_fraction of them (the first ones of each row), s = l sqrt(2 / D): about l sqrt(2) away
 // in any dimension D
 torch::Tensor noisy_actions(const torch::Tensor& y_hat, int m, const TudpConfig& c, at::Generator& gen);
+// phase 2's training actions for the labels y_hat [B, D] (M per row, [B, M, D]), in this order along
+// each row: a field_near_fraction near the label and the rest at sigma (noisy_actions), of which the
+// last field_other_fraction lie near another row's label (a random pairing of the rows, at the near
+// scale; a row may draw its own) and, last of all, a start_fraction drawn from the inference start
+// distribution (N(0, I), or uniform in [-1, 1] without init_normal), independent of any label
+torch::Tensor field_actions(const torch::Tensor& y_hat, int m, const TudpConfig& c, at::Generator& gen);
 // the conditional field: v (y - y_hat) / max(v, ||y - y_hat||), or y - y_hat without the limit
 torch::Tensor conditional_field(const torch::Tensor& y, const torch::Tensor& y_hat, const TudpConfig& c);
 // eps_theta from the unified branch's output `out` at y (both [.., D]), per c.field_output: "direct"

@@ -158,6 +158,7 @@ void each_field(S& t, F&& f) {
   f("field_near_fraction", t.field_near_fraction);
   f("init_normal", t.init_normal);
   f("start_fraction", t.start_fraction);
+  f("field_other_fraction", t.field_other_fraction);
   f("clip_sample", t.clip_sample);
   f("score_in_phase2", t.score_in_phase2);
   f("step", t.step);
@@ -363,6 +364,9 @@ void validate_methods(const PolicyConfig& c, const Need& need) {
        "tudp.near_fraction and field_near_fraction must be in [0, 1]");
   need(c.tudp.start_fraction >= 0 && c.tudp.start_fraction + c.tudp.field_near_fraction <= 1,
        "tudp.start_fraction must be >= 0 and, with field_near_fraction, at most 1");
+  need(c.tudp.field_other_fraction >= 0 &&
+           c.tudp.field_other_fraction + c.tudp.start_fraction + c.tudp.field_near_fraction <= 1,
+       "tudp.field_other_fraction must be >= 0 and, with start_fraction and field_near_fraction, at most 1");
   need(c.tudp.phase1_fraction >= 0 && c.tudp.phase1_fraction < 1, "tudp.phase1_fraction must be in [0, 1)");
   need(c.ddpm.train_timesteps >= 2 && c.ddpm.inference_steps >= 1 &&
            c.ddpm.inference_steps <= c.ddpm.train_timesteps,

@@ -186,6 +186,15 @@ struct TudpConfig {
   // the sigma samples (about 1.5 away) never reach: the first iterations run where the field was
   // trained (our choice; 0 = the paper's sampling)
   double start_fraction = 0.0;
+  // Of phase 2's samples, this fraction is drawn near another row's label (a random pairing of the
+  // batch's rows, at the near scale), with this row's label as the target. Near samples alone teach
+  // the field that an action next to a handle belongs to that handle, which holds in training and
+  // needs neither the instruction nor the observation; from another sample's action (the wrong
+  // drawer's handle, another keyframe) only they tell where to go. On open_drawer (10 scenes x 5
+  // approaches) the first keyframe, where the instruction alone picks the drawer, was the error:
+  // 3-10 cm at heights between two handles, where every later keyframe was within 1-3 cm (round 17;
+  // our choice; 0 = the paper's sampling)
+  double field_other_fraction = 0.0;
   // Inference keeps each iterate in the normalisation box [-1, 1] (the model's workspace, PerAct's
   // scene bound), as the baseline clips its predicted x0 at every step (and 3D Diffuser Actor its
   // positions to the keypose bounds). Without it a field that leads past the scene (anchors on the

@@ -245,17 +245,7 @@ torch::Tensor Trainer::tudp_loss(const nn::Batch& b, int step, at::Generator& ge
     out.score = loss.item<double>();
     return loss;
   }
-  TudpConfig plain = t;  // phase 2's share of near samples
-  plain.near_fraction = t.field_near_fraction;
-  torch::Tensor y = alg::noisy_actions(b.target.cpu(), M, plain, gen);
-  const int starts = static_cast<int>(std::lround(t.start_fraction * M));
-  if (starts > 0) {
-    // the last of each row from the inference start distribution
-    const int64_t B = y.size(0);
-    const torch::Tensor y0 = t.init_normal ? torch::randn({B, starts, nn::kActionDim}, gen)
-                                           : torch::rand({B, starts, nn::kActionDim}, gen) * 2 - 1;
-    y.narrow(1, M - starts, starts).copy_(y0);
-  }
+  torch::Tensor y = alg::field_actions(b.target.cpu(), M, t, gen);
   y = y.to(device_);
   const torch::Tensor y_hat = b.target.unsqueeze(1).expand_as(y);
   torch::Tensor lambda = torch::ones(y.sizes().slice(0, 2), y.options());

@@ -136,6 +136,24 @@ TEST(ConfigYamlTest, TheAnchorTargetIsOneOfTwo) {
   expect_refused(c, "model.anchor_target must be keyframe or interaction");
 }
 
+TEST(ConfigYamlTest, PhaseTwosSharesAddUpToAtMostOne) {
+  PolicyConfig c;
+  c.tudp.field_near_fraction = 0.5;
+  c.tudp.field_other_fraction = 0.25;
+  c.tudp.start_fraction = 0.25;
+  EXPECT_NO_THROW(validate(c, "test"));
+  c.tudp.field_other_fraction = 0.3;
+  expect_refused(
+      c,
+      "tudp.field_other_fraction must be >= 0 and, with start_fraction and field_near_fraction, at most 1");
+  c.tudp.field_other_fraction = -0.1;
+  expect_refused(c, "tudp.field_other_fraction must be >= 0");
+  EXPECT_EQ(config_from_json(nlohmann::json::parse(R"({"tudp": {"field_other_fraction": 0.25}})"), "t")
+                .tudp.field_other_fraction,
+            0.25);
+  EXPECT_EQ(PolicyConfig{}.tudp.field_other_fraction, 0.0) << "off: the paper's sampling";
+}
+
 TEST(ConfigYamlTest, ATargetLossNeedsTheTargetOutput) {
   PolicyConfig c;
   c.tudp.target_loss = 0.1;

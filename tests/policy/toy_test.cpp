@@ -211,5 +211,43 @@ TEST(ToyTest, TargetOutputIsTheLimitedFieldTowardsThePoint) {
   EXPECT_TRUE(torch::equal(alg::field_from_output(y, y_hat, c), y_hat));
 }
 
+TEST(ToyTest, PhaseTwosOtherShareLiesNearAnotherRowsLabel) {
+  // B rows with labels far apart (9-D): along each row a quarter near its own label, a quarter at
+  // sigma, a quarter near one other row's label (a pairing of the rows) and a quarter from N(0, I)
+  TudpConfig c;
+  c.field_near_fraction = 0.25;
+  c.field_other_fraction = 0.25;
+  c.start_fraction = 0.25;
+  const int64_t B = 64;
+  at::Generator gen = at::detail::createCPUGenerator(5);
+  const torch::Tensor y_hat = torch::randn({B, 9}, gen) * 20;
+  const torch::Tensor y = alg::field_actions(y_hat, 16, c, gen);
+  ASSERT_EQ(y.sizes(), (std::vector<int64_t>{B, 16, 9}));
+  // each sample's nearest label and its distance
+  const torch::Tensor d = torch::cdist(y.reshape({B * 16, 9}), y_hat).reshape({B, 16, B});
+  const auto [dist, nearest] = d.min(-1);
+  const torch::Tensor own = torch::arange(B).unsqueeze(1);
+  const double near_scale = c.radius * std::sqrt(2.0);  // about l sqrt(2) from the label
+  EXPECT_TRUE(nearest.narrow(1, 0, 8).eq(own).all().item<bool>()) << "near and sigma: their own label";
+  EXPECT_LT(dist.narrow(1, 0, 4).max().item<double>(), 3 * near_scale);
+  EXPECT_GT(dist.narrow(1, 4, 4).mean().item<double>(), 4 * near_scale) << "sigma: farther out";
+  const torch::Tensor other = nearest.narrow(1, 8, 4);
+  EXPECT_LT(dist.narrow(1, 8, 4).max().item<double>(), 3 * near_scale) << "near another label";
+  EXPECT_TRUE(other.eq(other.select(1, 0).unsqueeze(1)).all().item<bool>()) << "one partner per row";
+  EXPECT_TRUE(std::get<0>(torch::sort(other.select(1, 0))).equal(torch::arange(B)))
+      << "the partners are a pairing of the rows: every label once";
+  EXPECT_LT(other.select(1, 0).eq(torch::arange(B)).sum().item<int64_t>(), B / 4) << "mostly another row";
+  const torch::Tensor starts = y.narrow(1, 12, 4);
+  EXPECT_NEAR(starts.mean().item<double>(), 0.0, 0.15) << "the start distribution, not the labels";
+  EXPECT_NEAR(starts.std().item<double>(), 1.0, 0.1);
+  // with no other share the sampling is noisy_actions' at field_near_fraction, draw for draw
+  c.field_other_fraction = 0;
+  c.start_fraction = 0;
+  at::Generator a = at::detail::createCPUGenerator(9), b = at::detail::createCPUGenerator(9);
+  TudpConfig plain = c;
+  plain.near_fraction = c.field_near_fraction;
+  EXPECT_TRUE(alg::field_actions(y_hat, 16, c, a).equal(alg::noisy_actions(y_hat, 16, plain, b)));
+}
+
 }  // namespace
 }  // namespace tudp::policy
