@@ -127,6 +127,7 @@ void each_field(S& m, F&& f) {
   f("history_anchors", m.history_anchors);
   f("history_order", m.history_order);
   f("language_film", m.language_film);
+  f("context_first", m.context_first);
   f("anchor_features", m.anchor_features);
   f("anchor_window", m.anchor_window);
   f("anchor_votes", m.anchor_votes);

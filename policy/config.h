@@ -90,6 +90,14 @@ struct ModelConfig {
   // demos of open_drawer one seed of three opened the bottom drawer when told the middle one (round
   // 12). 3D Diffuser Actor cross-attends its scene tokens to the instruction. Starts as the identity
   bool language_film = false;
+  // Whether each fusion layer's action query reads the context (the instruction's words and the past
+  // poses) before the scene, not after. The query carries the iterate's own position (rotary), so
+  // the first layer's scene attention, which comes before any word, looks around wherever the
+  // iterate lies: an iterate between two drawers' handles read the nearer one whatever the
+  // instruction said (round 17: on open_drawer the first keyframe, from the episode's start, was off
+  // by 3-10 cm at heights between two handles, every later one by 1-3 cm). 3D Diffuser Actor
+  // conditions every layer on its instruction and history first. Default off (the order before)
+  bool context_first = false;
   // Whether the readout reads what it chose: the attention-weighted mean of the anchors' features is
   // added (through a linear layer) to the query before the offset, rotation and gripper heads, so
   // that the rotation can follow the chosen surface (which way the chest faces) rather than be

@@ -113,7 +113,8 @@ torch::Tensor CrossAttentionImpl::forward(const torch::Tensor& q_in, const torch
   return wo(torch::matmul(a, v).transpose(1, 2).reshape({B, M, W}));
 }
 
-FusionLayerImpl::FusionLayerImpl(int width, int heads, int ffn_mult) {
+FusionLayerImpl::FusionLayerImpl(int width, int heads, int ffn_mult, bool context_before_scene)
+    : context_first(context_before_scene) {
   n1 = register_module("n1", torch::nn::LayerNorm(torch::nn::LayerNormOptions({width})));
   n2 = register_module("n2", torch::nn::LayerNorm(torch::nn::LayerNormOptions({width})));
   n3 = register_module("n3", torch::nn::LayerNorm(torch::nn::LayerNormOptions({width})));
@@ -130,8 +131,9 @@ torch::Tensor FusionLayerImpl::forward(torch::Tensor q, const Rotary& q_rot, con
     const auto ss = film.chunk(2, -1);
     return x * (1 + ss[0]) + ss[1];
   };
+  if (context_first) q = q + context(modulate(n2(q)), e.context, Rotary(), Rotary(), e.context_pad);
   q = q + scene(modulate(n1(q)), e.scene, q_rot, e.scene_rotary, torch::Tensor());
-  q = q + context(modulate(n2(q)), e.context, Rotary(), Rotary(), e.context_pad);
+  if (!context_first) q = q + context(modulate(n2(q)), e.context, Rotary(), Rotary(), e.context_pad);
   q = q + ff2(torch::gelu(ff1(modulate(n3(q)))));
   return q;
 }
@@ -140,7 +142,8 @@ FusionImpl::FusionImpl(const ModelConfig& c)
     : head_width(c.width / c.heads), wavelengths(c.rotary_wavelengths) {
   embed = register_module("embed", torch::nn::Linear(kActionDim, c.width));
   layers = register_module("layers", torch::nn::ModuleList());
-  for (int i = 0; i < c.cross_layers; ++i) layers->push_back(FusionLayer(c.width, c.heads, c.ffn_mult));
+  for (int i = 0; i < c.cross_layers; ++i)
+    layers->push_back(FusionLayer(c.width, c.heads, c.ffn_mult, c.context_first));
   out_norm = register_module("out_norm", torch::nn::LayerNorm(torch::nn::LayerNormOptions({c.width})));
 }
 

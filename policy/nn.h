@@ -118,9 +118,11 @@ struct CrossAttentionImpl : torch::nn::Module {
 TORCH_MODULE(CrossAttention);
 
 struct FusionLayerImpl : torch::nn::Module {
-  FusionLayerImpl(int width, int heads, int ffn_mult);
+  // context_first: the query reads the instruction and history before the scene (ModelConfig)
+  FusionLayerImpl(int width, int heads, int ffn_mult, bool context_first);
   // film: [B, M, 2W] scale and shift of the query after each norm (the baseline's timestep), or undefined
   torch::Tensor forward(torch::Tensor q, const Rotary& q_rot, const Encoded& e, const torch::Tensor& film);
+  bool context_first;
   torch::nn::LayerNorm n1{nullptr}, n2{nullptr}, n3{nullptr};
   CrossAttention scene{nullptr}, context{nullptr};
   torch::nn::Linear ff1{nullptr}, ff2{nullptr};

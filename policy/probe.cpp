@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <map>
+#include <utility>
 
 #include "policy/data.h"
 #include "policy/predict.h"
@@ -87,8 +88,27 @@ std::vector<PolicyOutput> predict_samples(const std::filesystem::path& checkpoin
                       std::max(1, o.batch));
 }
 
+const char* to_string(ProbeGroup g) {
+  switch (g) {
+    case ProbeGroup::kKeyframe:
+      return "keyframe";
+    case ProbeGroup::kVariation:
+      return "variation";
+    case ProbeGroup::kTask:
+      break;
+  }
+  return "task";
+}
+
+ProbeGroup parse_probe_group(const std::string& name) {
+  for (ProbeGroup g : {ProbeGroup::kTask, ProbeGroup::kKeyframe, ProbeGroup::kVariation}) {
+    if (name == to_string(g)) return g;
+  }
+  throw InputError("probe group '" + name + "': expected one of task, keyframe, variation");
+}
+
 std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,
-                                            const std::vector<PolicyOutput>& predicted) {
+                                            const std::vector<PolicyOutput>& predicted, ProbeGroup group) {
   if (samples.size() != predicted.size()) {
     throw InputError("keyframe_errors: " + std::to_string(predicted.size()) + " predictions for " +
                      std::to_string(samples.size()) + " samples");
@@ -98,15 +118,22 @@ std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,
     int open = 0, collide = 0, n = 0;
     double iterations = 0;
   };
-  std::map<std::string, Acc> by_task;
+  // (task, keyframe or variation; -1 when grouped by task alone)
+  std::map<std::pair<std::string, int>, Acc> by_task;
+  std::map<std::pair<std::string, int>, int> seen;  // samples so far of each (task, episode)
   Acc all;
   for (size_t i = 0; i < samples.size(); ++i) {
+    const std::string& task = samples[i].observation.task;
+    const int place = ++seen[{task, samples[i].episode}];
+    const int index = group == ProbeGroup::kKeyframe    ? place
+                      : group == ProbeGroup::kVariation ? samples[i].observation.variation
+                                                        : -1;
     const sim::Action& a = predicted[i].action;
     const sim::Action& t = samples[i].target;
     const double pos = 100.0 * (a.position - t.position).norm();
     const sim::Mat3 R = a.pose().linear().transpose() * t.pose().linear();
     const double rot = sim::rad_to_deg(std::acos(std::clamp((R.trace() - 1.0) / 2.0, -1.0, 1.0)));
-    for (Acc* acc : {&by_task[samples[i].observation.task], &all}) {
+    for (Acc* acc : {&by_task[{task, index}], &all}) {
       acc->pos.push_back(pos);
       acc->rot.push_back(rot);
       acc->open += a.open() == t.open() ? 1 : 0;
@@ -129,7 +156,11 @@ std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,
     return e;
   };
   std::vector<KeyframeErrors> out;
-  for (const auto& [task, acc] : by_task) out.push_back(row(task, acc));
+  for (const auto& [key, acc] : by_task) {
+    KeyframeErrors e = row(key.first, acc);
+    (group == ProbeGroup::kKeyframe ? e.keyframe : e.variation) = key.second;  // -1 by task
+    out.push_back(std::move(e));
+  }
   out.push_back(row("all", all));
   return out;
 }

@@ -29,8 +29,19 @@ nlohmann::json read_checkpoint_config(const std::filesystem::path& checkpoint);
 std::vector<PolicyOutput> predict_samples(const std::filesystem::path& checkpoint,
                                           const std::vector<Sample>& samples, const ProbeOptions& options);
 
+// What keyframe_errors gives a row for: each task, or each task's keyframes by their place in the
+// episode (1 = the first action, from the episode's start, where the instruction alone says what to
+// do), or each task's variations
+enum class ProbeGroup { kTask, kKeyframe, kVariation };
+// "task", "keyframe", "variation"; and back, throwing InputError naming the choices
+const char* to_string(ProbeGroup g);
+ProbeGroup parse_probe_group(const std::string& name);
+
 struct KeyframeErrors {
   std::string task;  // "all" for every sample together
+  // the row's keyframe (1-based place in its episode) or variation under ProbeGroup kKeyframe or
+  // kVariation; -1 on a task's row and on "all"
+  int keyframe = -1, variation = -1;
   int samples = 0;
   double position_median_cm = 0, position_p90_cm = 0;
   double rotation_median_deg = 0;
@@ -44,8 +55,11 @@ nlohmann::json to_json(const KeyframeErrors& e);
 // The figures to_json wrote, named `task` (a missing field reads as 0).
 KeyframeErrors keyframe_errors_from_json(const std::string& task, const nlohmann::json& j);
 
-// Per task (sorted by name) and then "all"; `predicted` is parallel to `samples`.
+// Per task (sorted by name; under kKeyframe or kVariation per task and keyframe or variation, in
+// order) and then "all"; `predicted` is parallel to `samples`. A sample's keyframe is its place among
+// its episode's samples (task and episode), in the order given, as the datasets list them.
 std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,
-                                            const std::vector<PolicyOutput>& predicted);
+                                            const std::vector<PolicyOutput>& predicted,
+                                            ProbeGroup group = ProbeGroup::kTask);
 
 }  // namespace tudp::policy

@@ -17,7 +17,7 @@ namespace tudp::tools {
 namespace {
 
 struct ProbeArgs {
-  std::string checkpoint, data, tasks, method;
+  std::string checkpoint, data, tasks, method, by = "task";
   int iterations = 0, episodes = -1, batch = 32;
   std::uint64_t seed = 0;
   bool no_early = false, as_json = false, per_sample = false;
@@ -35,7 +35,8 @@ int run_probe(const ProbeArgs& a) {
   o.seed = a.seed;
   o.batch = a.batch;
   const auto predicted = policy::predict_samples(a.checkpoint, samples, o);
-  const auto errors = policy::keyframe_errors(samples, predicted);
+  const policy::ProbeGroup group = policy::parse_probe_group(a.by);
+  const auto errors = policy::keyframe_errors(samples, predicted, group);
   if (a.per_sample && !a.as_json) {
     std::printf("%-24s %7s %9s %5s %22s %22s %8s %8s %5s\n", "task", "episode", "variation", "open",
                 "target (m)", "predicted (m)", "err cm", "rot deg", "iters");
@@ -55,20 +56,29 @@ int run_probe(const ProbeArgs& a) {
     nlohmann::json j = {{"checkpoint", a.checkpoint},
                         {"data", a.data},
                         {"episodes", episodes},
+                        {"by", a.by},
                         {"tasks", nlohmann::json::array()}};
     for (const auto& e : errors) {
       nlohmann::json t = policy::to_json(e);
       t["task"] = e.task;
+      if (e.keyframe >= 0) t["keyframe"] = e.keyframe;
+      if (e.variation >= 0) t["variation"] = e.variation;
       j["tasks"].push_back(std::move(t));
     }
     std::cout << j.dump(2) << "\n";
     return 0;
   }
   std::cout << samples.size() << " samples from " << episodes << " episodes of " << a.data << "\n";
-  std::printf("%-30s %7s %10s %10s %9s %7s %8s %6s\n", "task", "samples", "pos med cm", "pos p90 cm",
-              "rot deg", "open", "collide", "iters");
+  // the default table as it always was; grouped, a column for the keyframe or variation after the task
+  const bool grouped = group != policy::ProbeGroup::kTask;
+  const std::string head = grouped ? " " + std::string(9 - std::min<size_t>(9, a.by.size()), ' ') + a.by : "";
+  std::printf("%-30s%s %7s %10s %10s %9s %7s %8s %6s\n", "task", head.c_str(), "samples", "pos med cm",
+              "pos p90 cm", "rot deg", "open", "collide", "iters");
   for (const auto& e : errors) {
-    std::printf("%-30s %7d %10.2f %10.2f %9.1f %7.2f %8.2f %6.1f\n", e.task.c_str(), e.samples,
+    const int index = std::max(e.keyframe, e.variation);
+    char which[16] = "";
+    if (grouped) std::snprintf(which, sizeof which, " %9s", index >= 0 ? std::to_string(index).c_str() : "");
+    std::printf("%-30s%s %7d %10.2f %10.2f %9.1f %7.2f %8.2f %6.1f\n", e.task.c_str(), which, e.samples,
                 e.position_median_cm, e.position_p90_cm, e.rotation_median_deg, e.open_accuracy,
                 e.collide_accuracy, e.iterations_mean);
   }
@@ -93,6 +103,10 @@ void add_probe_command(CLI::App& app, Action& action) {
       ->check(CLI::Range(1, 1000000));
   cmd->add_option("--seed", a->seed, "draws the denoising noise");
   cmd->add_option("--batch", a->batch, "observations predicted at once")->check(CLI::Range(1, 4096));
+  cmd->add_option("--by", a->by,
+                  "a row per task (default), per task and keyframe (1 = the episode's first action), or per "
+                  "task and variation")
+      ->check(CLI::IsMember({"task", "keyframe", "variation"}));
   cmd->add_flag("--json", a->as_json, "print one JSON object");
   cmd->add_flag("--samples", a->per_sample, "also print every sample: target, prediction, errors");
   cmd->callback([&action, a] { action = [a] { return run_probe(*a); }; });

@@ -111,6 +111,39 @@ TEST(NnTest, LanguageFilmStartsAsTheIdentityAndThenMakesTheSceneDependOnTheInstr
   EXPECT_FALSE(torch::allclose(film->forward(top).anchor, film->forward(middle).anchor));
 }
 
+TEST(NnTest, ContextFirstReadsTheInstructionBeforeTheScene) {
+  // one fusion layer written out in both orders: model.context_first gives context, then scene, then
+  // the feed-forward; the default scene, then context
+  ModelConfig c;
+  c.cameras = {"front", "wrist"};
+  c.image_size = c.encoder_size = 16;
+  torch::manual_seed(4);
+  Encoder enc(c, 10);
+  torch::NoGradGuard g;
+  const Encoded e = enc->forward(one_observation({1, 2, 3}));
+  at::Generator gen = at::detail::createCPUGenerator(6);
+  const torch::Tensor q = torch::randn({1, 5, c.width}, gen);
+  const Rotary rot =
+      rotary_tables(torch::rand({1, 5, 3}, gen) * 2 - 1, c.width / c.heads, c.rotary_wavelengths);
+  for (bool first : {false, true}) {
+    torch::manual_seed(7);
+    FusionLayer layer(c.width, c.heads, c.ffn_mult, first);
+    auto scene = [&](const torch::Tensor& x) {
+      return x + layer->scene(layer->n1(x), e.scene, rot, e.scene_rotary, torch::Tensor());
+    };
+    auto context = [&](const torch::Tensor& x) {
+      return x + layer->context(layer->n2(x), e.context, Rotary(), Rotary(), e.context_pad);
+    };
+    auto ff = [&](const torch::Tensor& x) { return x + layer->ff2(torch::gelu(layer->ff1(layer->n3(x)))); };
+    const torch::Tensor expected = first ? ff(scene(context(q))) : ff(context(scene(q)));
+    const torch::Tensor other = first ? ff(context(scene(q))) : ff(scene(context(q)));
+    const torch::Tensor out = layer->forward(q, rot, e, torch::Tensor());
+    EXPECT_TRUE(torch::allclose(out, expected, 1e-5, 1e-6)) << "context_first " << first;
+    EXPECT_FALSE(torch::allclose(out, other, 1e-3, 1e-3))
+        << "context_first " << first << ": the order matters";
+  }
+}
+
 TEST(NnTest, TheReadoutsLogitsAreTheQueriesAgainstEachAnchorsKeyAndRepeatTheirGradientsExactly) {
   // the readout applies the keys' two linear maps to the queries instead of the anchors; the logits
   // and every gradient must be those of the keys written out, k = wk(a) + pos2(gelu(pos1(p))), and
