@@ -12,10 +12,14 @@ namespace tudp::eval {
 
 namespace {
 
-// the scripted expert on the episode's own scene: the task's waypoints, one per step
+// the scripted expert on the episode's own scene: the task's waypoints, one per step; or, planned,
+// the same poses moved to as a policy's actions are, with no Cartesian line (MoveOptions::linear,
+// the scripts' pulls and pushes): what a keyframe policy that predicts the expert's poses exactly
+// achieves under the protocol's execution
 class OraclePolicy final : public EvalPolicy {
  public:
-  std::string method() const override { return "oracle"; }
+  explicit OraclePolicy(bool planned = false) : planned_(planned) {}
+  std::string method() const override { return planned_ ? "oracle_planned" : "oracle"; }
   void begin(tasks::TaskEnv& env, Seed, int) override {
     script_ = env.task().waypoints(env.world(), env.scene());
   }
@@ -25,12 +29,13 @@ class OraclePolicy final : public EvalPolicy {
     PolicyAction a;
     a.action = sim::Action::from_pose(w.refine ? w.refine(s.env.world()) : w.X_WT, w.gripper_open,
                                       w.ignore_collisions);
-    a.move.linear = w.linear;
+    a.move.linear = w.linear && !planned_;
     return a;
   }
   bool settles() const override { return true; }
 
  private:
+  bool planned_;
   std::vector<tasks::Waypoint> script_;
 };
 
@@ -96,6 +101,12 @@ Registry& registry() {
         {{"ddpm", "DDPM", "a baseline checkpoint (tudp-bench train --method ddpm)", false, true}, {}});
     reg->entries.push_back({{"oracle", "Oracle", "the scripted expert on each test scene", true, false},
                             [](const PolicySpec&) { return std::make_unique<OraclePolicy>(); }});
+    reg->entries.push_back(
+        {{"oracle_planned", "Oracle (planned)",
+          "the scripted expert's poses moved to as a policy's actions are (planned paths, no "
+          "Cartesian line for pulls and pushes)",
+          true, false},
+         [](const PolicySpec&) { return std::make_unique<OraclePolicy>(true); }});
     reg->entries.push_back(
         {{"random", "Random", "random workspace poses, orientations and gripper bits", true, false},
          [](const PolicySpec&) { return std::make_unique<RandomPolicy>(); }});

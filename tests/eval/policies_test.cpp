@@ -12,6 +12,7 @@
 #include "eval/rollout.h"
 #include "sim/error.h"
 #include "tasks/env.h"
+#include "tasks/registry.h"
 #include "tests/sim/test_assets.h"
 
 namespace tudp::eval {
@@ -67,16 +68,42 @@ void register_once() {
 }
 
 TEST(PoliciesTest, TheBuiltinsAreRegistered) {
-  EXPECT_EQ(named_policies(), (std::vector<std::string>{"oracle", "random"}));
+  EXPECT_EQ(named_policies(), (std::vector<std::string>{"oracle", "oracle_planned", "random"}));
   ASSERT_NE(find_policy("tudp"), nullptr);
   EXPECT_TRUE(find_policy("tudp")->checkpoint);
   EXPECT_EQ(display_name("ddpm"), "DDPM");
   EXPECT_EQ(display_name("unheard_of"), "unheard_of");
   EXPECT_TRUE(is_reference_method("oracle"));
   EXPECT_TRUE(is_reference_method("random"));
+  EXPECT_TRUE(is_reference_method("oracle_planned"));
+  EXPECT_EQ(display_name("oracle_planned"), "Oracle (planned)");
   EXPECT_FALSE(is_reference_method("tudp"));
   EXPECT_EQ(make_policy(named("oracle"))->method(), "oracle");
   EXPECT_TRUE(make_policy(named("random"))->cameras().empty());
+}
+
+TEST(PoliciesTest, ThePlannedOracleMovesToTheExpertsPosesWithoutItsCartesianLines) {
+  // open_drawer's script: approach (planned), grasp and pull (the Cartesian line); the planned oracle
+  // asks for the same actions with no line
+  tasks::TaskEnv env(
+      tasks::find_task("open_drawer"),
+      std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(testing::panda_urdf())));
+  env.reset(1, Seed{3});
+  const auto oracle = make_policy(named("oracle")), planned = make_policy(named("oracle_planned"));
+  EXPECT_EQ(planned->method(), "oracle_planned");
+  oracle->begin(env, Seed{3}, 0);
+  planned->begin(env, Seed{3}, 0);
+  int lines = 0;
+  for (int step = 0;; ++step) {
+    const PolicyStep s{env, nullptr, Seed{3}, step};
+    const auto a = oracle->act(s), b = planned->act(s);
+    ASSERT_EQ(a.has_value(), b.has_value()) << "step " << step;
+    if (!a) break;
+    EXPECT_EQ(a->action.to_array(), b->action.to_array()) << "step " << step;
+    lines += a->move.linear ? 1 : 0;
+    EXPECT_FALSE(b->move.linear) << "step " << step;
+  }
+  EXPECT_EQ(lines, 2) << "the grasp and the pull";
 }
 
 TEST(PoliciesTest, BadRegistrationsAndMissingCheckpointsAreNamed) {

@@ -1,0 +1,5 @@
+# E55: E47r (seed 5) with a quarter of phase 2's samples near another row's label (tudp.field_other_fraction 0.25, taken from the sigma share) (trained with round 17's build)
+model: {position_readout: anchored, equivariant: true, rotary_wavelengths: [2.0, 0.1], anchor_stride: 4, geometry: normals, anchor_features: true}
+ddpm: {prediction: sample}
+train: {seed: 5, steps: 2000, batch: 32, lr: 0.001, probe_every: 1000, checkpoint_every: 2000, shift_m: 0.1, yaw_deg: 20, threads: 1, object_yaw_deg: 20, object_shift_m: 0.05}
+tudp: {phase1_fraction: 0.2, iterations: 10, step: target, score_in_phase2: true, field_other_fraction: 0.25}
