@@ -96,7 +96,10 @@ struct ModelConfig {
   // iterate lies: an iterate between two drawers' handles read the nearer one whatever the
   // instruction said (round 17: on open_drawer the first keyframe, from the episode's start, was off
   // by 3-10 cm at heights between two handles, every later one by 1-3 cm). 3D Diffuser Actor
-  // conditions every layer on its instruction and history first. Default off (the order before)
+  // conditions every layer on its instruction and history first. On open_drawer's 10 scenes (round
+  // 17's E56, six seeds) TUDP's first actions went to another drawer in 7 % of val episodes, not
+  // 12-15 %, and its members succeeded in 65 % of them, not 59 %; the baseline's did not change.
+  // Default off (the order before; the presets were not rerun with it)
   bool context_first = false;
   // Whether the readout reads what it chose: the attention-weighted mean of the anchors' features is
   // added (through a linear layer) to the query before the offset, rotation and gripper heads, so
@@ -200,8 +203,9 @@ struct TudpConfig {
   // needs neither the instruction nor the observation; from another sample's action (the wrong
   // drawer's handle, another keyframe) only they tell where to go. On open_drawer (10 scenes x 5
   // approaches) the first keyframe, where the instruction alone picks the drawer, was the error:
-  // 3-10 cm at heights between two handles, where every later keyframe was within 1-3 cm (round 17;
-  // our choice; 0 = the paper's sampling)
+  // 3-10 cm at heights between two handles, where every later keyframe was within 1-3 cm. A quarter
+  // (round 17's E55, six seeds) changed neither that nor success (our choice; 0 = the paper's
+  // sampling)
   double field_other_fraction = 0.0;
   // Inference keeps each iterate in the normalisation box [-1, 1] (the model's workspace, PerAct's
   // scene bound), as the baseline clips its predicted x0 at every step (and 3D Diffuser Actor its

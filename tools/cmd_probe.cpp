@@ -71,9 +71,10 @@ int run_probe(const ProbeArgs& a) {
   std::cout << samples.size() << " samples from " << episodes << " episodes of " << a.data << "\n";
   // the default table as it always was; grouped, a column for the keyframe or variation after the task
   const bool grouped = group != policy::ProbeGroup::kTask;
-  const std::string head = grouped ? " " + std::string(9 - std::min<size_t>(9, a.by.size()), ' ') + a.by : "";
-  std::printf("%-30s%s %7s %10s %10s %9s %7s %8s %6s\n", "task", head.c_str(), "samples", "pos med cm",
-              "pos p90 cm", "rot deg", "open", "collide", "iters");
+  char head[16] = "";
+  if (grouped) std::snprintf(head, sizeof head, " %9s", a.by.c_str());
+  std::printf("%-30s%s %7s %10s %10s %9s %7s %8s %6s\n", "task", head, "samples", "pos med cm", "pos p90 cm",
+              "rot deg", "open", "collide", "iters");
   for (const auto& e : errors) {
     const int index = std::max(e.keyframe, e.variation);
     char which[16] = "";
