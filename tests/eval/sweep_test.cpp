@@ -221,7 +221,8 @@ TEST(SweepTest, BadPlansAreRefusedNamingThePlanAndTheKey) {
                 .find("plan 'test.yaml'.tasks: unknown task 'nope'"),
             std::string::npos);
   EXPECT_NE(error_of(std::string(kHead) + "rows: [{label: a, policy: ppo}]\n")
-                .find("plan 'test.yaml'.rows[0] (a): policy must be one of tudp, ddpm, oracle, random"),
+                .find("plan 'test.yaml'.rows[0] (a): policy must be one of tudp, ddpm, oracle, "
+                      "oracle_planned, random"),
             std::string::npos);
   EXPECT_NE(error_of(std::string(kHead) + "rows: [{label: a, policy: tudp, colour: red}]\n")
                 .find("plan 'test.yaml'.rows[0]: unknown key 'colour'"),

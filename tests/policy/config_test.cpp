@@ -81,6 +81,8 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   c.tudp.early_termination = false;
   c.tudp.clip_sample = true;
   c.tudp.score_in_phase2 = true;
+  c.tudp.field_other_fraction = 0.25;
+  c.model.context_first = true;
   c.ddpm.inference_steps = 10;
   c.train.method = Method::kDdpm;
   c.train.seed = 18446744073709551557ull;  // beyond int64
@@ -89,14 +91,16 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   // the four sections in order, each with its fields, none twice
   ASSERT_EQ(j.size(), 4u);
   EXPECT_EQ(j.begin().key(), "ddpm");  // nlohmann's object keeps its keys sorted
-  EXPECT_EQ(j["model"].size(), 27u);
-  EXPECT_EQ(j["tudp"].size(), 25u);
+  EXPECT_EQ(j["model"].size(), 28u);
+  EXPECT_EQ(j["tudp"].size(), 26u);
   EXPECT_EQ(j["ddpm"].size(), 7u);
   EXPECT_EQ(j["train"].size(), 23u);
   const PolicyConfig back = config_from_json(j, "test");
   EXPECT_EQ(to_json(back), j);
   EXPECT_EQ(back.train.seed, c.train.seed);
   EXPECT_EQ(back.train.object_yaw_deg, 15);
+  EXPECT_EQ(back.tudp.field_other_fraction, 0.25);
+  EXPECT_TRUE(back.model.context_first);
   EXPECT_EQ(back.model.workspace_lo, c.model.workspace_lo);
   EXPECT_EQ(back.model.cameras, c.model.cameras);
   EXPECT_EQ(back.model.anchor_target, "interaction");

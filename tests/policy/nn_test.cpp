@@ -80,10 +80,16 @@ Batch one_observation(const std::vector<int64_t>& words) {
   return b;
 }
 
-TEST(NnTest, LanguageFilmStartsAsTheIdentityAndThenMakesTheSceneDependOnTheInstruction) {
+// the model of one_observation's batches: two cameras of 16 px
+ModelConfig tiny_model() {
   ModelConfig c;
   c.cameras = {"front", "wrist"};
   c.image_size = c.encoder_size = 16;
+  return c;
+}
+
+TEST(NnTest, LanguageFilmStartsAsTheIdentityAndThenMakesTheSceneDependOnTheInstruction) {
+  ModelConfig c = tiny_model();
   torch::manual_seed(3);
   Encoder plain(c, 10);
   c.language_film = true;
@@ -114,9 +120,7 @@ TEST(NnTest, LanguageFilmStartsAsTheIdentityAndThenMakesTheSceneDependOnTheInstr
 TEST(NnTest, ContextFirstReadsTheInstructionBeforeTheScene) {
   // one fusion layer written out in both orders: model.context_first gives context, then scene, then
   // the feed-forward; the default scene, then context
-  ModelConfig c;
-  c.cameras = {"front", "wrist"};
-  c.image_size = c.encoder_size = 16;
+  const ModelConfig c = tiny_model();
   torch::manual_seed(4);
   Encoder enc(c, 10);
   torch::NoGradGuard g;
