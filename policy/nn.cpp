@@ -131,9 +131,12 @@ torch::Tensor FusionLayerImpl::forward(torch::Tensor q, const Rotary& q_rot, con
     const auto ss = film.chunk(2, -1);
     return x * (1 + ss[0]) + ss[1];
   };
-  if (context_first) q = q + context(modulate(n2(q)), e.context, Rotary(), Rotary(), e.context_pad);
+  auto read_context = [&](const torch::Tensor& x) {
+    return x + context(modulate(n2(x)), e.context, Rotary(), Rotary(), e.context_pad);
+  };
+  if (context_first) q = read_context(q);
   q = q + scene(modulate(n1(q)), e.scene, q_rot, e.scene_rotary, torch::Tensor());
-  if (!context_first) q = q + context(modulate(n2(q)), e.context, Rotary(), Rotary(), e.context_pad);
+  if (!context_first) q = read_context(q);
   q = q + ff2(torch::gelu(ff1(modulate(n3(q)))));
   return q;
 }

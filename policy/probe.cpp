@@ -88,25 +88,6 @@ std::vector<PolicyOutput> predict_samples(const std::filesystem::path& checkpoin
                       std::max(1, o.batch));
 }
 
-const char* to_string(ProbeGroup g) {
-  switch (g) {
-    case ProbeGroup::kKeyframe:
-      return "keyframe";
-    case ProbeGroup::kVariation:
-      return "variation";
-    case ProbeGroup::kTask:
-      break;
-  }
-  return "task";
-}
-
-ProbeGroup parse_probe_group(const std::string& name) {
-  for (ProbeGroup g : {ProbeGroup::kTask, ProbeGroup::kKeyframe, ProbeGroup::kVariation}) {
-    if (name == to_string(g)) return g;
-  }
-  throw InputError("probe group '" + name + "': expected one of task, keyframe, variation");
-}
-
 std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,
                                             const std::vector<PolicyOutput>& predicted, ProbeGroup group) {
   if (samples.size() != predicted.size()) {

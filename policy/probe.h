@@ -12,6 +12,7 @@
 
 #include "policy/policy.h"
 #include "policy/sample.h"
+#include "sim/names.h"
 
 namespace tudp::policy {
 
@@ -33,9 +34,16 @@ std::vector<PolicyOutput> predict_samples(const std::filesystem::path& checkpoin
 // episode (1 = the first action, from the episode's start, where the instruction alone says what to
 // do), or each task's variations
 enum class ProbeGroup { kTask, kKeyframe, kVariation };
-// "task", "keyframe", "variation"; and back, throwing InputError naming the choices
-const char* to_string(ProbeGroup g);
-ProbeGroup parse_probe_group(const std::string& name);
+inline constexpr NameTable<ProbeGroup, 3> kProbeGroupNames = {{{ProbeGroup::kTask, "task"},
+                                                               {ProbeGroup::kKeyframe, "keyframe"},
+                                                               {ProbeGroup::kVariation, "variation"}}};
+inline const char* to_string(ProbeGroup g) {
+  return name_in(kProbeGroupNames, g);
+}
+// InputError "probe group 'x': expected one of task, keyframe, variation"
+inline ProbeGroup parse_probe_group(const std::string& name) {
+  return parse_name(kProbeGroupNames, name, "probe group");
+}
 
 struct KeyframeErrors {
   std::string task;  // "all" for every sample together

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "eval/observations.h"
 #include "policy/probe.h"
@@ -107,7 +109,11 @@ void add_probe_command(CLI::App& app, Action& action) {
   cmd->add_option("--by", a->by,
                   "a row per task (default), per task and keyframe (1 = the episode's first action), or per "
                   "task and variation")
-      ->check(CLI::IsMember({"task", "keyframe", "variation"}));
+      ->check(CLI::IsMember([] {
+        std::vector<std::string> names;
+        for (const auto& [group, name] : policy::kProbeGroupNames) names.emplace_back(name);
+        return names;
+      }()));
   cmd->add_flag("--json", a->as_json, "print one JSON object");
   cmd->add_flag("--samples", a->per_sample, "also print every sample: target, prediction, errors");
   cmd->callback([&action, a] { action = [a] { return run_probe(*a); }; });
