@@ -282,6 +282,7 @@ void run_data_job(const Plan& plan, const fs::path& out, const fs::path& urdf, b
   g.write.image_size = plan.data_size;
   g.write.cameras = plan.data_cameras;
   g.demo.perturb_m = plan.data_perturb_m;
+  g.demo.perturb_label = plan.data_perturb_label;
   g.approaches = plan.data_approaches;
   std::vector<DemoTally> tallies;
   auto tally = [&](const tasks::GenerateReport& r, const char* split) {
@@ -294,6 +295,7 @@ void run_data_job(const Plan& plan, const fs::path& out, const fs::path& urdf, b
     g.split = tasks::Split::kVal;
     g.episodes = plan.data_val_episodes;
     g.demo.perturb_m = 0;  // the demos as the expert shows them
+    g.demo.perturb_label = tasks::PerturbLabel::kExecuted;
     g.approaches = 1;
     tally(tasks::generate_demos(g), "val");
   }

@@ -17,8 +17,9 @@
 //   data: {episodes: 10, size: 128, cameras: [front, left_shoulder, right_shoulder, wrist]}
 //                                    # val_episodes: N adds N demos per task of the val split, whose
 //                                    # keyframe errors training writes (policy.train.probe_every);
-//                                    # perturb: M and approaches: A are demos --perturb and --approaches
-//                                    # for the train split (episodes = scenes x A; val stays unperturbed)
+//                                    # perturb: M, perturb_label: executed|intended and approaches: A
+//                                    # are demos --perturb, --perturb-label and --approaches for the
+//                                    # train split (episodes = scenes x A; val stays unperturbed)
 //   policy: {...}                    # over policy/config.h's defaults, for every trained row
 //   eval: {episodes: 5, repeats: 1, max_steps: 25}
 //                                    # video: K films the first K episodes per task of every main row
@@ -46,6 +47,7 @@
 #include <vector>
 
 #include "eval/records.h"
+#include "tasks/demo.h"
 
 namespace tudp::eval {
 
@@ -71,7 +73,8 @@ struct Plan {
   int data_episodes = 10, data_size = 128;
   int data_val_episodes = 0;  // demos per task of the val split (training's keyframe errors), 0 = none
   double data_perturb_m = 0;  // the train split's approaches moved by up to this per axis (demos --perturb)
-  int data_approaches = 1;    // perturbed approaches per scene (demos --approaches); episodes = scenes x this
+  tasks::PerturbLabel data_perturb_label = tasks::PerturbLabel::kExecuted;  // demos --perturb-label
+  int data_approaches = 1;  // perturbed approaches per scene (demos --approaches); episodes = scenes x this
   std::vector<std::string> data_cameras;
   nlohmann::json policy = nlohmann::json::object();
   int eval_episodes = 25, eval_repeats = 1, eval_max_steps = 25;

@@ -169,12 +169,22 @@ Plan parse_plan(const std::string& text, const std::string& source) {
   }
   if (j.contains("settings")) p.settings = setting_list(j["settings"], where + ".settings");
   const json data = j.value("data", json::object());
-  check_keys(data, {"episodes", "val_episodes", "size", "cameras", "perturb", "approaches"}, where + ".data");
+  check_keys(data, {"episodes", "val_episodes", "size", "cameras", "perturb", "perturb_label", "approaches"},
+             where + ".data");
   p.data_episodes = int_field(data, "episodes", 10, 1, where + ".data");
   p.data_val_episodes = int_field(data, "val_episodes", 0, 0, where + ".data");
   p.data_size = int_field(data, "size", 128, 16, where + ".data");
   p.data_perturb_m = number_field(data, "perturb", 0.0, 0.0, 0.1, where + ".data");
   p.data_approaches = int_field(data, "approaches", 1, 1, where + ".data");
+  if (data.contains("perturb_label")) {
+    if (!data["perturb_label"].is_string())
+      throw InputError(where + ".data.perturb_label must be one of " + names_of(tasks::kPerturbLabelNames));
+    p.data_perturb_label = parse_name(tasks::kPerturbLabelNames, data["perturb_label"].get<std::string>(),
+                                      where + ".data.perturb_label");
+    if (p.data_perturb_label != tasks::PerturbLabel::kExecuted && !(p.data_perturb_m > 0))
+      throw InputError(where + ".data.perturb_label: " + tasks::to_string(p.data_perturb_label) +
+                       " labels perturbed approaches: it needs data.perturb (m) above 0");
+  }
   if (p.data_approaches > 100) throw InputError(where + ".data.approaches must be at most 100");
   if (p.data_approaches > 1 && !(p.data_perturb_m > 0))
     throw InputError(where + ".data.approaches: " + std::to_string(p.data_approaches) +

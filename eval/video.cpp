@@ -192,6 +192,10 @@ int film_demo(const fs::path& episode, const fs::path& out, const VideoOptions& 
   tasks::DemoOptions demo_options;
   if (cfg.contains("demo_max_tries")) demo_options.max_tries = cfg["demo_max_tries"].get<int>();
   if (cfg.contains("demo_perturb_m")) demo_options.perturb_m = cfg["demo_perturb_m"].get<double>();
+  if (cfg.contains("demo_perturb_label"))
+    demo_options.perturb_label =
+        parse_name(tasks::kPerturbLabelNames, cfg["demo_perturb_label"].get<std::string>(),
+                   "episode '" + episode.string() + "': demo_perturb_label");
   const auto robot = std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(urdf));
   tasks::TaskEnv env(tasks::find_task(meta.task), robot, env_config);
   const std::optional<tasks::Demo> demo = tasks::record_demo(env, meta.variation, meta.seed, demo_options);

@@ -32,10 +32,11 @@ Demo run_once(TaskEnv& env, int variation, Seed seed, const DemoOptions& options
   for (size_t i = 0; i < waypoints.size(); ++i) {
     const Waypoint& w = waypoints[i];
     Pose X = w.refine ? w.refine(world) : w.X_WT;
+    sim::Vec3 offset = sim::Vec3::Zero();
     if (options.perturb_m > 0 && w.gripper_open == open && i + 1 < waypoints.size() &&
         waypoints[i + 1].gripper_open != w.gripper_open) {
-      for (int k = 0; k < 3; ++k)
-        X.translation()[k] += perturb.uniform(-options.perturb_m, options.perturb_m);
+      for (int k = 0; k < 3; ++k) offset[k] = perturb.uniform(-options.perturb_m, options.perturb_m);
+      X.translation() += offset;
     }
     open = w.gripper_open;
     const sim::Action a = sim::Action::from_pose(X, w.gripper_open, w.ignore_collisions);
@@ -48,6 +49,7 @@ Demo run_once(TaskEnv& env, int variation, Seed seed, const DemoOptions& options
     }
     d.waypoint_names.push_back(w.name);
     d.waypoint_ignore_collisions.push_back(w.ignore_collisions);
+    d.waypoint_offsets.push_back(offset);
     d.boundaries.push_back(static_cast<int>(recorder.frames().size()) - 1);
   }
   d.success = env.evaluate();
@@ -106,8 +108,11 @@ std::optional<Demo> record_demo(TaskEnv& env, int variation, Seed seed, const De
       size_t w = 0;
       while (w + 1 < ends.size() && ends[w] + 1 < k) ++w;
       const sim::RobotFrame& f = d.frames[static_cast<size_t>(k)];
-      d.keyframe_actions.push_back(
-          sim::Action::from_pose(f.X_WT, f.gripper_open, d.waypoint_ignore_collisions[w]));
+      sim::Action a = sim::Action::from_pose(f.X_WT, f.gripper_open, d.waypoint_ignore_collisions[w]);
+      // the keyframe where a perturbed waypoint ended (not one PerAct's rule found on the way there)
+      if (options.perturb_label == PerturbLabel::kIntended && std::abs(k - ends[w]) <= 1)
+        a.position -= d.waypoint_offsets[w];
+      d.keyframe_actions.push_back(a);
     }
     if (failures) *failures = why;
     return d;

@@ -8,10 +8,21 @@
 #include <string>
 #include <vector>
 
+#include "sim/names.h"
 #include "tasks/env.h"
 #include "tasks/keyframes.h"
 
 namespace tudp::tasks {
+
+// What a perturbed approach's keyframe is labelled with: the pose the robot went to (executed, what
+// every dataset before the option holds) or the script's own approach (intended: DART's label, the
+// supervisor's action at the state, while the frames still show the perturbed execution)
+enum class PerturbLabel { kExecuted, kIntended };
+inline constexpr NameTable<PerturbLabel, 2> kPerturbLabelNames = {
+    {{PerturbLabel::kExecuted, "executed"}, {PerturbLabel::kIntended, "intended"}}};
+inline const char* to_string(PerturbLabel l) {
+  return name_in(kPerturbLabelNames, l);
+}
 
 struct DemoOptions {
   int max_tries = 10;   // a failed demo is retried with a new sub-seed this many times in all
@@ -26,6 +37,10 @@ struct DemoOptions {
   // Which draw of the perturbation: 0 = the seed's own (what every dataset before this option holds),
   // d > 0 another draw over the same scene, so one scene can be shown with several approaches
   int perturb_draw = 0;
+  // The label of a perturbed approach's keyframe (the one where its waypoint ended): with kIntended
+  // the executed TCP pose less the offset that was added, so the training pair is (the state before
+  // the approach, the script's approach) and only the later keyframes see the perturbed hand
+  PerturbLabel perturb_label = PerturbLabel::kExecuted;
 };
 
 struct Demo {
@@ -36,8 +51,9 @@ struct Demo {
   std::vector<sim::WorldState> states;  // the world at every frame
   std::vector<std::string> waypoint_names;
   std::vector<bool> waypoint_ignore_collisions;
-  std::vector<int> boundaries;  // the frame where each waypoint ended (PerAct's end rule applied)
-  std::vector<int> keyframes;   // PerAct's heuristic over the frames
+  std::vector<sim::Vec3> waypoint_offsets;  // the perturbation added to each waypoint (zero when none)
+  std::vector<int> boundaries;              // the frame where each waypoint ended (PerAct's end rule applied)
+  std::vector<int> keyframes;               // PerAct's heuristic over the frames
   std::vector<sim::Action> keyframe_actions;  // TCP pose, gripper open, ignore-collisions at each keyframe
   Success success;
   // keyframes and boundaries agree: the same count, each keyframe within one frame of its boundary

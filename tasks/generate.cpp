@@ -94,6 +94,8 @@ json generation_config(const GenerateOptions& o) {
   // only when set, so that the datasets written before the option keep their bytes
   if (o.demo.perturb_m > 0) j["demo_perturb_m"] = o.demo.perturb_m;
   if (o.approaches > 1) j["demo_perturb_approaches"] = o.approaches;
+  if (o.demo.perturb_label != PerturbLabel::kExecuted)
+    j["demo_perturb_label"] = to_string(o.demo.perturb_label);
   return j;
 }
 
@@ -110,6 +112,9 @@ void check_options(const GenerateOptions& o) {
   if (o.approaches > 1 && !(o.demo.perturb_m > 0))
     throw InputError("--approaches " + std::to_string(o.approaches) +
                      " shows each scene with several perturbed approaches: it needs --perturb M > 0");
+  if (o.demo.perturb_label != PerturbLabel::kExecuted && !(o.demo.perturb_m > 0))
+    throw InputError(std::string("--perturb-label ") + to_string(o.demo.perturb_label) +
+                     " labels perturbed approaches: it needs --perturb M > 0");
   for (const auto& t : o.tasks) find_task(t);                 // unknown names
   sim::make_camera_rig(o.write.cameras, o.write.image_size);  // bad cameras or size
 }

@@ -43,6 +43,7 @@ struct DemosArgs {
   std::string cameras = "front,left_shoulder,right_shoulder,wrist";
   int every_nth = 0;
   double perturb = 0.0;
+  std::string perturb_label = "executed";
   int approaches = 1;
   bool quiet = false;
 };
@@ -59,6 +60,7 @@ tasks::GenerateOptions options_from(const DemosArgs& a) {
   o.write.cameras = split_list(a.cameras);
   o.write.every_nth = a.every_nth;
   o.demo.perturb_m = a.perturb;
+  o.demo.perturb_label = parse_name(tasks::kPerturbLabelNames, a.perturb_label, "--perturb-label");
   o.approaches = a.approaches;
   o.urdf = panda_urdf();
   o.progress = !a.quiet;
@@ -174,6 +176,11 @@ void add_demo_options(CLI::App* cmd, DemosArgs& a) {
   cmd->add_option("--perturb", a.perturb,
                   "move each approach (the waypoint before a grasp or release) by up to this many m per axis")
       ->check(CLI::Range(0.0, 0.1));
+  cmd->add_option(
+         "--perturb-label", a.perturb_label,
+         "with --perturb: a perturbed approach's keyframe is labelled with the pose the robot went to "
+         "(executed) or the script's own approach (intended)")
+      ->check(CLI::IsMember({"executed", "intended"}));
   cmd->add_option("--approaches", a.approaches,
                   "with --perturb: episodes per scene, each with its own perturbed approaches "
                   "(episode k shows scene k / N)")

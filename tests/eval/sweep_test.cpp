@@ -296,6 +296,22 @@ TEST(SweepTest, PerturbedApproachesInAPlanAreCheckedWhenItIsRead) {
   EXPECT_NE(error_of("name: t\ndata: {episodes: 200, perturb: 0.03, approaches: 200}\n" + rows)
                 .find("data.approaches must be at most 100"),
             std::string::npos);
+  // the label of a perturbed approach: executed (the default) or intended, and only with perturb
+  EXPECT_EQ(p.data_perturb_label, tasks::PerturbLabel::kExecuted);
+  EXPECT_EQ(parse_plan("name: t\ndata: {perturb: 0.03, perturb_label: intended}\n" + rows, "'t'")
+                .data_perturb_label,
+            tasks::PerturbLabel::kIntended);
+  EXPECT_NE(error_of("name: t\ndata: {perturb: 0.03, perturb_label: planned}\n" + rows)
+                .find("data.perturb_label 'planned': expected one of executed, intended"),
+            std::string::npos);
+  EXPECT_NE(error_of("name: t\ndata: {perturb: 0.03, perturb_label: 1}\n" + rows)
+                .find("data.perturb_label must be one of executed, intended"),
+            std::string::npos);
+  EXPECT_NE(
+      error_of("name: t\ndata: {perturb_label: intended}\n" + rows)
+          .find(
+              "data.perturb_label: intended labels perturbed approaches: it needs data.perturb (m) above 0"),
+      std::string::npos);
 }
 
 // a demo that fails every try costs its episode, not the run; a task without any train demo stops it
@@ -329,7 +345,8 @@ TEST(SweepTest, ThePlansDataJobPerturbsTheTrainSplitOnlyScenesTimesApproaches) {
   fs::remove_all(out);
   const Plan p = parse_plan(
       "name: t\nworkers: 1\ntasks: [open_drawer]\n"
-      "data: {episodes: 2, val_episodes: 1, size: 32, perturb: 0.03, approaches: 2}\n"
+      "data: {episodes: 2, val_episodes: 1, size: 32, perturb: 0.03, perturb_label: intended, approaches: "
+      "2}\n"
       "rows: [{label: a, policy: oracle}]\n",
       "'t'");
   const Jobs jobs = expand(p);
@@ -342,6 +359,7 @@ TEST(SweepTest, ThePlansDataJobPerturbsTheTrainSplitOnlyScenesTimesApproaches) {
     const nlohmann::json c = config_of(data_dir(out) / "open_drawer" / ("episode" + std::to_string(k)));
     EXPECT_DOUBLE_EQ(c.at("demo_perturb_m").get<double>(), 0.03);
     EXPECT_EQ(c.at("demo_perturb_approaches"), 2);
+    EXPECT_EQ(c.at("demo_perturb_label"), "intended");
   }
   // one scene shown twice: the same seed, two approaches
   std::ifstream m0(data_dir(out) / "open_drawer" / "episode0" / "meta.json");
@@ -351,6 +369,7 @@ TEST(SweepTest, ThePlansDataJobPerturbsTheTrainSplitOnlyScenesTimesApproaches) {
   const nlohmann::json val = config_of(val_data_dir(out) / "open_drawer" / "episode0");
   EXPECT_FALSE(val.contains("demo_perturb_m")) << val.dump();
   EXPECT_FALSE(val.contains("demo_perturb_approaches"));
+  EXPECT_FALSE(val.contains("demo_perturb_label"));
   fs::remove_all(out);
 }
 

@@ -213,6 +213,16 @@ TEST(DatasetTest, SeveralApproachesShowOneSceneWithDifferentApproaches) {
     EXPECT_NE(std::string(e.what()).find("--perturb"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(fs::exists(o.out)) << "nothing written for bad options";
+  o.approaches = 1;
+  o.demo.perturb_label = PerturbLabel::kIntended;
+  try {
+    generate_demos(o);
+    ADD_FAILURE() << "--perturb-label intended without --perturb was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "--perturb-label intended labels perturbed approaches: it needs --perturb M > 0");
+  }
+  EXPECT_FALSE(fs::exists(o.out)) << "nothing written for bad options";
   fs::remove_all(once);
   fs::remove_all(twice);
 }

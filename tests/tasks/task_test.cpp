@@ -225,5 +225,38 @@ TEST(DemoTest, APerturbedApproachStillEndsOnTheHandle) {
   EXPECT_GE(compared, 5) << "perturbed demos that succeeded on their first try";
 }
 
+// PerturbLabel::kIntended: the same perturbed execution (the same frames, the same later keyframes),
+// but the approach's keyframe is labelled with the script's own approach, where the plain demo went
+TEST(DemoTest, AnIntendedLabelIsTheScriptsApproachWhileTheFramesStayPerturbed) {
+  TaskEnv env(find_task("open_drawer"), panda());
+  DemoOptions executed;
+  executed.perturb_m = 0.03;
+  DemoOptions intended = executed;
+  intended.perturb_label = PerturbLabel::kIntended;
+  int compared = 0;
+  for (int i = 0; i < 4; ++i) {
+    const Seed seed{static_cast<std::uint64_t>(300 + i)};
+    const auto plain = record_demo(env, i % 3, seed);
+    const auto moved = record_demo(env, i % 3, seed, executed);
+    const auto labelled = record_demo(env, i % 3, seed, intended);
+    ASSERT_TRUE(plain && moved && labelled) << "demo " << i;
+    if (plain->tries != 1 || moved->tries != 1) continue;  // another try is another scene
+    ASSERT_EQ(labelled->frames.size(), moved->frames.size()) << "demo " << i << ": the same execution";
+    EXPECT_EQ(labelled->frames.back().X_WT.translation(), moved->frames.back().X_WT.translation());
+    ASSERT_EQ(labelled->keyframe_actions.size(), 3U);
+    // where the plain demo's approach ended (its first waypoint; PerAct's rule may find more keyframes)
+    const sim::Vec3 approach = plain->frames[static_cast<size_t>(plain->boundaries[0])].X_WT.translation();
+    ASSERT_GT((moved->keyframe_actions[0].position - approach).norm(), 0.005)
+        << "demo " << i << ": the approach was perturbed";
+    EXPECT_LT((labelled->keyframe_actions[0].position - approach).norm(), 0.005)
+        << "demo " << i << ": the label is the script's approach";
+    for (size_t k = 1; k < 3; ++k)
+      EXPECT_EQ(labelled->keyframe_actions[k].position, moved->keyframe_actions[k].position)
+          << "demo " << i << ", keyframe " << k << ": later keyframes are what the robot did";
+    ++compared;
+  }
+  EXPECT_GE(compared, 3) << "perturbed demos that succeeded on their first try";
+}
+
 }  // namespace
 }  // namespace tudp::tasks
