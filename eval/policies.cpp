@@ -211,7 +211,12 @@ std::unique_ptr<EvalPolicy> make_policy(const PolicySpec& spec) {
   lo.candidates = spec.candidates;
   lo.method = spec.method;
   const std::vector<std::filesystem::path> checkpoints = policy::split_checkpoints(spec.policy);
-  if (checkpoints.size() > 1) return std::make_unique<LearnedPolicy>(policy::load_ensemble(checkpoints, lo));
+  if (checkpoints.size() > 1)
+    return std::make_unique<LearnedPolicy>(policy::load_ensemble(checkpoints, lo, spec.ensemble_choice));
+  if (spec.ensemble_choice != policy::EnsembleChoice::kMedoid)
+    throw InputError(
+        std::string("the ensemble choice ") + policy::to_string(spec.ensemble_choice) +
+        " needs an ensemble (three or more checkpoints separated by commas), got one: " + spec.policy);
   return std::make_unique<LearnedPolicy>(policy::load_policy(spec.policy, lo));
 }
 

@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "policy/ensemble.h"
 #include "policy/policy.h"
 #include "sim/action.h"
 #include "sim/executor.h"
@@ -79,7 +80,8 @@ struct PolicySpec {
   std::optional<policy::TudpStep> tudp_step;  // TUDP only: policy::LoadOptions::tudp_step
   std::optional<double> anchor_window;        // policy::LoadOptions::anchor_window
   int candidates = 1;                         // policy::LoadOptions::candidates
-  std::optional<policy::Method> method;       // a checkpoint of another method is refused (none = any)
+  policy::EnsembleChoice ensemble_choice = policy::EnsembleChoice::kMedoid;  // an ensemble's choice
+  std::optional<policy::Method> method;  // a checkpoint of another method is refused (none = any)
 };
 
 struct PolicyInfo {

@@ -139,6 +139,7 @@ PolicySpec policy_spec(const EvalOptions& o) {
   p.tudp_step = o.tudp_step;
   p.anchor_window = o.anchor_window;
   p.candidates = o.candidates;
+  p.ensemble_choice = o.ensemble_choice;
   p.method = o.method;
   return p;
 }
@@ -300,6 +301,8 @@ json run_config(const EvalOptions& o, const std::string& method) {
   if (o.tudp_step) j["tudp_step"] = policy::to_string(*o.tudp_step);
   if (o.anchor_window) j["anchor_window"] = *o.anchor_window;
   if (o.candidates > 1) j["candidates"] = o.candidates;
+  if (o.ensemble_choice != policy::EnsembleChoice::kMedoid)
+    j["ensemble_choice"] = policy::to_string(o.ensemble_choice);
   return j;
 }
 

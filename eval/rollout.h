@@ -18,6 +18,7 @@
 
 #include "eval/records.h"
 #include "eval/video.h"
+#include "policy/ensemble.h"
 #include "policy/methods.h"
 #include "sim/rng.h"
 #include "tasks/dataset.h"
@@ -38,6 +39,8 @@ struct EvalOptions {
       tudp_step;                        // TUDP only: policy::LoadOptions::tudp_step (none = the checkpoint's)
   std::optional<double> anchor_window;  // policy::LoadOptions::anchor_window (none = the checkpoint's)
   int candidates = 1;                   // policy::LoadOptions::candidates
+  // how an ensemble of checkpoints picks among its members' actions (policy/ensemble.h)
+  policy::EnsembleChoice ensemble_choice = policy::EnsembleChoice::kMedoid;
   // the scripted expert acts while the policy predicts; records hold the predictions (teacher
   // forcing, eval/policies.h's following_the_expert), their success the expert's
   bool follow_expert = false;

@@ -157,6 +157,11 @@ nn::Batch make_batch(const std::vector<const Observation*>& obs,
   return b;
 }
 
+std::vector<double> Policy::rate(const Observation&, const std::vector<sim::Action>&) {
+  throw std::logic_error(name() +
+                         " policy asked to rate actions, which it cannot (rates_actions() is false)");
+}
+
 void check_observation(const Observation& o, const std::vector<std::string>& cameras, int image_size) {
   if (o.cameras.size() != cameras.size()) {
     throw InputError("observation has " + std::to_string(o.cameras.size()) + " cameras, expected " +

@@ -11,10 +11,23 @@ namespace {
 
 class EnsemblePolicy final : public Policy {
  public:
-  explicit EnsemblePolicy(std::vector<std::unique_ptr<Policy>> members) : members_(std::move(members)) {}
+  EnsemblePolicy(std::vector<std::unique_ptr<Policy>> members, EnsembleChoice choice)
+      : members_(std::move(members)), choice_(choice) {}
   std::string name() const override { return members_.front()->name(); }
   std::vector<std::string> cameras() const override { return members_.front()->cameras(); }
   int image_size() const override { return members_.front()->image_size(); }
+
+  bool rates_actions() const override { return choice_ == EnsembleChoice::kScore; }
+  // the members' summed ratings / their count
+  std::vector<double> rate(const Observation& observation, const std::vector<sim::Action>& actions) override {
+    if (!rates_actions()) return Policy::rate(observation, actions);
+    std::vector<double> sum(actions.size(), 0.0);
+    for (const auto& m : members_) {
+      const std::vector<double> r = m->rate(observation, actions);
+      for (size_t k = 0; k < sum.size(); ++k) sum[k] += r[k] / static_cast<double>(members_.size());
+    }
+    return sum;
+  }
 
   // each member draws its own noise from the step's seed and its index; the reported iterations are
   // the chosen member's, the time is the whole ensemble's
@@ -22,11 +35,21 @@ class EnsemblePolicy final : public Policy {
     const auto start = std::chrono::steady_clock::now();
     std::vector<PolicyOutput> outputs;
     std::vector<sim::Vec3> positions;
+    std::vector<sim::Action> actions;
     for (size_t i = 0; i < members_.size(); ++i) {
       outputs.push_back(members_[i]->act(observation, seed_hash(seed, "ensemble member", {i})));
       positions.push_back(outputs.back().action.position);
+      actions.push_back(outputs.back().action);
     }
-    PolicyOutput out = std::move(outputs[static_cast<size_t>(medoid(positions))]);
+    int chosen = 0;
+    if (choice_ == EnsembleChoice::kScore) {
+      std::vector<std::vector<double>> ratings;
+      for (const auto& m : members_) ratings.push_back(m->rate(observation, actions));
+      chosen = best_rated(ratings);
+    } else {
+      chosen = medoid(positions);
+    }
+    PolicyOutput out = std::move(outputs[static_cast<size_t>(chosen)]);
     out.inference_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     return out;
@@ -34,6 +57,7 @@ class EnsemblePolicy final : public Policy {
 
  private:
   std::vector<std::unique_ptr<Policy>> members_;
+  EnsembleChoice choice_;
 };
 
 }  // namespace
@@ -53,7 +77,26 @@ int medoid(const std::vector<sim::Vec3>& positions) {
   return best;
 }
 
-std::unique_ptr<Policy> make_ensemble(std::vector<std::unique_ptr<Policy>> members) {
+int best_rated(const std::vector<std::vector<double>>& ratings) {
+  if (ratings.empty() || ratings.front().empty()) throw std::logic_error("best_rated of no ratings");
+  const size_t K = ratings.front().size();
+  int best = 0;
+  double best_sum = 0;
+  for (size_t k = 0; k < K; ++k) {
+    double sum = 0;
+    for (const auto& r : ratings) {
+      if (r.size() != K) throw std::logic_error("best_rated: a member rated another number of candidates");
+      sum += r[k];
+    }
+    if (k == 0 || sum > best_sum) {
+      best = static_cast<int>(k);
+      best_sum = sum;
+    }
+  }
+  return best;
+}
+
+std::unique_ptr<Policy> make_ensemble(std::vector<std::unique_ptr<Policy>> members, EnsembleChoice choice) {
   if (members.size() < 3)
     throw InputError(
         "an ensemble needs at least three members (of two the medoid is always the first), got " +
@@ -69,15 +112,23 @@ std::unique_ptr<Policy> make_ensemble(std::vector<std::unique_ptr<Policy>> membe
       throw InputError(which + " observes " + std::to_string(m.image_size()) + " px images; member 0 " +
                        std::to_string(first.image_size()));
   }
-  return std::make_unique<EnsemblePolicy>(std::move(members));
+  if (choice == EnsembleChoice::kScore) {
+    for (size_t i = 0; i < members.size(); ++i) {
+      if (!members[i]->rates_actions())
+        throw InputError("ensemble member " + std::to_string(i) + " (a " + members[i]->name() +
+                         " policy) cannot rate actions: the choice by score needs every member to be TUDP "
+                         "with its action-wise score branch (tudp.action_wise)");
+    }
+  }
+  return std::make_unique<EnsemblePolicy>(std::move(members), choice);
 }
 
 std::unique_ptr<Policy> load_ensemble(const std::vector<std::filesystem::path>& checkpoints,
-                                      const LoadOptions& options) {
+                                      const LoadOptions& options, EnsembleChoice choice) {
   std::vector<std::unique_ptr<Policy>> members;
   for (const auto& c : checkpoints) members.push_back(load_policy(c, options));
   try {
-    return make_ensemble(std::move(members));
+    return make_ensemble(std::move(members), choice);
   } catch (const InputError& e) {
     std::string names;
     for (const auto& c : checkpoints) names += (names.empty() ? "" : ", ") + c.string();

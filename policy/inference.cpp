@@ -74,6 +74,22 @@ class TudpPolicy : public TorchPolicy {
     out.inference_ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
     return out;
   }
+  bool rates_actions() const override { return c_.tudp.action_wise; }
+  std::vector<double> rate(const Observation& o, const std::vector<sim::Action>& actions) override {
+    if (!rates_actions()) return Policy::rate(o, actions);
+    torch::NoGradGuard g;
+    const nn::Encoded e = net_->encoder(batch(o));
+    const int64_t K = static_cast<int64_t>(actions.size());
+    torch::Tensor y = torch::empty({1, K, nn::kActionDim});
+    for (int64_t k = 0; k < K; ++k) {
+      const std::array<float, 9> v = normalize_pose(actions[static_cast<size_t>(k)].pose(), c_.model);
+      for (int64_t d = 0; d < nn::kActionDim; ++d) y[0][k][d] = v[static_cast<size_t>(d)];
+    }
+    const torch::Tensor s = torch::sigmoid(net_->score_logits(e, y.to(device_))).reshape({-1}).cpu();
+    std::vector<double> out;
+    for (int64_t k = 0; k < K; ++k) out.push_back(s[k].item<double>());
+    return out;
+  }
 
  private:
   nn::TudpNet net_;

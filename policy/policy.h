@@ -60,6 +60,14 @@ class Policy {
   virtual int image_size() const = 0;
   // one action; `seed` draws the denoising noise (the same seed gives the same action)
   virtual PolicyOutput act(const Observation& observation, Seed seed) = 0;
+  // Whether the policy can rate actions it did not choose itself: TUDP's action discrimination (the
+  // score branch of a checkpoint trained with tudp.action_wise); the baseline and scripted policies
+  // cannot
+  virtual bool rates_actions() const { return false; }
+  // How good each of `actions` is at this observation in the policy's own judgement, in [0, 1]
+  // (TUDP: the score branch's sigmoid, its estimate that the action lies near a demonstrated one);
+  // only called when rates_actions()
+  virtual std::vector<double> rate(const Observation& observation, const std::vector<sim::Action>& actions);
 };
 
 // Loads a checkpoint written by `tudp-bench train`. `iterations` overrides the checkpoint's number

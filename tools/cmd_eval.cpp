@@ -18,7 +18,7 @@ namespace {
 
 struct EvalArgs {
   std::string checkpoint, policy, method, tasks = "all", setting = "multi", out, label, group, split = "test",
-                                          tudp_step;
+                                          tudp_step, ensemble_choice = "medoid";
   int episodes = 25, repeats = 1, iterations = 0, workers = 1, max_steps = 25, candidates = 1;
   double anchor_window = -1;
   eval::VideoOptions video;
@@ -48,6 +48,7 @@ int run_eval(const EvalArgs& a) {
   if (!a.tudp_step.empty()) o.tudp_step = parse_name(policy::kTudpStepNames, a.tudp_step, "--tudp-step");
   if (a.anchor_window >= 0) o.anchor_window = a.anchor_window;
   o.candidates = a.candidates;
+  o.ensemble_choice = parse_name(policy::kEnsembleChoiceNames, a.ensemble_choice, "--ensemble-choice");
   o.follow_expert = a.follow_expert;
   o.workers = a.workers;
   o.max_steps = a.max_steps;
@@ -185,6 +186,10 @@ void add_eval_command(CLI::App& app, Action& action) {
                   "TUDP: start each action from K draws and keep the end point the score branch rates "
                   "highest (1 = one draw, the paper's)")
       ->check(CLI::Range(1, policy::kMaxCandidates));
+  cmd->add_option("--ensemble-choice", a->ensemble_choice,
+                  "an ensemble's action each step: medoid (of the members' positions; default) or score (the "
+                  "member action the members' TUDP score branches rate highest together)")
+      ->check(CLI::IsMember({"medoid", "score"}));
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
   cmd->add_flag("--follow-expert", a->follow_expert,
                 "the scripted expert acts while the policy predicts; records hold the predictions (read them "

@@ -387,6 +387,54 @@ TEST(TrainTest, AnEnsembleOfCheckpointsActsAsItsMedoidMember) {
   EXPECT_EQ(from_eval->method(), "tudp");
   spec.method = Method::kDdpm;
   EXPECT_THROW(eval::make_policy(spec), InputError) << "--method applies to every member";
+
+  // the choice by score: each member's score branch rates every member's action (ratings in
+  // [0, 1], the same for the same inputs) and the highest summed rating acts
+  auto by_score = load_ensemble(tudp, {}, EnsembleChoice::kScore);
+  for (const size_t k : {size_t{0}, size_t{7}}) {
+    const Observation& obs = data[k].observation;
+    const Seed seed{100 + k};
+    std::vector<std::unique_ptr<Policy>> alone;
+    std::vector<sim::Action> actions;
+    for (size_t i = 0; i < tudp.size(); ++i) {
+      alone.push_back(load_policy(tudp[i]));
+      ASSERT_TRUE(alone.back()->rates_actions());
+      actions.push_back(alone.back()->act(obs, seed_hash(seed, "ensemble member", {i})).action);
+    }
+    std::vector<std::vector<double>> ratings;
+    for (const auto& m : alone) {
+      ratings.push_back(m->rate(obs, actions));
+      ASSERT_EQ(ratings.back().size(), actions.size());
+      for (double r : ratings.back()) {
+        EXPECT_GE(r, 0.0);
+        EXPECT_LE(r, 1.0);
+      }
+      EXPECT_EQ(m->rate(obs, actions), ratings.back()) << "the same inputs, the same ratings";
+    }
+    const PolicyOutput out = by_score->act(obs, seed);
+    EXPECT_EQ(out.action.position, actions[static_cast<size_t>(best_rated(ratings))].position)
+        << "sample " << k;
+  }
+  // the baseline has no score branch; one checkpoint is no ensemble to choose in
+  try {
+    load_ensemble({ckpts[3], ckpts[3], ckpts[3]}, {}, EnsembleChoice::kScore);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ensemble member 0 (a ddpm policy) cannot rate actions"),
+              std::string::npos)
+        << e.what();
+  }
+  spec.method.reset();
+  spec.ensemble_choice = EnsembleChoice::kScore;
+  EXPECT_EQ(eval::make_policy(spec)->method(), "tudp");
+  spec.policy = tudp[0].string();
+  try {
+    eval::make_policy(spec);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("the ensemble choice score needs an ensemble"), std::string::npos)
+        << e.what();
+  }
 }
 
 // LoadOptions::candidates: K starts per action, the end point the score branch rates highest kept;

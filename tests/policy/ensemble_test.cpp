@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "sim/error.h"
 
 namespace tudp::policy {
@@ -24,9 +26,16 @@ class Fixed final : public Policy {
     o.iterations = iterations;
     return o;
   }
+  bool rates_actions() const override { return static_cast<bool>(rater); }
+  std::vector<double> rate(const Observation&, const std::vector<sim::Action>& actions) override {
+    std::vector<double> r;
+    for (const sim::Action& a : actions) r.push_back(rater(a.position));
+    return r;
+  }
   std::string name_ = "tudp";
   int iterations = 3;
   Seed last_seed{0};
+  std::function<double(const sim::Vec3&)> rater;  // none: cannot rate
 
  private:
   sim::Vec3 position_;
@@ -94,6 +103,51 @@ TEST(EnsembleTest, MembersThatDoNotMatchAreRefusedByIndex) {
     expect_refused(std::move(few), "at least three members (of two the medoid is always the first), got " +
                                        std::to_string(n));
   }
+}
+
+TEST(EnsembleTest, TheBestRatedIsTheHighestSumOverTheMembers) {
+  // member 0 alone prefers candidate 0; together the members prefer candidate 2
+  EXPECT_EQ(best_rated({{0.9, 0.1, 0.5}, {0.2, 0.3, 0.6}, {0.1, 0.2, 0.7}}), 2);
+  EXPECT_EQ(best_rated({{0.9, 0.1, 0.5}}), 0);
+  EXPECT_EQ(best_rated({{0.5, 0.5}, {0.5, 0.5}}), 0) << "equal sums: the lowest index";
+}
+
+// EnsembleChoice::kScore: two members at the middle drawer (the medoid's pick), one at the bottom,
+// and every member's score rating the bottom drawer higher: the score choice takes the bottom one
+TEST(EnsembleTest, TheScoreChoiceTakesTheActionTheMembersRateHighest) {
+  auto members = [](bool rate) {
+    std::vector<std::unique_ptr<Policy>> m;
+    for (const sim::Vec3& p : {sim::Vec3(0.3, 0, 0.9), sim::Vec3(0.3, 0, 1.0), sim::Vec3(0.3, 0.01, 1.0)}) {
+      auto f = std::make_unique<Fixed>(p);
+      if (rate) f->rater = [](const sim::Vec3& q) { return q.z() < 0.95 ? 0.8 : 0.3; };
+      m.push_back(std::move(f));
+    }
+    return m;
+  };
+  auto by_medoid = make_ensemble(members(true));
+  EXPECT_EQ(by_medoid->act(Observation{}, Seed{1}).action.position, sim::Vec3(0.3, 0, 1.0));
+  EXPECT_FALSE(by_medoid->rates_actions());
+  auto by_score = make_ensemble(members(true), EnsembleChoice::kScore);
+  EXPECT_EQ(by_score->act(Observation{}, Seed{1}).action.position, sim::Vec3(0.3, 0, 0.9));
+  ASSERT_TRUE(by_score->rates_actions());
+  sim::Action low, high;
+  low.position = sim::Vec3(0.3, 0, 0.9);
+  high.position = sim::Vec3(0.3, 0, 1.1);
+  EXPECT_EQ(by_score->rate(Observation{}, {low, high}), (std::vector<double>{0.8, 0.3}))
+      << "the members' mean";
+  // a member that cannot rate is refused by index
+  std::vector<std::unique_ptr<Policy>> m = members(true);
+  m[1] = std::make_unique<Fixed>(sim::Vec3::Zero());
+  try {
+    make_ensemble(std::move(m), EnsembleChoice::kScore);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("ensemble member 1 (a tudp policy) cannot rate actions"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(find_name(kEnsembleChoiceNames, "score"), EnsembleChoice::kScore);
+  EXPECT_EQ(std::string(to_string(EnsembleChoice::kMedoid)), "medoid");
 }
 
 TEST(EnsembleTest, ACheckpointListIsSplitAtItsCommas) {
