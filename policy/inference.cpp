@@ -80,15 +80,14 @@ class TudpPolicy : public TorchPolicy {
     torch::NoGradGuard g;
     const nn::Encoded e = net_->encoder(batch(o));
     const int64_t K = static_cast<int64_t>(actions.size());
-    torch::Tensor y = torch::empty({1, K, nn::kActionDim});
-    for (int64_t k = 0; k < K; ++k) {
-      const std::array<float, 9> v = normalize_pose(actions[static_cast<size_t>(k)].pose(), c_.model);
-      for (int64_t d = 0; d < nn::kActionDim; ++d) y[0][k][d] = v[static_cast<size_t>(d)];
+    std::vector<float> ys;
+    for (const sim::Action& a : actions) {
+      const std::array<float, 9> v = normalize_pose(a.pose(), c_.model);
+      ys.insert(ys.end(), v.begin(), v.end());
     }
-    const torch::Tensor s = torch::sigmoid(net_->score_logits(e, y.to(device_))).reshape({-1}).cpu();
-    std::vector<double> out;
-    for (int64_t k = 0; k < K; ++k) out.push_back(s[k].item<double>());
-    return out;
+    const torch::Tensor y = torch::from_blob(ys.data(), {1, K, nn::kActionDim}).to(device_);
+    const torch::Tensor s = torch::sigmoid(net_->score_logits(e, y)).reshape({-1}).to(torch::kDouble).cpu();
+    return std::vector<double>(s.data_ptr<double>(), s.data_ptr<double>() + K);
   }
 
  private:
