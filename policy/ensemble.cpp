@@ -34,11 +34,9 @@ class EnsemblePolicy final : public Policy {
   PolicyOutput act(const Observation& observation, Seed seed) override {
     const auto start = std::chrono::steady_clock::now();
     std::vector<PolicyOutput> outputs;
-    std::vector<sim::Vec3> positions;
     std::vector<sim::Action> actions;
     for (size_t i = 0; i < members_.size(); ++i) {
       outputs.push_back(members_[i]->act(observation, seed_hash(seed, "ensemble member", {i})));
-      positions.push_back(outputs.back().action.position);
       actions.push_back(outputs.back().action);
     }
     int chosen = 0;
@@ -47,6 +45,8 @@ class EnsemblePolicy final : public Policy {
       for (const auto& m : members_) ratings.push_back(m->rate(observation, actions));
       chosen = best_rated(ratings);
     } else {
+      std::vector<sim::Vec3> positions;
+      for (const sim::Action& a : actions) positions.push_back(a.position);
       chosen = medoid(positions);
     }
     PolicyOutput out = std::move(outputs[static_cast<size_t>(chosen)]);

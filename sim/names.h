@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "sim/error.h"
 
@@ -39,6 +40,14 @@ std::string names_of(const NameTable<E, N>& table) {
   std::string s;
   for (const auto& [value, name] : table) s += (s.empty() ? "" : ", ") + std::string(name);
   return s;
+}
+
+// the names in the table's order, for a command line's choices (CLI::IsMember)
+template <class E, std::size_t N>
+std::vector<std::string> name_list(const NameTable<E, N>& table) {
+  std::vector<std::string> names;
+  for (const auto& [value, name] : table) names.emplace_back(name);
+  return names;
 }
 
 // the value named `name`, or InputError "<what> '<name>': expected one of a, b, c"

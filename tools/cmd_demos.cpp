@@ -9,6 +9,8 @@
 
 #include "eval/machine.h"
 #include "sim/error.h"
+#include "sim/names.h"
+#include "tasks/demo.h"
 #include "tasks/generate.h"
 #include "tasks/registry.h"
 #include "tools/commands.h"
@@ -180,7 +182,7 @@ void add_demo_options(CLI::App* cmd, DemosArgs& a) {
          "--perturb-label", a.perturb_label,
          "with --perturb: a perturbed approach's keyframe is labelled with the pose the robot went to "
          "(executed) or the script's own approach (intended)")
-      ->check(CLI::IsMember({"executed", "intended"}));
+      ->check(CLI::IsMember(name_list(tasks::kPerturbLabelNames)));
   cmd->add_option("--approaches", a.approaches,
                   "with --perturb: episodes per scene, each with its own perturbed approaches "
                   "(episode k shows scene k / N)")

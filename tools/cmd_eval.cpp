@@ -8,6 +8,8 @@
 #include "eval/machine.h"
 #include "eval/policies.h"
 #include "eval/rollout.h"
+#include "policy/ensemble.h"
+#include "policy/methods.h"
 #include "sim/camera.h"
 #include "sim/error.h"
 #include "tasks/registry.h"
@@ -162,7 +164,7 @@ void add_eval_command(CLI::App& app, Action& action) {
   cmd->add_option("--policy", a->policy, "a named policy (" + named + ")")
       ->check(CLI::IsMember(eval::named_policies()));
   cmd->add_option("--method", a->method, "tudp or ddpm: refuse a checkpoint of another method")
-      ->check(CLI::IsMember({"tudp", "ddpm"}));
+      ->check(CLI::IsMember(name_list(policy::kMethodNames)));
   cmd->add_option("--tasks", a->tasks, "a,b or all");
   cmd->add_option("--setting", a->setting, "multi (4 cameras) or single (front)")
       ->check(CLI::IsMember({"multi", "single"}));
@@ -189,7 +191,7 @@ void add_eval_command(CLI::App& app, Action& action) {
   cmd->add_option("--ensemble-choice", a->ensemble_choice,
                   "an ensemble's action each step: medoid (of the members' positions; default) or score (the "
                   "member action the members' TUDP score branches rate highest together)")
-      ->check(CLI::IsMember({"medoid", "score"}));
+      ->check(CLI::IsMember(name_list(policy::kEnsembleChoiceNames)));
   cmd->add_flag("--quiet", a->quiet, "no progress on stderr");
   cmd->add_flag("--follow-expert", a->follow_expert,
                 "the scripted expert acts while the policy predicts; records hold the predictions (read them "

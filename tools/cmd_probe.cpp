@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "eval/observations.h"
+#include "policy/methods.h"
 #include "policy/probe.h"
 #include "policy/train.h"
 #include "sim/angles.h"
@@ -98,7 +99,7 @@ void add_probe_command(CLI::App& app, Action& action) {
   cmd->add_option("--data", a->data, "a dataset (tudp-bench demos --out), e.g. of the val split")->required();
   cmd->add_option("--tasks", a->tasks, "a,b or all (default: every task in the dataset)");
   cmd->add_option("--method", a->method, "refuse a checkpoint of another method")
-      ->check(CLI::IsMember({"tudp", "ddpm"}));
+      ->check(CLI::IsMember(name_list(policy::kMethodNames)));
   cmd->add_option("--iterations", a->iterations, "denoising iterations (default: the checkpoint's)")
       ->check(CLI::Range(1, 100000));
   cmd->add_flag("--no-early-termination", a->no_early, "TUDP: always run N iterations");
@@ -109,11 +110,7 @@ void add_probe_command(CLI::App& app, Action& action) {
   cmd->add_option("--by", a->by,
                   "a row per task (default), per task and keyframe (1 = the episode's first action), or per "
                   "task and variation")
-      ->check(CLI::IsMember([] {
-        std::vector<std::string> names;
-        for (const auto& [group, name] : policy::kProbeGroupNames) names.emplace_back(name);
-        return names;
-      }()));
+      ->check(CLI::IsMember(name_list(policy::kProbeGroupNames)));
   cmd->add_flag("--json", a->as_json, "print one JSON object");
   cmd->add_flag("--samples", a->per_sample, "also print every sample: target, prediction, errors");
   cmd->callback([&action, a] { action = [a] { return run_probe(*a); }; });

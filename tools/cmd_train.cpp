@@ -8,6 +8,7 @@
 #include "eval/machine.h"
 #include "eval/observations.h"
 #include "policy/config.h"
+#include "policy/methods.h"
 #include "policy/train.h"
 #include "sim/error.h"
 #include "tasks/registry.h"
@@ -103,7 +104,8 @@ void add_train_command(CLI::App& app, Action& action) {
   auto* cmd = app.add_subcommand("train", "train TUDP or the time-varying diffusion baseline on a dataset");
   auto a = std::make_shared<TrainArgs>();
   cmd->add_option("--data", a->data, "dataset folder (tudp-bench demos --out)")->required();
-  cmd->add_option("--method", a->method, "tudp or ddpm")->check(CLI::IsMember({"tudp", "ddpm"}));
+  cmd->add_option("--method", a->method, "tudp or ddpm")
+      ->check(CLI::IsMember(name_list(policy::kMethodNames)));
   cmd->add_option("--config", a->config, "a YAML file over the default settings");
   cmd->add_option("--steps", a->steps, "training steps (overrides the config)")
       ->check(CLI::Range(1, 100000000));
