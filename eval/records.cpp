@@ -103,6 +103,8 @@ void to_json(json& j, const EpisodeRecord& r) {
        {"inference_ms", r.inference_ms},
        {"wall_s", r.wall_s}};
   if (!r.failure_detail.empty()) j["failure_detail"] = r.failure_detail;
+  // not known for records read from files written before the field (none of their steps say)
+  if (!r.grasped.empty() || r.steps == 0) j["grasped"] = r.grasped;
 }
 
 void from_json(const json& j, EpisodeRecord& r) {
@@ -157,6 +159,20 @@ void from_json(const json& j, EpisodeRecord& r) {
   r.inference_ms.clear();
   for (const json& t : need_array(j, "inference_ms", r.steps))
     r.inference_ms.push_back(need_number(t, "'inference_ms'"));
+  r.grasped.clear();
+  if (j.contains("grasped")) {
+    for (const json& held : need_array(j, "grasped", r.steps)) {
+      if (!held.is_array())
+        throw InputError("'grasped': expected one array of part names per step, got " + held.dump());
+      std::vector<std::string> names;
+      for (const json& n : held) {
+        if (!n.is_string() || n.get<std::string>().empty())
+          throw InputError("'grasped': expected part names, got " + n.dump());
+        names.push_back(n.get<std::string>());
+      }
+      r.grasped.push_back(std::move(names));
+    }
+  }
   r.wall_s = need_number(need(j, "wall_s"), "'wall_s'");
   if (r.wall_s < 0) throw InputError("'wall_s': expected seconds >= 0, got " + std::to_string(r.wall_s));
   r.failure_detail = j.contains("failure_detail") ? need_string(j, "failure_detail") : "";

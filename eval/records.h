@@ -138,8 +138,11 @@ struct EpisodeRecord {
   std::vector<std::array<double, 9>> actions;  // per step, [x y z qx qy qz qw open ignore_collisions]
   std::vector<int> iterations_used;            // per step
   std::vector<double> inference_ms;            // per step, ms
-  double wall_s = 0;                           // s
-  std::string failure_detail;                  // the motion layer's reason, for a failure ("" if none)
+  // per step, the parts held by the hand when the step ended (attached by a close, sim/world.h), by
+  // name: whether a grasp took hold. Records written before this field read as none known (empty)
+  std::vector<std::vector<std::string>> grasped;
+  double wall_s = 0;           // s
+  std::string failure_detail;  // the motion layer's reason, for a failure ("" if none)
 
   // "success" or the failure's name (what a video's last second and the report's video list say)
   std::string outcome() const;

@@ -107,6 +107,8 @@ EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& 
     r.actions.push_back(next->recorded.value_or(next->action).to_array());
     r.iterations_used.push_back(next->iterations);
     r.inference_ms.push_back(next->inference_ms);
+    std::vector<std::string>& held = r.grasped.emplace_back();
+    for (const sim::Attachment& a : world.attachments()) held.push_back(world.part(a.part).name);
     r.steps = step + 1;
     history.push_back(world.tcp_pose());
     if (env.evaluate().success) return finish(true, Failure::kNone);
@@ -169,7 +171,11 @@ struct WorkerState {
 // filming an episode recorded before) checked against the recorded outcome
 void run_job(const EvalOptions& o, const Job& job, WorkerState& w, bool append) {
   auto& env = w.envs[job.task];
-  if (!env) env = std::make_unique<tasks::TaskEnv>(tasks::find_task(job.task), w.robot);
+  if (!env) {
+    tasks::EnvConfig config;
+    config.motion.grasp = o.grasp;
+    env = std::make_unique<tasks::TaskEnv>(tasks::find_task(job.task), w.robot, config);
+  }
   if (w.renderer) w.renderer->load(env->world());
   std::unique_ptr<EpisodeVideo> video;
   if (job.video) {
@@ -210,6 +216,11 @@ bool same_file(const json& a, const json& b) {
   return ends_with(pa, pb) || ends_with(pb, pa);
 }
 
+// the grasp rule a run's config.json names: both fingers for one written before the key
+std::string grasp_of(const json& config) {
+  return config.value("grasp", std::string(sim::to_string(sim::GraspRule::kBothFingers)));
+}
+
 // A run directory holds one configuration: its records mean what its config.json says. More tasks,
 // episodes or repeats extend a run (the config written back holds the union of the tasks and the
 // larger counts); any other difference (another policy, setting, step limit, seed, ...) is refused
@@ -230,8 +241,12 @@ json merged_config(const fs::path& file, json mine) {
     differ = std::string("follow_expert (") + (theirs.value("follow_expert", false) ? "true" : "false") +
              " there, " + (mine.value("follow_expert", false) ? "true" : "false") + " now)";
   }
+  if (grasp_of(theirs) != grasp_of(mine)) {
+    differ += std::string(differ.empty() ? "" : ", ") + "grasp (" + grasp_of(theirs) + " there, " +
+              grasp_of(mine) + " now)";
+  }
   for (const auto& [key, value] : mine.items()) {
-    if (key == "tasks" || key == "episodes" || key == "repeats" || key == "follow_expert" ||
+    if (key == "tasks" || key == "episodes" || key == "repeats" || key == "follow_expert" || key == "grasp" ||
         !theirs.contains(key))
       continue;
     if (theirs[key] != value && !(key == "policy" && same_file(theirs[key], value))) {
@@ -295,7 +310,8 @@ json run_config(const EvalOptions& o, const std::string& method) {
             {"group", group_field(o.group)},
             {"params", o.params},
             // PROTOCOL.md: an unreachable target or a failed plan ends the episode (PerAct)
-            {"failed_step", "ends the episode"}};
+            {"failed_step", "ends the episode"},
+            {"grasp", sim::to_string(o.grasp)}};
   // only when set, so that the config.json of every other run keeps its bytes
   if (o.follow_expert) j["follow_expert"] = true;
   if (o.tudp_step) j["tudp_step"] = policy::to_string(*o.tudp_step);
@@ -489,6 +505,9 @@ std::optional<EvalSummary> copy_evaluation(const EvalOptions& o, const fs::path&
       throw InputError("evaluation '" + from.string() + "' is another evaluation than " + o.out.string() +
                        " asks for (" + key + ")");
   }
+  if (!theirs.is_object() || grasp_of(theirs) != grasp_of(mine))
+    throw InputError("evaluation '" + from.string() + "' is another evaluation than " + o.out.string() +
+                     " asks for (grasp)");
   if (theirs.value("policy", json()) != mine["policy"] &&
       !same_file(theirs.value("policy", json()), mine["policy"]))
     throw InputError("evaluation '" + from.string() + "' rolled out another policy than " + o.out.string());

@@ -20,6 +20,7 @@
 #include "eval/video.h"
 #include "policy/ensemble.h"
 #include "policy/methods.h"
+#include "sim/executor.h"
 #include "sim/rng.h"
 #include "tasks/dataset.h"
 
@@ -44,6 +45,9 @@ struct EvalOptions {
   // the scripted expert acts while the policy predicts; records hold the predictions (teacher
   // forcing, eval/policies.h's following_the_expert), their success the expert's
   bool follow_expert = false;
+  // which parts a closing gripper holds (sim/executor.h); recorded in config.json, where a run
+  // written before the key held them by both fingers
+  sim::GraspRule grasp = sim::GraspRule::kOnePad;
   int workers = 1;
   Seed base_seed{0};  // the dataset's base seed: test episodes are its test split
   // the split the episodes are drawn from: test for every table; val to choose settings on episodes

@@ -237,6 +237,10 @@ bool actuate_gripper(const Motion& m, Stepper& stepper) {
       if (world.part(p).graspable && std::find(right.begin(), right.end(), p) != right.end())
         world.attach_to_hand(p);
     }
+    if (m.config.grasp == GraspRule::kOnePad) {
+      for (PartId p : world.parts_on_finger_pads(m.config.touch_tolerance_m))
+        if (world.part(p).graspable) world.attach_to_hand(p);
+    }
   } else if (!was_open && m.action.open()) {
     world.detach_all();
     world.command_gripper(0.08);

@@ -2,7 +2,8 @@
 // IK, plan (collision-aware unless the action ignores collisions; a failed collision-aware plan is
 // retried once without), time-parametrise, track the path with the joint servos at the simulation
 // rate until the arm settles or a timeout, then actuate the gripper if its state changes (close
-// attaches graspable parts touching both fingers; open releases them and lets them fall).
+// attaches graspable parts touching both fingers or, by default, either pad: GraspRule; open
+// releases them and lets them fall).
 //
 // The result says whether the TCP reached the target (position and rotation error) and, on failure,
 // why, from a closed list. A physics fault restores the world to its state before the action, so
@@ -15,6 +16,7 @@
 
 #include "sim/action.h"
 #include "sim/ik.h"
+#include "sim/names.h"
 #include "sim/planner.h"
 #include "sim/world.h"
 
@@ -22,6 +24,26 @@ namespace tudp::sim {
 
 enum class MotionFailure { kNone, kInvalidAction, kUnreachable, kNoPath, kTimeout, kPhysicsFault };
 const char* to_string(MotionFailure f);
+
+// Which parts a closing gripper takes hold of (attaches to the hand).
+//  kBothFingers: graspable parts touching both fingers (PROTOCOL.md's words). Our fingers are
+//    coupled and the arm is stiff, so a part that cannot move (a drawer's handle) held off the middle
+//    of the gap by e stops one finger and leaves the other 2e short of it: a learned grasp must centre
+//    a fixed handle within about 1 mm to take hold.
+//  kOnePad (default): those, and graspable parts on either pad's inner face (World::
+//    parts_on_finger_pads): what RLBench holds, whose fingers close one by one until each stops
+//    (PyRep's Gripper.actuate), so both meet an off-centre handle, and whose grasp attaches what a
+//    sensor between the fingers detects (Gripper.grasp). The part is held where it is, not centred
+enum class GraspRule { kBothFingers, kOnePad };
+inline constexpr NameTable<GraspRule, 2> kGraspRuleNames = {
+    {{GraspRule::kBothFingers, "both_fingers"}, {GraspRule::kOnePad, "one_pad"}}};
+inline const char* to_string(GraspRule g) {
+  return name_in(kGraspRuleNames, g);
+}
+// InputError "grasp rule 'x': expected one of both_fingers, one_pad"
+inline GraspRule parse_grasp_rule(const std::string& name) {
+  return parse_name(kGraspRuleNames, name, "grasp rule");
+}
 
 struct MotionConfig {
   Workspace workspace;
@@ -38,7 +60,8 @@ struct MotionConfig {
   double gripper_timeout_s = 1.0;
   double release_time_s = 0.2;      // physics after opening, so released parts drop
   double touch_tolerance_m = 2e-3;  // contact distance counted as touching (grasp, exclusions)
-  int control_period_steps = 12;    // hooks run every this many physics steps (20 Hz at 240 Hz)
+  GraspRule grasp = GraspRule::kOnePad;
+  int control_period_steps = 12;  // hooks run every this many physics steps (20 Hz at 240 Hz)
   // "reached": the TCP within these of the target after settling
   double reach_position_m = 5e-3;
   double reach_rotation_rad = 0.05236;  // 3 degrees

@@ -249,6 +249,10 @@ class World {
   std::vector<PartId> parts_touching_robot(double tolerance_m = 1e-3) const;
   // non-robot parts in contact with finger 0 (left) or 1 (right).
   std::vector<PartId> parts_touching_finger(int finger, double tolerance_m = 1e-3) const;
+  // non-robot parts with a contact point (distance <= tolerance) on a finger pad's inner face, the
+  // face that closes on what the hand holds: at the finger frame's y = 0 (PANDA.md: the gap between
+  // the pads is the opening), the contact normal within 45 degrees of the closing axis
+  std::vector<PartId> parts_on_finger_pads(double tolerance_m = 1e-3) const;
   // fixes a dynamic body or an articulation link to the hand where it is now (a rigid constraint).
   void attach_to_hand(PartId part);
   void detach(PartId part);

@@ -85,8 +85,9 @@ struct World::Impl {
     LinkIndex tcp_link;
     LinkIndex hand_link;
     MultiBodyData data;
-    std::vector<int> arm_links;  // multibody link per arm joint
-    int finger_links[2] = {-1, -1};
+    std::vector<int> arm_links;       // multibody link per arm joint
+    int finger_links[2] = {-1, -1};   // multibody links
+    LinkIndex finger_model_links[2];  // the fingers' links of the model (their frames)
     std::vector<btMultiBodyJointMotor*> arm_motors;
     btMultiBodyJointMotor* finger_motors[2] = {nullptr, nullptr};
     std::vector<RobotLinkRef> links;  // per model link

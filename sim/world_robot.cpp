@@ -167,6 +167,7 @@ void add_gripper(World::Impl::Robot& robot, const std::vector<int>& group_of, co
     const Joint& j = model.joint(fingers[static_cast<size_t>(f)]);
     const int mb_link = group_of[static_cast<size_t>(j.child.value)] - 1;
     robot.finger_links[f] = mb_link;
+    robot.finger_model_links[f] = j.child;
     // soft pad contacts: a rigid squeeze between light links makes the solver creep or eject
     robot.data.colliders[static_cast<size_t>(mb_link + 1)]->setContactStiffnessAndDamping(
         btScalar(config.finger_contact_stiffness), btScalar(config.finger_contact_damping));

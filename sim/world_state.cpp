@@ -97,6 +97,37 @@ std::vector<PartId> World::parts_touching_finger(int finger, double tolerance_m)
                          tolerance_m);
 }
 
+std::vector<PartId> World::parts_on_finger_pads(double tolerance_m) const {
+  TUDP_DEMAND(has_robot(), "the world has no robot");
+  const auto& I = *impl_;
+  const auto& r = *I.robot;
+  std::vector<PartId> out;
+  for (int f = 0; f < 2; ++f) {
+    const btCollisionObject* finger = r.data.colliders[static_cast<size_t>(r.finger_links[f] + 1)].get();
+    const Pose X_FW = robot_link_pose(r.finger_model_links[f]).inverse();
+    for (int m = 0; m < I.dispatcher->getNumManifolds(); ++m) {
+      const btPersistentManifold* manifold = I.dispatcher->getManifoldByIndexInternal(m);
+      const bool finger_is_a = manifold->getBody0() == finger;
+      if (!finger_is_a && manifold->getBody1() != finger) continue;
+      const auto part = I.collider_part.find(finger_is_a ? manifold->getBody1() : manifold->getBody0());
+      if (part == I.collider_part.end()) continue;
+      for (int c = 0; c < manifold->getNumContacts(); ++c) {
+        const btManifoldPoint& pt = manifold->getContactPoint(c);
+        if (pt.getDistance() > tolerance_m) continue;
+        const Vec3 p_F = X_FW * from_bt(finger_is_a ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+        const Vec3 n_F = X_FW.linear() * from_bt(pt.m_normalWorldOnB);
+        if (std::abs(p_F.y()) <= tolerance_m && std::abs(n_F.y()) >= std::sqrt(0.5)) {
+          out.push_back(part->second);
+          break;
+        }
+      }
+    }
+  }
+  std::sort(out.begin(), out.end(), [](PartId x, PartId y) { return x.value < y.value; });
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
 World::Impl::Grasp World::Impl::make_grasp(const Attachment& a) {
   TUDP_DEMAND(robot != nullptr, "grasping needs a robot");
   const Part& part = parts.at(static_cast<size_t>(a.part.value));

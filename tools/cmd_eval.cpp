@@ -20,7 +20,7 @@ namespace {
 
 struct EvalArgs {
   std::string checkpoint, policy, method, tasks = "all", setting = "multi", out, label, group, split = "test",
-                                          tudp_step, ensemble_choice = "medoid";
+                                          tudp_step, ensemble_choice = "medoid", grasp = "one_pad";
   int episodes = 25, repeats = 1, iterations = 0, workers = 1, max_steps = 25, candidates = 1;
   double anchor_window = -1;
   eval::VideoOptions video;
@@ -52,6 +52,7 @@ int run_eval(const EvalArgs& a) {
   o.candidates = a.candidates;
   o.ensemble_choice = parse_name(policy::kEnsembleChoiceNames, a.ensemble_choice, "--ensemble-choice");
   o.follow_expert = a.follow_expert;
+  o.grasp = parse_name(sim::kGraspRuleNames, a.grasp, "--grasp");
   o.workers = a.workers;
   o.max_steps = a.max_steps;
   o.base_seed = Seed{a.seed};
@@ -196,6 +197,11 @@ void add_eval_command(CLI::App& app, Action& action) {
   cmd->add_flag("--follow-expert", a->follow_expert,
                 "the scripted expert acts while the policy predicts; records hold the predictions (read them "
                 "with versus-expert)");
+  cmd->add_option("--grasp", a->grasp,
+                  "which parts a closing gripper holds: one_pad (default: those touching both fingers or "
+                  "either pad's inner face, as RLBench's fingers close one by one) or both_fingers (only "
+                  "those touching both, the rule of runs before it)")
+      ->check(CLI::IsMember(name_list(sim::kGraspRuleNames)));
   cmd->add_option("--max-steps", a->max_steps, "keyframe steps per episode")->check(CLI::Range(1, 1000));
   cmd->add_option("--workers", a->workers, "worker processes")->check(CLI::Range(1, 256));
   cmd->add_option("--seed", a->seed, "the dataset's base seed (test episodes are its test split)");

@@ -33,6 +33,7 @@ EpisodeRecord sample() {
   r.actions[1] = {0.1, -0.2, 0.9, 0.0, 0.7071, 0.0, 0.7071, 0.0, 1.0};
   r.iterations_used = {5, 3, 2};
   r.inference_ms = {410.5, 399.0, 388.25};
+  r.grasped = {{}, {"chest/top_drawer"}, {"chest/top_drawer", "block"}};
   return r;
 }
 
@@ -43,6 +44,7 @@ void expect_same(const EpisodeRecord& a, const EpisodeRecord& b) {
   EXPECT_EQ(a.actions, b.actions);
   EXPECT_EQ(a.iterations_used, b.iterations_used);
   EXPECT_EQ(a.inference_ms, b.inference_ms);
+  EXPECT_EQ(a.grasped, b.grasped);
 }
 
 TEST(RecordsTest, JsonRoundTripKeepsEveryField) {
@@ -53,6 +55,31 @@ TEST(RecordsTest, JsonRoundTripKeepsEveryField) {
   EXPECT_EQ(j["actions"].size(), 3u);
   EXPECT_EQ(j["actions"][1].size(), 9u);
   expect_same(json::parse(j.dump()).get<EpisodeRecord>(), r);
+}
+
+// what the hand held after each step: absent in records written before the field, which read as
+// not known and are written back without it; present, one list of part names per step
+TEST(RecordsTest, WhatTheHandHeldIsOneListOfPartNamesPerStepAndOptional) {
+  json j = sample();
+  EXPECT_EQ(j["grasped"], json::parse(R"([[], ["chest/top_drawer"], ["chest/top_drawer", "block"]])"));
+  j.erase("grasped");
+  const EpisodeRecord old = j.get<EpisodeRecord>();
+  EXPECT_TRUE(old.grasped.empty());
+  EXPECT_FALSE(json(old).contains("grasped"));
+  auto refused = [&](const json& grasped, const std::string& why) {
+    json bad = sample();
+    bad["grasped"] = grasped;
+    try {
+      bad.get<EpisodeRecord>();
+      ADD_FAILURE() << "accepted " << grasped.dump();
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << e.what();
+    }
+  };
+  refused(json::parse(R"([[], []])"), "'grasped': expected one entry per step (3), got 2");
+  refused(json::parse(R"([[], "block", []])"), "'grasped': expected one array of part names per step");
+  refused(json::parse(R"([[], [7], []])"), "'grasped': expected part names, got 7");
+  refused(json::parse(R"([[], [""], []])"), "'grasped': expected part names");
 }
 
 TEST(RecordsTest, AppendWritesOneLinePerRecordAndReadsThemBack) {

@@ -63,6 +63,17 @@ TEST(RolloutTest, OracleSucceedsOnEveryTaskAndRandomAlmostNever) {
   for (const auto& rec : read_records(o / "episodes.jsonl").records) {
     oracle[rec.task].first += rec.success;
     ++oracle[rec.task].second;
+    EXPECT_EQ(rec.grasped.size(), static_cast<size_t>(rec.steps)) << rec.task;
+    // open_drawer's expert: the approach holds nothing, the grasp and the pull hold the drawer it names
+    if (rec.task == "open_drawer" && rec.success) {
+      const std::string drawer = std::string("chest/") +
+                                 (rec.variation == 0   ? "bottom"
+                                  : rec.variation == 1 ? "middle"
+                                                       : "top") +
+                                 "_drawer";
+      EXPECT_EQ(rec.grasped, (std::vector<std::vector<std::string>>{{}, {drawer}, {drawer}}))
+          << "episode " << rec.episode;
+    }
   }
   int random_successes = 0, random_episodes = 0;
   for (const auto& rec : read_records(r / "episodes.jsonl").records) {
@@ -236,6 +247,43 @@ TEST(RolloutTest, FollowingTheExpertRecordsThePredictionsAndTheExpertsOutcome) {
   }
   fs::remove_all(plain);
   fs::remove_all(forced);
+}
+
+// the grasp rule is the run's: config.json names it, a run of the other rule never goes into it, and
+// a run written before the key (held by both fingers) takes only both-finger episodes
+TEST(RolloutTest, TheGraspRuleIsPartOfTheRunAndOneWrittenBeforeItHeldByBothFingers) {
+  const fs::path run = scratch("grasp_rule");
+  EvalOptions o = options("oracle", run, 1, 1);
+  o.tasks = {"open_drawer"};
+  run_evaluation(o);
+  auto config = [&] {
+    std::ifstream in(run / "config.json");
+    return nlohmann::json::parse(in);
+  };
+  EXPECT_EQ(config()["grasp"], "one_pad");
+  auto refused = [&](const EvalOptions& e, const std::string& why) {
+    try {
+      run_evaluation(e);
+      ADD_FAILURE() << "accepted into " << run;
+    } catch (const InputError& err) {
+      EXPECT_NE(std::string(err.what()).find(why), std::string::npos) << err.what();
+    }
+  };
+  EvalOptions strict = o;
+  strict.grasp = sim::GraspRule::kBothFingers;
+  strict.episodes = 2;
+  refused(strict, "grasp (one_pad there, both_fingers now)");
+  nlohmann::json before = config();
+  before.erase("grasp");
+  std::ofstream(run / "config.json") << before.dump(2) << "\n";
+  EvalOptions more = o;
+  more.episodes = 2;
+  refused(more, "grasp (both_fingers there, one_pad now)");
+  const EvalSummary added = run_evaluation(strict);
+  EXPECT_EQ(added.recorded_before, 1);
+  EXPECT_EQ(added.episodes, 2) << "the second episode added, held by both fingers";
+  EXPECT_EQ(config()["grasp"], "both_fingers");
+  fs::remove_all(run);
 }
 
 }  // namespace

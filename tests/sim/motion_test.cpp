@@ -5,6 +5,7 @@
 
 #include "sim/bench_motion.h"
 #include "sim/collision.h"
+#include "sim/error.h"
 #include "sim/executor.h"
 #include "sim/planner.h"
 #include "sim/recording.h"
@@ -239,6 +240,81 @@ TEST(MotionTest, PickAndPlaceLandsWithin1cm) {
   EXPECT_LT((landed.head<2>() - target.head<2>()).norm(), 0.01) << landed.transpose();
   EXPECT_NEAR(landed.z(), p.z(), 3e-3);
   EXPECT_TRUE(world->attachments().empty());
+}
+
+// a bar along x on a rail along x (a drawer's handle): the closing fingers, across it, cannot move it
+ArticulationSpec handle_on_a_rail(const Vec3& p) {
+  ArticulationSpec a;
+  a.name = "rail";
+  a.X_W = make_pose(Vec3(p.x(), p.y(), 0.752));
+  a.base_shapes = {{Box{Vec3(0.01, 0.01, 0.01)}, make_pose(Vec3(0.15, 0, 0.01)), Rgba{0.5F, 0.5F, 0.5F, 1}}};
+  ArticulationLinkSpec bar;
+  bar.name = "handle";
+  bar.joint = JointType::kPrismatic;
+  bar.X_PJ = make_pose(Vec3(0, 0, p.z() - 0.752));
+  bar.axis = Vec3::UnitX();
+  bar.lower = 0.0;
+  bar.upper = 0.15;
+  bar.damping = 2.0;
+  bar.friction = 0.5;
+  bar.mass_kg = 0.3;
+  bar.graspable = true;
+  bar.shapes = {{Cylinder{0.006, 0.10},
+                 make_pose(Vec3::Zero(), Quat(Eigen::AngleAxisd(kPi / 2, Vec3::UnitY()))),
+                 Rgba{0.7F, 0.7F, 0.7F, 1}}};
+  a.links.push_back(bar);
+  return a;
+}
+
+struct HandleGrasp {
+  std::vector<std::string> held;  // after the close
+  double pulled_m = 0;            // the rail's travel after pulling the hand 8 cm along it
+};
+
+// the hand comes down over the bar with its TCP `offset` from the bar's axis, closes, and pulls
+HandleGrasp grasp_the_handle(const Vec3& offset, GraspRule rule) {
+  auto world = make_world();
+  const Vec3 p(0.40, 0.0, 0.90);
+  const ArticulationId rail = world->add_articulation(handle_on_a_rail(p));
+  world->reset();
+  world->step(24);
+  MotionConfig c;
+  c.grasp = rule;
+  const Vec3 at = p + offset;
+  HandleGrasp out;
+  for (const Action& a : {move_to(at + Vec3(0, 0, 0.08), true), move_to(at, false, true),
+                          move_to(at + Vec3(0.08, 0, 0), false, true)}) {
+    const ActionResult r = execute_action(*world, a, c);
+    EXPECT_TRUE(r.ok()) << to_string(r.failure) << " " << r.detail;
+    if (out.held.empty())
+      for (PartId g : r.grasped) out.held.push_back(world->part(g).name);
+    if (a.open()) {
+      EXPECT_TRUE(r.grasped.empty());
+    }
+  }
+  out.pulled_m = world->joint_position(rail, 0);
+  return out;
+}
+
+// The fingers are coupled and the arm is stiff: a fixed bar 4 mm off the middle of the gap stops one
+// finger and leaves the other 8 mm short. Both-fingers holds it only centred; one-pad holds it there
+// too, as RLBench's fingers (closing one by one) would; neither holds what the fingers close on air
+TEST(MotionTest, AClosingGripperHoldsAFixedHandleOffTheMiddleOfTheGapByOnePad) {
+  const std::vector<std::string> handle = {"rail/handle"};
+  for (GraspRule rule : {GraspRule::kBothFingers, GraspRule::kOnePad}) {
+    SCOPED_TRACE(to_string(rule));
+    const HandleGrasp centred = grasp_the_handle(Vec3::Zero(), rule);
+    EXPECT_EQ(centred.held, handle);
+    EXPECT_GT(centred.pulled_m, 0.06);
+    EXPECT_TRUE(grasp_the_handle(Vec3(0, 0, 0.03), rule).held.empty()) << "closed 3 cm above the bar";
+  }
+  // (the one finger pressed on it may still drag it by friction: not a hold)
+  EXPECT_TRUE(grasp_the_handle(Vec3(0, 0.004, 0), GraspRule::kBothFingers).held.empty());
+  const HandleGrasp held = grasp_the_handle(Vec3(0, 0.004, 0), GraspRule::kOnePad);
+  EXPECT_EQ(held.held, handle);
+  EXPECT_GT(held.pulled_m, 0.06);
+  EXPECT_EQ(parse_grasp_rule("one_pad"), GraspRule::kOnePad);
+  EXPECT_THROW(parse_grasp_rule("magnet"), InputError);
 }
 
 // IK that stops short of its own tolerances still reaches a target when its best configuration is
