@@ -12,10 +12,10 @@ namespace tudp::eval {
 
 namespace {
 
-// the scripted expert on the episode's own scene: the task's waypoints, one per step; or, planned,
-// the same poses moved to as a policy's actions are, with no Cartesian line (MoveOptions::linear,
-// the scripts' pulls and pushes): what a keyframe policy that predicts the expert's poses exactly
-// achieves under the protocol's execution
+// the scripted expert on the episode's own scene: the task's waypoints, one per step, each moved as
+// the script says (its Cartesian lines: MoveOptions::linear, the pulls and pushes); or, planned, the
+// same poses moved to as a policy's actions are (eval's path rule): what a keyframe policy that
+// predicts the expert's poses exactly achieves under the protocol's execution
 class OraclePolicy final : public EvalPolicy {
  public:
   explicit OraclePolicy(bool planned = false) : planned_(planned) {}
@@ -30,6 +30,7 @@ class OraclePolicy final : public EvalPolicy {
     a.action = sim::Action::from_pose(w.refine ? w.refine(s.env.world()) : w.X_WT, w.gripper_open,
                                       w.ignore_collisions);
     a.move.linear = w.linear && !planned_;
+    a.scripted_move = !planned_;
     return a;
   }
   bool settles() const override { return true; }
@@ -103,8 +104,8 @@ Registry& registry() {
                             [](const PolicySpec&) { return std::make_unique<OraclePolicy>(); }});
     reg->entries.push_back(
         {{"oracle_planned", "Oracle (planned)",
-          "the scripted expert's poses moved to as a policy's actions are (planned paths, no "
-          "Cartesian line for pulls and pushes)",
+          "the scripted expert's poses moved to as a policy's actions are (eval's --path rule, not "
+          "the script's own moves)",
           true, false},
          [](const PolicySpec&) { return std::make_unique<OraclePolicy>(true); }});
     reg->entries.push_back(

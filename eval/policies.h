@@ -44,6 +44,9 @@ struct PolicyStep {
 struct PolicyAction {
   sim::Action action;
   sim::MoveOptions move;
+  // the move is the script's own (the scripted expert's Cartesian lines), which eval's path rule
+  // leaves as it is (EvalOptions::path)
+  bool scripted_move = false;
   // what the record keeps instead of `action`, when set: the learned policy's own prediction while the
   // expert's action is executed (follow_expert)
   int iterations = 0;  // denoising iterations (0 for a policy that does not denoise)

@@ -102,8 +102,10 @@ EpisodeRecord run_episode(const EvalOptions& o, const Job& job, tasks::TaskEnv& 
                     step});
     if (!next) break;
     caption(step + 1);
-    const sim::ActionResult res = env.step(next->action, video ? video->hooks() : sim::ExecutionHooks{},
-                                           next->move, /*stop_on_success=*/true);
+    sim::MoveOptions move = next->move;
+    if (o.path == PathRule::kLineFirst && !next->scripted_move) move.linear = true;
+    const sim::ActionResult res = env.step(next->action, video ? video->hooks() : sim::ExecutionHooks{}, move,
+                                           /*stop_on_success=*/true);
     r.actions.push_back(next->recorded.value_or(next->action).to_array());
     r.iterations_used.push_back(next->iterations);
     r.inference_ms.push_back(next->inference_ms);
@@ -216,9 +218,13 @@ bool same_file(const json& a, const json& b) {
   return ends_with(pa, pb) || ends_with(pb, pa);
 }
 
-// the grasp rule a run's config.json names: both fingers for one written before the key
+// the grasp and path rules a run's config.json names: both fingers and joint paths for one written
+// before the keys
 std::string grasp_of(const json& config) {
   return config.value("grasp", std::string(sim::to_string(sim::GraspRule::kBothFingers)));
+}
+std::string path_of(const json& config) {
+  return config.value("path", std::string(to_string(PathRule::kJoint)));
 }
 
 // A run directory holds one configuration: its records mean what its config.json says. More tasks,
@@ -241,13 +247,15 @@ json merged_config(const fs::path& file, json mine) {
     differ = std::string("follow_expert (") + (theirs.value("follow_expert", false) ? "true" : "false") +
              " there, " + (mine.value("follow_expert", false) ? "true" : "false") + " now)";
   }
-  if (grasp_of(theirs) != grasp_of(mine)) {
-    differ += std::string(differ.empty() ? "" : ", ") + "grasp (" + grasp_of(theirs) + " there, " +
-              grasp_of(mine) + " now)";
+  for (const auto& [key, rule] : {std::pair{"grasp", &grasp_of}, std::pair{"path", &path_of}}) {
+    if (rule(theirs) != rule(mine)) {
+      differ += std::string(differ.empty() ? "" : ", ") + key + " (" + rule(theirs) + " there, " +
+                rule(mine) + " now)";
+    }
   }
   for (const auto& [key, value] : mine.items()) {
     if (key == "tasks" || key == "episodes" || key == "repeats" || key == "follow_expert" || key == "grasp" ||
-        !theirs.contains(key))
+        key == "path" || !theirs.contains(key))
       continue;
     if (theirs[key] != value && !(key == "policy" && same_file(theirs[key], value))) {
       differ += (differ.empty() ? "" : ", ") + key + " (" + theirs[key].dump() + " there, " + value.dump() +
@@ -311,7 +319,8 @@ json run_config(const EvalOptions& o, const std::string& method) {
             {"params", o.params},
             // PROTOCOL.md: an unreachable target or a failed plan ends the episode (PerAct)
             {"failed_step", "ends the episode"},
-            {"grasp", sim::to_string(o.grasp)}};
+            {"grasp", sim::to_string(o.grasp)},
+            {"path", to_string(o.path)}};
   // only when set, so that the config.json of every other run keeps its bytes
   if (o.follow_expert) j["follow_expert"] = true;
   if (o.tudp_step) j["tudp_step"] = policy::to_string(*o.tudp_step);
@@ -505,9 +514,11 @@ std::optional<EvalSummary> copy_evaluation(const EvalOptions& o, const fs::path&
       throw InputError("evaluation '" + from.string() + "' is another evaluation than " + o.out.string() +
                        " asks for (" + key + ")");
   }
-  if (!theirs.is_object() || grasp_of(theirs) != grasp_of(mine))
-    throw InputError("evaluation '" + from.string() + "' is another evaluation than " + o.out.string() +
-                     " asks for (grasp)");
+  for (const auto& [key, rule] : {std::pair{"grasp", &grasp_of}, std::pair{"path", &path_of}}) {
+    if (!theirs.is_object() || rule(theirs) != rule(mine))
+      throw InputError("evaluation '" + from.string() + "' is another evaluation than " + o.out.string() +
+                       " asks for (" + key + ")");
+  }
   if (theirs.value("policy", json()) != mine["policy"] &&
       !same_file(theirs.value("policy", json()), mine["policy"]))
     throw InputError("evaluation '" + from.string() + "' rolled out another policy than " + o.out.string());

@@ -26,6 +26,18 @@
 
 namespace tudp::eval {
 
+// How a policy's action is moved to (the scripted expert's own moves are left as its script says).
+//  kJoint: PROTOCOL.md's, the straight joint-space segment when it is free, else RRT-Connect.
+//  kLineFirst (default): RLBench's (PyRep's Arm.get_path, which EndEffectorPoseViaPlanning calls):
+//    the straight Cartesian line when IK follows it in 1 cm steps and it is free of collisions (or
+//    the action ignores them), else as kJoint (sim::MoveOptions::linear)
+enum class PathRule { kJoint, kLineFirst };
+inline constexpr NameTable<PathRule, 2> kPathRuleNames = {
+    {{PathRule::kJoint, "joint"}, {PathRule::kLineFirst, "line_first"}}};
+inline const char* to_string(PathRule p) {
+  return name_in(kPathRuleNames, p);
+}
+
 struct EvalOptions {
   std::string policy;  // a checkpoint file or a registered name ("oracle", "random", ...)
   std::vector<std::string> tasks;
@@ -48,6 +60,9 @@ struct EvalOptions {
   // which parts a closing gripper holds (sim/executor.h); recorded in config.json, where a run
   // written before the key held them by both fingers
   sim::GraspRule grasp = sim::GraspRule::kOnePad;
+  // how a policy's actions are moved to; recorded in config.json, where a run written before the key
+  // moved them in joint space
+  PathRule path = PathRule::kLineFirst;
   int workers = 1;
   Seed base_seed{0};  // the dataset's base seed: test episodes are its test split
   // the split the episodes are drawn from: test for every table; val to choose settings on episodes

@@ -20,7 +20,8 @@ namespace {
 
 struct EvalArgs {
   std::string checkpoint, policy, method, tasks = "all", setting = "multi", out, label, group, split = "test",
-                                          tudp_step, ensemble_choice = "medoid", grasp = "one_pad";
+                                          tudp_step, ensemble_choice = "medoid", grasp = "one_pad",
+                                          path = "line_first";
   int episodes = 25, repeats = 1, iterations = 0, workers = 1, max_steps = 25, candidates = 1;
   double anchor_window = -1;
   eval::VideoOptions video;
@@ -53,6 +54,7 @@ int run_eval(const EvalArgs& a) {
   o.ensemble_choice = parse_name(policy::kEnsembleChoiceNames, a.ensemble_choice, "--ensemble-choice");
   o.follow_expert = a.follow_expert;
   o.grasp = parse_name(sim::kGraspRuleNames, a.grasp, "--grasp");
+  o.path = parse_name(eval::kPathRuleNames, a.path, "--path");
   o.workers = a.workers;
   o.max_steps = a.max_steps;
   o.base_seed = Seed{a.seed};
@@ -202,6 +204,11 @@ void add_eval_command(CLI::App& app, Action& action) {
                   "either pad's inner face, as RLBench's fingers close one by one) or both_fingers (only "
                   "those touching both, the rule of runs before it)")
       ->check(CLI::IsMember(name_list(sim::kGraspRuleNames)));
+  cmd->add_option("--path", a->path,
+                  "how a policy's actions are moved to: line_first (default: the straight Cartesian line "
+                  "when IK follows it and it is free, else as joint; RLBench's planner) or joint (the "
+                  "straight joint-space segment when free, else RRT-Connect; the rule of runs before it)")
+      ->check(CLI::IsMember(name_list(eval::kPathRuleNames)));
   cmd->add_option("--max-steps", a->max_steps, "keyframe steps per episode")->check(CLI::Range(1, 1000));
   cmd->add_option("--workers", a->workers, "worker processes")->check(CLI::Range(1, 256));
   cmd->add_option("--seed", a->seed, "the dataset's base seed (test episodes are its test split)");

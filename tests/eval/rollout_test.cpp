@@ -261,6 +261,7 @@ TEST(RolloutTest, TheGraspRuleIsPartOfTheRunAndOneWrittenBeforeItHeldByBothFinge
     return nlohmann::json::parse(in);
   };
   EXPECT_EQ(config()["grasp"], "one_pad");
+  EXPECT_EQ(config()["path"], "line_first");
   auto refused = [&](const EvalOptions& e, const std::string& why) {
     try {
       run_evaluation(e);
@@ -283,7 +284,42 @@ TEST(RolloutTest, TheGraspRuleIsPartOfTheRunAndOneWrittenBeforeItHeldByBothFinge
   EXPECT_EQ(added.recorded_before, 1);
   EXPECT_EQ(added.episodes, 2) << "the second episode added, held by both fingers";
   EXPECT_EQ(config()["grasp"], "both_fingers");
+  // the path rule the same way: a run before the key moved the actions in joint space
+  EvalOptions joint = strict;
+  joint.path = PathRule::kJoint;
+  joint.episodes = 3;
+  refused(joint, "path (line_first there, joint now)");
+  before = config();
+  before.erase("path");
+  std::ofstream(run / "config.json") << before.dump(2) << "\n";
+  EvalOptions line = strict;
+  line.episodes = 3;
+  refused(line, "path (joint there, line_first now)");
+  EXPECT_EQ(run_evaluation(joint).recorded_before, 2);
+  EXPECT_EQ(config()["path"], "joint");
   fs::remove_all(run);
+}
+
+// The expert's poses sent as a policy's actions (oracle_planned): sweep_to_dustpan_of_size's sweep
+// needs the script's straight line, which the line-first path gives a policy's action and the joint
+// path does not; the scripted expert's own moves are the same under either rule
+TEST(RolloutTest, TheLineFirstPathMovesAPolicysSweepAlongTheLine) {
+  std::map<std::pair<std::string, PathRule>, int> successes;
+  for (const std::string policy : {"oracle", "oracle_planned"}) {
+    for (PathRule path : {PathRule::kJoint, PathRule::kLineFirst}) {
+      const fs::path run = scratch(policy + "_" + to_string(path));
+      EvalOptions o = options(policy, run, 6, 2);
+      o.tasks = {"sweep_to_dustpan_of_size"};
+      o.path = path;
+      successes[{policy, path}] = run_evaluation(o).successes;
+      fs::remove_all(run);
+    }
+  }
+  auto got = [&](const std::string& policy, PathRule path) { return successes.at({policy, path}); };
+  EXPECT_EQ(got("oracle", PathRule::kJoint), 6);
+  EXPECT_EQ(got("oracle", PathRule::kLineFirst), 6);
+  EXPECT_EQ(got("oracle_planned", PathRule::kLineFirst), 6);
+  EXPECT_LE(got("oracle_planned", PathRule::kJoint), 4);
 }
 
 }  // namespace
