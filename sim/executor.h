@@ -58,10 +58,10 @@ struct MotionConfig {
   double settle_speed = 0.02;  // rad/s
   double settle_timeout_s = 1.0;
   double gripper_timeout_s = 1.0;
-  double release_time_s = 0.2;      // physics after opening, so released parts drop
-  double touch_tolerance_m = 2e-3;  // contact distance counted as touching (grasp, exclusions)
-  GraspRule grasp = GraspRule::kOnePad;
-  int control_period_steps = 12;  // hooks run every this many physics steps (20 Hz at 240 Hz)
+  double release_time_s = 0.2;           // physics after opening, so released parts drop
+  double touch_tolerance_m = 2e-3;       // contact distance counted as touching (grasp, exclusions)
+  GraspRule grasp = GraspRule::kOnePad;  // what a close holds (above)
+  int control_period_steps = 12;         // hooks run every this many physics steps (20 Hz at 240 Hz)
   // "reached": the TCP within these of the target after settling
   double reach_position_m = 5e-3;
   double reach_rotation_rad = 0.05236;  // 3 degrees
