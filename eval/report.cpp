@@ -76,6 +76,11 @@ void add_record(RowBuilder& b, const EpisodeRecord& r) {
     ++f.reasons[to_string(r.failure)];
     for (const auto& c : r.conditions)
       if (!c.met) ++f.unmet[c.name];
+    if (!r.grasped.empty() || r.steps == 0) {
+      ++f.held_known;
+      if (std::any_of(r.grasped.begin(), r.grasped.end(), [](const auto& parts) { return !parts.empty(); }))
+        ++f.held;
+    }
   }
   row.steps += static_cast<int>(r.inference_ms.size());
   for (double ms : r.inference_ms) b.inference_ms_sum += ms;

@@ -59,6 +59,10 @@ struct FailureCounts {
   int episodes = 0, unsuccessful = 0;
   std::map<std::string, int> reasons;  // failure name -> count, the reasons that occurred
   std::map<std::string, int> unmet;    // condition name -> unsuccessful episodes where it was unmet
+  // of the unsuccessful episodes whose records say what the hand held (EpisodeRecord::grasped;
+  // records written before the field do not), how many say, and in how many a close held a part at
+  // some step: a policy that never takes hold of what it must move shows here
+  int held_known = 0, held = 0;
 };
 
 struct Row {

@@ -39,10 +39,8 @@ json row_json(const Row& row) {
   }
   json failures = json::object();
   for (const auto& [task, f] : row.failures)
-    failures[task] = {{"episodes", f.episodes},
-                      {"unsuccessful", f.unsuccessful},
-                      {"reasons", f.reasons},
-                      {"unmet", f.unmet}};
+    failures[task] = {{"episodes", f.episodes}, {"unsuccessful", f.unsuccessful}, {"reasons", f.reasons},
+                      {"unmet", f.unmet},       {"held_known", f.held_known},     {"held", f.held}};
   return {{"label", row.label},
           {"method", row.method},
           {"reference", row.reference()},

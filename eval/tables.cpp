@@ -180,6 +180,14 @@ std::optional<GroupGrid> group_grid(const Table& t) {
   throw std::logic_error("group_grid: a group without its grid");
 }
 
+namespace {
+// "3 / 10": failed episodes that held a part, of those whose records say; a dash when none say
+std::string held_cell(const FailureCounts& f) {
+  if (f.held_known == 0) return kDash;
+  return std::to_string(f.held) + " / " + std::to_string(f.held_known);
+}
+}  // namespace
+
 Grid failures_grid(const Table& t) {
   Grid g;
   g.title = header_title(t, "Failure reasons of unsuccessful episodes per task");
@@ -190,8 +198,12 @@ Grid failures_grid(const Table& t) {
   }
   for (const auto& [f, name] : kFailureNames)
     if (f != Failure::kNone) g.header.push_back({name});
+  g.header.push_back({"held a part"});
   g.header.push_back({"unmet conditions"});
   g.align = "ll" + std::string(g.header.size() - 3, 'r') + "l";
+  g.notes.push_back(
+      "held a part: of the failed episodes, those in which a close took hold of a part at some step (of "
+      "those whose records say: — where none do).");
   for (const auto& task : t.tasks)
     for (const Row& row : t.rows) {
       const auto it = row.failures.find(task);
@@ -205,6 +217,7 @@ Grid failures_grid(const Table& t) {
         const auto n = f.reasons.find(name);
         cells.push_back({n == f.reasons.end() ? "0" : std::to_string(n->second)});
       }
+      cells.push_back({held_cell(f)});
       std::string unmet;
       for (const auto& [name, n] : f.unmet)
         unmet += (unmet.empty() ? "" : ", ") + name + " (" + std::to_string(n) + ")";
@@ -328,6 +341,8 @@ std::string failures_csv(const Report& report) {
                                      "task",    "episodes", "unsuccessful"};
   for (const auto& [f, name] : kFailureNames)
     if (f != Failure::kNone) header.push_back(name);
+  header.push_back("held_known");
+  header.push_back("held");
   header.push_back("unmet_conditions");
   std::string out = csv_line(header);
   for (const Table& t : report.tables)
@@ -341,6 +356,8 @@ std::string failures_csv(const Report& report) {
           const auto n = f.reasons.find(name);
           fields.push_back(std::to_string(n == f.reasons.end() ? 0 : n->second));
         }
+        fields.push_back(std::to_string(f.held_known));
+        fields.push_back(std::to_string(f.held));
         std::string unmet;
         for (const auto& [name, n] : f.unmet)
           unmet += (unmet.empty() ? "" : ";") + name + "=" + std::to_string(n);

@@ -159,6 +159,33 @@ TEST(ReportTest, CsvCarriesTheIntervalAndTheRank) {
   EXPECT_NE(ddpm_avg.find(",2,24,14,1.8333333333333333"), std::string::npos) << ddpm_avg;
 }
 
+// the failure breakdown says in how many failed episodes a close took hold of a part, of those
+// whose records say: one held the drawer, one held nothing, one was written before the field
+TEST(ReportTest, TheFailuresSayHowManyEpisodesHeldAPart) {
+  const fs::path dir = scratch("held") / "run";
+  fs::create_directories(dir);
+  std::ofstream(dir / "config.json") << "{}";
+  for (int e = 0; e < 4; ++e) {
+    EpisodeRecord r = fixtures::make_record("held", "tudp", "TUDP", "multi", "", "open_drawer", e, 0, e == 3);
+    r.grasped.assign(static_cast<size_t>(r.steps), {});
+    if (e == 0) r.grasped[1] = {"chest/top_drawer"};
+    if (e == 2) r.grasped.clear();  // a record written before the field
+    append_record(dir / "episodes.jsonl", r);
+  }
+  const Report report = build_report({dir});
+  const Table& t = *report.find(Setting::kMulti, Group::kMain);
+  const FailureCounts& f = row_of(t, "TUDP").failures.at("open_drawer");
+  EXPECT_EQ(f.unsuccessful, 3);
+  EXPECT_EQ(f.held_known, 2);
+  EXPECT_EQ(f.held, 1);
+  const std::string md = to_markdown(failures_grid(t));
+  EXPECT_NE(md.find("held a part"), std::string::npos) << md;
+  EXPECT_NE(md.find(" 1 / 2 | goal reached (3) |"), std::string::npos) << md;
+  const std::string csv = failures_csv(report);
+  EXPECT_NE(csv.find(",held_known,held,unmet_conditions"), std::string::npos) << csv;
+  EXPECT_NE(csv.find(",3,0,0,0,0,3,2,1,"), std::string::npos) << csv;
+}
+
 // three ranked methods where two tie for the best on the one task: ranks 1.5, 1.5, 3
 TEST(ReportTest, AverageRankSharesTiedRanks) {
   const fs::path dir = scratch("ties") / "run";
