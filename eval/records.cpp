@@ -103,8 +103,7 @@ void to_json(json& j, const EpisodeRecord& r) {
        {"inference_ms", r.inference_ms},
        {"wall_s", r.wall_s}};
   if (!r.failure_detail.empty()) j["failure_detail"] = r.failure_detail;
-  // not known for records read from files written before the field (none of their steps say)
-  if (!r.grasped.empty() || r.steps == 0) j["grasped"] = r.grasped;
+  if (r.says_what_was_held()) j["grasped"] = r.grasped;
 }
 
 void from_json(const json& j, EpisodeRecord& r) {

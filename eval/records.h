@@ -146,6 +146,9 @@ struct EpisodeRecord {
 
   // "success" or the failure's name (what a video's last second and the report's video list say)
   std::string outcome() const;
+  // whether the record says what the hand held (`grasped`: one entry per step, which records written
+  // before the field lack)
+  bool says_what_was_held() const { return !grasped.empty() || steps == 0; }
 };
 
 // The JSON adapter. from_json throws InputError naming the key and what was expected for a missing

@@ -76,7 +76,7 @@ void add_record(RowBuilder& b, const EpisodeRecord& r) {
     ++f.reasons[to_string(r.failure)];
     for (const auto& c : r.conditions)
       if (!c.met) ++f.unmet[c.name];
-    if (!r.grasped.empty() || r.steps == 0) {
+    if (r.says_what_was_held()) {
       ++f.held_known;
       if (std::any_of(r.grasped.begin(), r.grasped.end(), [](const auto& parts) { return !parts.empty(); }))
         ++f.held;
