@@ -209,6 +209,7 @@ std::unique_ptr<EvalPolicy> make_policy(const PolicySpec& spec) {
   lo.early_termination = spec.early_termination;
   lo.tudp_step = spec.tudp_step;
   lo.anchor_window = spec.anchor_window;
+  lo.clamp_position = spec.clamp_position;
   lo.candidates = spec.candidates;
   lo.method = spec.method;
   const std::vector<std::filesystem::path> checkpoints = policy::split_checkpoints(spec.policy);

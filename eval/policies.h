@@ -82,6 +82,7 @@ struct PolicySpec {
   bool early_termination = true;              // TUDP only
   std::optional<policy::TudpStep> tudp_step;  // TUDP only: policy::LoadOptions::tudp_step
   std::optional<double> anchor_window;        // policy::LoadOptions::anchor_window
+  std::optional<bool> clamp_position;         // policy::LoadOptions::clamp_position
   int candidates = 1;                         // policy::LoadOptions::candidates
   policy::EnsembleChoice ensemble_choice = policy::EnsembleChoice::kMedoid;  // an ensemble's choice
   std::optional<policy::Method> method;  // a checkpoint of another method is refused (none = any)

@@ -142,6 +142,7 @@ PolicySpec policy_spec(const EvalOptions& o) {
   p.early_termination = o.early_termination;
   p.tudp_step = o.tudp_step;
   p.anchor_window = o.anchor_window;
+  p.clamp_position = o.clamp_position;
   p.candidates = o.candidates;
   p.ensemble_choice = o.ensemble_choice;
   p.method = o.method;
@@ -325,6 +326,7 @@ json run_config(const EvalOptions& o, const std::string& method) {
   if (o.follow_expert) j["follow_expert"] = true;
   if (o.tudp_step) j["tudp_step"] = policy::to_string(*o.tudp_step);
   if (o.anchor_window) j["anchor_window"] = *o.anchor_window;
+  if (o.clamp_position) j["clamp_position"] = *o.clamp_position;
   if (o.candidates > 1) j["candidates"] = o.candidates;
   if (o.ensemble_choice != policy::EnsembleChoice::kMedoid)
     j["ensemble_choice"] = policy::to_string(o.ensemble_choice);
@@ -487,12 +489,16 @@ EvalSummary run_evaluation(const EvalOptions& o) {
     filming.update(static_cast<int>(film.size()));
     filming.finish();
   }
+  std::set<RecordKey> recorded_now;
+  for (const Job& j : jobs) recorded_now.insert(record_key(blank_record(o, method, j)));
   for (const auto& r : read_records(records).records) {
     ++s.episodes;
     s.successes += r.success ? 1 : 0;
+    if (recorded_now.count(record_key(r))) s.steps += r.steps;
   }
   s.wall_s = std::chrono::duration<double>(Clock::now() - t0).count();
   s.episodes_per_min = s.wall_s > 0 ? 60.0 * static_cast<double>(jobs.size()) / s.wall_s : 0.0;
+  s.steps_per_min = s.wall_s > 0 ? 60.0 * static_cast<double>(s.steps) / s.wall_s : 0.0;
   return s;
 }
 

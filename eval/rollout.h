@@ -51,6 +51,7 @@ struct EvalOptions {
   std::optional<policy::TudpStep>
       tudp_step;                        // TUDP only: policy::LoadOptions::tudp_step (none = the checkpoint's)
   std::optional<double> anchor_window;  // policy::LoadOptions::anchor_window (none = the checkpoint's)
+  std::optional<bool> clamp_position;   // policy::LoadOptions::clamp_position (none = the checkpoint's)
   int candidates = 1;                   // policy::LoadOptions::candidates
   // how an ensemble of checkpoints picks among its members' actions (policy/ensemble.h)
   policy::EnsembleChoice ensemble_choice = policy::EnsembleChoice::kMedoid;
@@ -82,7 +83,10 @@ struct EvalOptions {
 
 struct EvalSummary {
   int episodes = 0, recorded_before = 0, successes = 0;
-  double wall_s = 0, episodes_per_min = 0;
+  // keyframe actions this call rolled out (not those of episodes recorded before; a copy rolls out
+  // none): a rate per action compares execution costs where the episodes differ in length
+  long steps = 0;
+  double wall_s = 0, episodes_per_min = 0, steps_per_min = 0;
 };
 
 EvalSummary run_evaluation(const EvalOptions& options);

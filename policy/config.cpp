@@ -132,6 +132,10 @@ void each_field(S& m, F&& f) {
   f("anchor_window", m.anchor_window);
   f("anchor_votes", m.anchor_votes);
   f("anchors_in_workspace", m.anchors_in_workspace);
+  f("clamp_position", m.clamp_position);
+  f("clamp_margin_m", m.clamp_margin_m);
+  f("position_lo", m.position_lo);
+  f("position_hi", m.position_hi);
 }
 
 template <class S, class F>
@@ -340,6 +344,12 @@ void validate_model(const PolicyConfig& c, const Need& need) {
        "model.anchor_votes must be in [0, 256] (0 = off; else the vote's hidden width)");
   need(c.model.anchor_stride == 4 || c.model.anchor_stride == 8, "model.anchor_stride must be 4 or 8");
   need(c.model.geometry == "xyz" || c.model.geometry == "normals", "model.geometry must be xyz or normals");
+  need(c.model.clamp_margin_m >= 0, "model.clamp_margin_m must be >= 0 (m)");
+  const std::vector<double>&lo = c.model.position_lo, &hi = c.model.position_hi;
+  need(
+      (lo.empty() && hi.empty()) ||
+          (lo.size() == 3 && hi.size() == 3 && lo[0] <= hi[0] && lo[1] <= hi[1] && lo[2] <= hi[2]),
+      "model.position_lo and position_hi must both be empty (train writes them) or 3 numbers each, lo <= hi");
 }
 
 // the two methods' settings (and what the anchored readout needs of them)

@@ -123,6 +123,16 @@ struct ModelConfig {
   // approach keyframe's lateral error is the training positions' mean, the bottom drawer's height the
   // table's)
   int anchor_votes = 0;
+  // The predicted position clamped into the box the training keyframes span, grown by clamp_margin_m
+  // (m) on every side, as 3D Diffuser Actor clamps into its tasks' keypose bounds: a learned press or
+  // pull a little past every demo's is then a move to the box's edge, not a position outside the
+  // scene bound that ends the episode as invalid_action (our choice; off = the prediction as it is)
+  bool clamp_position = false;
+  double clamp_margin_m = 0.01;
+  // That box (m, world frame, 3 numbers each): train writes its samples' keyframe positions' bounds
+  // where these are empty and keeps them where the config gives them. Empty = not known (a checkpoint
+  // from before the setting), which clamp_position refuses
+  std::vector<double> position_lo, position_hi;
 };
 
 struct TudpConfig {

@@ -51,7 +51,28 @@ sim::Pose denormalize_pose(const float* y, const ModelConfig& c) {
 }
 
 sim::Action to_action(const float* y, float open_logit, float collide_logit, const ModelConfig& c) {
-  return sim::Action::from_pose(denormalize_pose(y, c), open_logit > 0.0F, collide_logit > 0.0F);
+  sim::Pose X = denormalize_pose(y, c);
+  if (c.clamp_position && c.position_lo.size() == 3 && c.position_hi.size() == 3) {
+    for (int i = 0; i < 3; ++i) {
+      const auto k = static_cast<size_t>(i);
+      X.translation()[i] = std::clamp(X.translation()[i], c.position_lo[k] - c.clamp_margin_m,
+                                      c.position_hi[k] + c.clamp_margin_m);
+    }
+  }
+  return sim::Action::from_pose(X, open_logit > 0.0F, collide_logit > 0.0F);
+}
+
+ModelConfig with_position_bounds(const ModelConfig& c, const std::vector<Sample>& samples) {
+  ModelConfig out = c;
+  if (!out.position_lo.empty() || samples.empty()) return out;
+  sim::Vec3 lo = samples.front().target.position, hi = lo;
+  for (const Sample& s : samples) {
+    lo = lo.cwiseMin(s.target.position);
+    hi = hi.cwiseMax(s.target.position);
+  }
+  out.position_lo = {lo.x(), lo.y(), lo.z()};
+  out.position_hi = {hi.x(), hi.y(), hi.z()};
+  return out;
 }
 
 void observation_image(const Observation& o, const ModelConfig& c, float* out) {

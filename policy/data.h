@@ -19,8 +19,12 @@ namespace tudp::policy {
 std::array<float, 3> normalize_position(const sim::Vec3& p_W, const ModelConfig& c);
 std::array<float, 9> normalize_pose(const sim::Pose& X_WT, const ModelConfig& c);
 sim::Pose denormalize_pose(const float* y, const ModelConfig& c);
-// the action from a normalised pose and the gripper logits (open, ignore collisions)
+// the action from a normalised pose and the gripper logits (open, ignore collisions), its position
+// clamped into the training keyframes' box when c.clamp_position
 sim::Action to_action(const float* y, float open_logit, float collide_logit, const ModelConfig& c);
+// c with position_lo / position_hi the bounds of the samples' target positions, where c leaves them
+// empty (ModelConfig::clamp_position's box); else c as it is
+ModelConfig with_position_bounds(const ModelConfig& c, const std::vector<Sample>& samples);
 
 // [C, 6, S, S] rgb and normalised xyz of an observation's cameras, in the config's camera order
 void observation_image(const Observation& o, const ModelConfig& c, float* out);

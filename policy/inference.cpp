@@ -130,6 +130,11 @@ std::unique_ptr<Policy> load_policy(const std::filesystem::path& checkpoint, con
     config.model.anchor_window = *options.anchor_window;
     validate(config, "the checkpoint with --anchor-window " + std::to_string(*options.anchor_window));
   }
+  if (options.clamp_position) config.model.clamp_position = *options.clamp_position;
+  if (config.model.clamp_position && config.model.position_lo.size() != 3)
+    throw InputError("checkpoint '" + checkpoint.string() +
+                     "' has no training keyframes' box (model.position_lo, written by train since "
+                     "model.clamp_position): its positions cannot be clamped");
   if (options.candidates < 1 || options.candidates > kMaxCandidates)
     throw InputError("candidates " + std::to_string(options.candidates) + " for checkpoint '" +
                      checkpoint.string() + "': expected 1 to " + std::to_string(kMaxCandidates));

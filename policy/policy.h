@@ -87,6 +87,9 @@ struct LoadOptions {
   // then averages only the anchors within it of the most attended one, where it was trained with
   // whatever the checkpoint says (0 = over every anchor)
   std::optional<double> anchor_window;
+  // overrides the checkpoint's model.clamp_position when set (a checkpoint without the training
+  // keyframes' box, from before the setting, refuses true)
+  std::optional<bool> clamp_position;
   // TUDP only: each action starts from this many draws and keeps the end point its score branch
   // (the action discrimination) rates highest; 1 = one draw, as trained and as the paper. A
   // checkpoint without a trained score branch (the baseline, tudp.action_wise off) refuses more

@@ -219,9 +219,12 @@ void append_curve_row(std::ofstream& curve, int done, const StepLosses& l, doubl
 }  // namespace
 
 TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& vocabulary,
-                         const PolicyConfig& config, const TrainOptions& options) {
-  validate(config, "the training config");
+                         const PolicyConfig& given, const TrainOptions& options) {
+  validate(given, "the training config");
   if (samples.empty()) throw InputError("no training samples (is the dataset empty?)");
+  // the training keyframes' box goes into config.json and every checkpoint (model.clamp_position)
+  PolicyConfig config = given;
+  config.model = with_position_bounds(given.model, samples);
   prepare_cpu_runtime(config.train.threads);
   const torch::Device device = choose_device(config.train.device);
   create_output_directory(options.out, "training directory (--out)");

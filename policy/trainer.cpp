@@ -487,6 +487,10 @@ json checkpoint_config(const json& meta) {
   default_to("tudp", "step", "field");
   default_to("model", "anchor_target", "keyframe");
   default_to("model", "history_order", false);
+  default_to("model", "clamp_position", false);
+  default_to("model", "clamp_margin_m", 0.01);
+  default_to("model", "position_lo", json::array());
+  default_to("model", "position_hi", json::array());
   return c;
 }
 

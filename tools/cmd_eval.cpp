@@ -21,7 +21,7 @@ namespace {
 struct EvalArgs {
   std::string checkpoint, policy, method, tasks = "all", setting = "multi", out, label, group, split = "test",
                                           tudp_step, ensemble_choice = "medoid", grasp = "one_pad",
-                                          path = "line_first";
+                                          path = "line_first", clamp_position;
   int episodes = 25, repeats = 1, iterations = 0, workers = 1, max_steps = 25, candidates = 1;
   double anchor_window = -1;
   eval::VideoOptions video;
@@ -50,6 +50,7 @@ int run_eval(const EvalArgs& a) {
   o.early_termination = !a.no_early_termination;
   if (!a.tudp_step.empty()) o.tudp_step = parse_name(policy::kTudpStepNames, a.tudp_step, "--tudp-step");
   if (a.anchor_window >= 0) o.anchor_window = a.anchor_window;
+  if (!a.clamp_position.empty()) o.clamp_position = a.clamp_position == "on";
   o.candidates = a.candidates;
   o.ensemble_choice = parse_name(policy::kEnsembleChoiceNames, a.ensemble_choice, "--ensemble-choice");
   o.follow_expert = a.follow_expert;
@@ -69,20 +70,22 @@ int run_eval(const EvalArgs& a) {
   const eval::EvalSummary s = eval::run_evaluation(o);
   std::cout << s.episodes << " episodes recorded (" << s.recorded_before << " were already), success "
             << (s.episodes > 0 ? 100.0 * s.successes / s.episodes : 0.0) << " %, " << s.episodes_per_min
-            << " episodes/min, in " << a.out << "/episodes.jsonl\n";
+            << " episodes/min (" << s.steps_per_min << " actions/min), in " << a.out << "/episodes.jsonl\n";
   if (a.video.episodes > 0)
     std::cout << "videos in " << (std::filesystem::path(a.out) / "videos").string() << "\n";
   return 0;
 }
 
 struct BenchEvalArgs {
-  std::string checkpoint, tasks = "all";
+  std::string checkpoint, tasks = "all", grasp = "one_pad", path = "line_first";
   int episodes = 2, workers = 2;
   bool json = false;
 };
 
-// `bench eval`: episodes per minute of the oracle and of a checkpoint (TUDP by default: the quick
-// run's), in a scratch folder removed afterwards.
+// `bench eval`: episodes and keyframe actions per minute of the oracle and of a checkpoint (TUDP by
+// default: the quick run's), in a scratch folder removed afterwards. Episodes per minute depend on
+// how long the policy's episodes are (a failing one runs to the step limit); actions per minute
+// are the rate of inference and execution alone.
 int bench_eval(const BenchEvalArgs& a) {
   namespace fs = std::filesystem;
   std::string checkpoint = a.checkpoint;
@@ -109,11 +112,17 @@ int bench_eval(const BenchEvalArgs& a) {
     o.out = scratch / key;
     o.urdf = panda_urdf();
     o.progress = !a.json;
+    o.grasp = parse_name(sim::kGraspRuleNames, a.grasp, "--grasp");
+    o.path = parse_name(eval::kPathRuleNames, a.path, "--path");
     if (!a.json) std::cout << "bench eval: " << key << " (" << policy << ")\n";
     const eval::EvalSummary s = eval::run_evaluation(o);
     out["episodes_per_min_" + key] = s.episodes_per_min;
+    out["steps_per_min_" + key] = s.steps_per_min;
+    out["steps_per_episode_" + key] = s.episodes > 0 ? static_cast<double>(s.steps) / s.episodes : 0.0;
     out["success_" + key] = s.episodes > 0 ? static_cast<double>(s.successes) / s.episodes : 0.0;
   };
+  out["grasp"] = a.grasp;
+  out["path"] = a.path;
   try {
     measure("oracle", "oracle");
     if (!checkpoint.empty()) {
@@ -131,9 +140,11 @@ int bench_eval(const BenchEvalArgs& a) {
   if (a.json) {
     std::cout << out.dump(2) << "\n";
   } else {
-    std::cout << "oracle: " << out["episodes_per_min_oracle"] << " episodes/min";
+    std::cout << "oracle: " << out["episodes_per_min_oracle"] << " episodes/min ("
+              << out["steps_per_min_oracle"] << " actions/min)";
     if (!out["episodes_per_min_tudp"].is_null())
-      std::cout << ", TUDP: " << out["episodes_per_min_tudp"] << " episodes/min";
+      std::cout << ", TUDP: " << out["episodes_per_min_tudp"] << " episodes/min ("
+                << out["steps_per_min_tudp"] << " actions/min)";
     std::cout << " (" << a.workers << " workers)\n";
   }
   return 0;
@@ -149,6 +160,10 @@ void add_bench_eval(CLI::App* bench, Action& action) {
   cmd->add_option("--tasks", a->tasks, "a,b or all");
   cmd->add_option("--episodes", a->episodes, "test episodes per task")->check(CLI::Range(1, 10000));
   cmd->add_option("--workers", a->workers, "worker processes")->check(CLI::Range(1, 256));
+  cmd->add_option("--grasp", a->grasp, "the grasp rule, as eval's --grasp")
+      ->check(CLI::IsMember(name_list(sim::kGraspRuleNames)));
+  cmd->add_option("--path", a->path, "the path rule, as eval's --path")
+      ->check(CLI::IsMember(name_list(eval::kPathRuleNames)));
   cmd->add_flag("--json", a->json, "print one JSON object");
   cmd->callback([&action, a] { action = [a] { return bench_eval(*a); }; });
 }
@@ -187,6 +202,11 @@ void add_eval_command(CLI::App& app, Action& action) {
                   "5 cm; 0 = every anchor) of the most attended one; default: the checkpoint's "
                   "model.anchor_window")
       ->check(CLI::Range(0.0, 4.0));
+  cmd->add_option("--clamp-position", a->clamp_position,
+                  "on: each predicted position is clamped into the box of the training keyframes (grown by "
+                  "model.clamp_margin_m), as 3D Diffuser Actor clamps; off: as predicted; default: the "
+                  "checkpoint's model.clamp_position")
+      ->check(CLI::IsMember({"on", "off"}));
   cmd->add_option("--candidates", a->candidates,
                   "TUDP: start each action from K draws and keep the end point the score branch rates "
                   "highest (1 = one draw, the paper's)")

@@ -283,6 +283,13 @@ TEST(RolloutTest, TheGraspRuleIsPartOfTheRunAndOneWrittenBeforeItHeldByBothFinge
   const EvalSummary added = run_evaluation(strict);
   EXPECT_EQ(added.recorded_before, 1);
   EXPECT_EQ(added.episodes, 2) << "the second episode added, held by both fingers";
+  {
+    const auto written = read_records(run / "episodes.jsonl").records;
+    ASSERT_EQ(written.size(), 2u);
+    EXPECT_EQ(added.steps, written[1].steps)
+        << "the actions of the episode this call rolled out, not the first's";
+    EXPECT_GT(added.steps_per_min, 0);
+  }
   EXPECT_EQ(config()["grasp"], "both_fingers");
   // the path rule the same way: a run before the key moved the actions in joint space
   EvalOptions joint = strict;

@@ -115,6 +115,61 @@ TEST(TrainTest, SaveLoadGivesIdenticalOutputsAndResumeEqualsOneRun) {
   }
 }
 
+// model.clamp_position: train writes the training keyframes' box into the checkpoint (or keeps the
+// one the config gives), and a clamped policy's position is the unclamped one clamped into it
+TEST(TrainTest, AClampedPositionLiesInTheTrainingKeyframesBox) {
+  const auto data = samples();
+  const auto vocab = eval::task_vocabulary();
+  TrainOptions o;
+  o.progress = false;
+  o.out = scratch("clamp_box");
+  const TrainReport plain = train_policy(data, vocab, small_config("tudp", 6), o);
+  const PolicyConfig written =
+      config_from_json(checkpoint_config(read_checkpoint_meta(plain.checkpoint)), "checkpoint");
+  ASSERT_EQ(written.model.position_lo.size(), 3U);
+  ASSERT_EQ(written.model.position_hi.size(), 3U);
+  for (int i = 0; i < 3; ++i) {
+    double lo = 1e9, hi = -1e9;
+    for (const Sample& s : data) {
+      lo = std::min(lo, s.target.position[i]);
+      hi = std::max(hi, s.target.position[i]);
+    }
+    EXPECT_EQ(written.model.position_lo[static_cast<size_t>(i)], lo) << "axis " << i;
+    EXPECT_EQ(written.model.position_hi[static_cast<size_t>(i)], hi) << "axis " << i;
+  }
+  EXPECT_FALSE(written.model.clamp_position) << "off by default";
+  // a box given in the config is kept: a 2 cm cube, no margin
+  PolicyConfig c = small_config("tudp", 6);
+  c.model.clamp_position = true;
+  c.model.clamp_margin_m = 0.0;
+  c.model.position_lo = {0.30, -0.10, 0.90};
+  c.model.position_hi = {0.32, -0.08, 0.92};
+  o.out = scratch("clamp_given");
+  const TrainReport boxed = train_policy(data, vocab, c, o);
+  LoadOptions off;
+  off.clamp_position = false;
+  int outside = 0;
+  for (size_t k = 0; k < data.size(); k += 3) {
+    const Observation& obs = data[k].observation;
+    const sim::Action a = load_policy(boxed.checkpoint)->act(obs, Seed{7}).action;
+    const sim::Action free = load_policy(boxed.checkpoint, off)->act(obs, Seed{7}).action;
+    for (int i = 0; i < 3; ++i) {
+      const double lo = c.model.position_lo[static_cast<size_t>(i)],
+                   hi = c.model.position_hi[static_cast<size_t>(i)];
+      EXPECT_EQ(a.position[i], std::clamp(free.position[i], lo, hi)) << "sample " << k << " axis " << i;
+      outside += (free.position[i] < lo || free.position[i] > hi) ? 1 : 0;
+    }
+    EXPECT_EQ(a.quat_xyzw, free.quat_xyzw) << "the rotation is not clamped";
+  }
+  EXPECT_GT(outside, 0) << "an unclamped position left the cube, so the clamp was exercised";
+  PolicyConfig bad = small_config("tudp", 6);
+  bad.model.position_lo = {0.0, 0.0};
+  EXPECT_THROW(validate(bad, "a box of two numbers"), InputError);
+  bad.model.position_lo = {0.0, 0.0, 1.0};
+  bad.model.position_hi = {0.1, 0.1, 0.9};
+  EXPECT_THROW(validate(bad, "a box upside down"), InputError);
+}
+
 TEST(TrainTest, TheWeightsAverageIsWhatCheckpointsPredictAndAResumeKeepsIt) {
   const auto data = samples();
   const auto vocab = eval::task_vocabulary();

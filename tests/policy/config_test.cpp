@@ -83,6 +83,10 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   c.tudp.score_in_phase2 = true;
   c.tudp.field_other_fraction = 0.25;
   c.model.context_first = true;
+  c.model.clamp_position = true;
+  c.model.clamp_margin_m = 0.02;
+  c.model.position_lo = {-0.1, -0.2, 0.76};
+  c.model.position_hi = {0.4, 0.3, 1.3};
   c.ddpm.inference_steps = 10;
   c.train.method = Method::kDdpm;
   c.train.seed = 18446744073709551557ull;  // beyond int64
@@ -91,7 +95,7 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   // the four sections in order, each with its fields, none twice
   ASSERT_EQ(j.size(), 4u);
   EXPECT_EQ(j.begin().key(), "ddpm");  // nlohmann's object keeps its keys sorted
-  EXPECT_EQ(j["model"].size(), 28u);
+  EXPECT_EQ(j["model"].size(), 32u);
   EXPECT_EQ(j["tudp"].size(), 26u);
   EXPECT_EQ(j["ddpm"].size(), 7u);
   EXPECT_EQ(j["train"].size(), 23u);

@@ -88,7 +88,7 @@ tudp_cli_test(cli_run_refuses_a_run_dir_of_another_plan
 tudp_cli_test(cli_run_unknown_preset_exits_1
   "${TUDP_BIN} run --preset fastest --out rp_bad 2>err_rp.txt; test $? -eq 1 && grep -q \"preset 'fastest' is neither quick, standard, paper nor an existing YAML plan file\" err_rp.txt && test ! -e rp_bad")
 tudp_cli_test(cli_bench_eval_json_has_episodes_per_min
-  "${TUDP_BIN} bench eval --tasks open_drawer --episodes 1 --workers 1 --checkpoint none.ckpt --json 2>err_be.txt; test $? -eq 1 && grep -q none.ckpt err_be.txt && cd /tmp && ${TUDP_BIN} bench eval --tasks open_drawer,turn_tap --episodes 1 --workers 2 --json > $OLDPWD/be.json && cd $OLDPWD && grep -q '\"episodes_per_min_oracle\"' be.json && grep -q '\"success_oracle\": 1.0' be.json")
+  "${TUDP_BIN} bench eval --tasks open_drawer --episodes 1 --workers 1 --checkpoint none.ckpt --json 2>err_be.txt; test $? -eq 1 && grep -q none.ckpt err_be.txt && cd /tmp && ${TUDP_BIN} bench eval --tasks open_drawer,turn_tap --episodes 1 --workers 2 --json > $OLDPWD/be.json && cd $OLDPWD && grep -q '\"episodes_per_min_oracle\"' be.json && grep -q '\"success_oracle\": 1.0' be.json && grep -Eq '\"steps_per_episode_oracle\": [1-9]' be.json && grep -q '\"steps_per_min_oracle\"' be.json && grep -q '\"path\": \"line_first\"' be.json")
 
 # errors that name what was being done, and outputs left untouched (issue 18)
 tudp_cli_test(cli_demos_unwritable_out_exits_1_naming_it
