@@ -1,0 +1,4 @@
+# Q19c: Q19a with E57's settings (model.context_first, tudp.score_in_phase2, train.object_shift_m 0.1), trained on the 18 tasks x 10 scenes x 5 perturbed approaches (intended labels)
+model: {context_first: true}
+train: {seed: 0, steps: 2000, batch: 32, lr: 0.001, checkpoint_every: 500, probe_every: 500, shift_m: 0.1, yaw_deg: 20, object_yaw_deg: 20, object_shift_m: 0.1, threads: 1}
+tudp: {phase1_fraction: 0.2, iterations: 10, target_loss: 1.0, start_fraction: 0.25, score_in_phase2: true}
