@@ -46,12 +46,27 @@ struct TrainReport {
 TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& vocabulary,
                          const PolicyConfig& config, const TrainOptions& options);
 
+// One operation's share of a profiled training step: its self time (the time inside it, less the
+// operations it called) and its calls, per step
+struct OpTime {
+  std::string name;
+  double ms_per_step = 0;
+  double calls_per_step = 0;
+};
+
 // Timings for `bench policy` (synthetic inputs of the configured shapes): a training step (ms) of the
-// method, and inference (ms, batch 1, encoder included) at each iteration count.
+// method, and inference (ms, batch 1, encoder included) at each iteration count. With `profile`, the
+// same steps run again under LibTorch's profiler: each operation's self time, largest first, and the
+// profiled step's time (longer than train_step_ms by the profiler's cost per call, which inflates
+// the many small operations)
 struct PolicyTimings {
   double train_step_ms = 0;
   std::vector<std::pair<int, double>> infer_ms;  // (iterations, ms)
+  double profiled_step_ms = 0;
+  std::vector<OpTime> profile;
+  bool objects_untimed = false;  // the config turns the task's objects, which the timed step left out
 };
-PolicyTimings time_policy(const PolicyConfig& config, const std::vector<int>& iterations, int repeats);
+PolicyTimings time_policy(const PolicyConfig& config, const std::vector<int>& iterations, int repeats,
+                          bool profile = false);
 
 }  // namespace tudp::policy

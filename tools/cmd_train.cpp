@@ -1,5 +1,7 @@
 // `tudp-bench train`: TUDP or the baseline on a dataset of demos; `tudp-bench bench policy`: training
 // step and inference times.
+#include <algorithm>
+#include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -65,7 +67,7 @@ int run_train(const TrainArgs& a) {
   return 0;
 }
 
-int run_bench_policy(bool as_json, const std::string& config) {
+int run_bench_policy(bool as_json, const std::string& config, bool profile) {
   policy::PolicyConfig c = config.empty() ? policy::PolicyConfig{} : policy::load_config_file(config);
   const std::vector<int> ns = {1, 2, 5, 10, 25, 100};
   nlohmann::json j = {{"benchmark", "policy"},
@@ -79,9 +81,16 @@ int run_bench_policy(bool as_json, const std::string& config) {
   for (const policy::Method m : {policy::Method::kTudp, policy::Method::kDdpm}) {
     c.train.method = m;
     const std::string method = policy::to_string(m);
-    const policy::PolicyTimings t = policy::time_policy(c, ns, 5);
+    const policy::PolicyTimings t = policy::time_policy(c, ns, 5, profile);
     j["train_step_ms_" + method] = t.train_step_ms;
+    if (t.objects_untimed) j["objects_untimed"] = true;
     for (const auto& [n, ms] : t.infer_ms) j["infer_ms_" + method + "_" + std::to_string(n)] = ms;
+    if (profile) {
+      nlohmann::json ops = nlohmann::json::array();
+      for (const policy::OpTime& o : t.profile)
+        ops.push_back({{"op", o.name}, {"ms_per_step", o.ms_per_step}, {"calls_per_step", o.calls_per_step}});
+      j["profile_" + method] = {{"profiled_step_ms", t.profiled_step_ms}, {"ops", ops}};
+    }
   }
   const eval::Machine m = eval::describe_machine();
   j["machine"] = {{"cpu", m.cpu}, {"cores", m.cores}, {"memory_gib", m.memory_gib}, {"os", m.os}};
@@ -89,10 +98,30 @@ int run_bench_policy(bool as_json, const std::string& config) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "train step (batch " << c.train.batch << "): tudp " << j["train_step_ms_tudp"]
-              << " ms, ddpm " << j["train_step_ms_ddpm"] << " ms\n";
+              << " ms, ddpm " << j["train_step_ms_ddpm"] << " ms";
+    if (j.contains("objects_untimed"))
+      std::cout << " (without the config's turn of the task's objects: synthetic observations have no object "
+                   "masks)";
+    std::cout << "\n";
     for (int n : ns) {
       std::cout << "  N = " << n << ": tudp " << j["infer_ms_tudp_" + std::to_string(n)] << " ms, ddpm "
                 << j["infer_ms_ddpm_" + std::to_string(n)] << " ms\n";
+    }
+    for (const char* method : {"tudp", "ddpm"}) {
+      if (!j.contains(std::string("profile_") + method)) continue;
+      const nlohmann::json& p = j[std::string("profile_") + method];
+      const double total = p["profiled_step_ms"].get<double>();
+      std::cout << method << " training step profiled: " << total
+                << " ms (the profiler's cost per call included); self time by operation:\n";
+      const size_t shown = std::min<size_t>(15, p["ops"].size());
+      for (size_t i = 0; i < shown; ++i) {
+        const nlohmann::json& o = p["ops"][i];
+        const double ms = o["ms_per_step"].get<double>();
+        char line[96];
+        std::snprintf(line, sizeof line, "  %8.2f ms %5.1f %%  %6.0f calls  ", ms,
+                      total > 0 ? 100.0 * ms / total : 0.0, o["calls_per_step"].get<double>());
+        std::cout << line << o["op"].get<std::string>() << "\n";
+      }
     }
   }
   return 0;
@@ -125,11 +154,14 @@ void add_bench_policy(CLI::App* bench, Action& action) {
   auto* cmd = bench->add_subcommand("policy", "training step and inference times of TUDP and the baseline");
   auto as_json = std::make_shared<bool>(false);
   auto config = std::make_shared<std::string>();
+  auto profile = std::make_shared<bool>(false);
   cmd->add_flag("--json", *as_json, "print one JSON object");
+  cmd->add_flag("--profile", *profile,
+                "also each operation's self time in a training step (LibTorch's profiler), largest first");
   cmd->add_option("--config", *config,
                   "a YAML file over the default settings (model sizes and readout, batch, M)");
-  cmd->callback([&action, as_json, config] {
-    action = [as_json, config] { return run_bench_policy(*as_json, *config); };
+  cmd->callback([&action, as_json, config, profile] {
+    action = [as_json, config, profile] { return run_bench_policy(*as_json, *config, *profile); };
   });
 }
 

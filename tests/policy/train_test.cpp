@@ -328,5 +328,40 @@ TEST(TrainTest, EarlyTerminationReportsTheIterationsUsed) {
   EXPECT_LT(full.steps.back(), full.steps.front()) << "the field's steps shrink as it converges";
 }
 
+// bench policy --profile: the training step's operations by self time, largest first; their self
+// times add up to the profiled step (each range's time is counted once, in the range it is spent in)
+TEST(BenchPolicyTest, TheProfileSplitsTheTrainingStepByOperation) {
+  for (const std::string method : {"tudp", "ddpm"}) {
+    PolicyConfig c = small_config(method, 1);
+    c.train.batch = 4;
+    const PolicyTimings plain = time_policy(c, {1}, 2);
+    EXPECT_GT(plain.train_step_ms, 0) << method;
+    EXPECT_TRUE(plain.profile.empty()) << method << ": no profile unless asked";
+    const PolicyTimings t = time_policy(c, {1}, 2, true);
+    ASSERT_FALSE(t.profile.empty()) << method;
+    double sum = 0;
+    std::map<std::string, double> calls;
+    for (size_t i = 0; i < t.profile.size(); ++i) {
+      EXPECT_GE(t.profile[i].ms_per_step, 0) << method << " " << t.profile[i].name;
+      if (i > 0) {
+        EXPECT_LE(t.profile[i].ms_per_step, t.profile[i - 1].ms_per_step) << method;
+      }
+      sum += t.profile[i].ms_per_step;
+      calls[t.profile[i].name] = t.profile[i].calls_per_step;
+    }
+    EXPECT_NEAR(sum, t.profiled_step_ms, 1e-6 * std::max(1.0, t.profiled_step_ms)) << method;
+    // the CNN runs forwards and backwards in every step, once per step
+    EXPECT_GE(calls["aten::convolution_backward"], 1.0) << method;
+    EXPECT_GE(calls["aten::mm"] + calls["aten::addmm"] + calls["aten::bmm"], 1.0) << method;
+  }
+  // a config that turns the task's objects is timed without the turn (synthetic observations have
+  // no object masks), and says so, where it used to stop on the missing masks
+  PolicyConfig turned = small_config("tudp", 1);
+  turned.train.batch = 4;
+  turned.train.object_yaw_deg = 20;
+  EXPECT_TRUE(time_policy(turned, {1}, 1).objects_untimed);
+  EXPECT_FALSE(time_policy(small_config("tudp", 1), {1}, 1).objects_untimed);
+}
+
 }  // namespace
 }  // namespace tudp::policy
