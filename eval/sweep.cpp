@@ -312,7 +312,8 @@ void run_train_job(const Plan& plan, const TrainJob& job, const fs::path& out, c
   if (!fs::exists(data_dir(out)))
     throw InputError("training job " + job.id + " needs the data of " + data_dir(out).string() +
                      " (stage data)");
-  const auto samples = load_training_samples(data_dir(out), so);
+  auto samples = load_training_samples(data_dir(out), so);
+  const size_t sample_count = samples.size();
   policy::TrainOptions to;
   to.out = out / "train" / job.id;
   to.progress = progress;
@@ -322,16 +323,18 @@ void run_train_job(const Plan& plan, const TrainJob& job, const fs::path& out, c
   }
   to.resume = true;
   if (plan.data_val_episodes > 0) to.validation = load_training_samples(val_data_dir(out), so);
-  const policy::TrainReport r = policy::train_policy(samples, task_vocabulary(), c, to);
+  // the field figure of the checkpoint on the first validation sample (else the first training one),
+  // kept before the training releases its samples (concurrent trainings hold their tensors alone)
+  std::optional<policy::Sample> shown;
+  if (!to.validation.empty() || !samples.empty())
+    shown = to.validation.empty() ? samples.front() : to.validation.front();
+  const policy::TrainReport r = policy::train_policy(std::move(samples), task_vocabulary(), c, to);
   write_training_plots(to.out);
-  // the field figure of the checkpoint on the first validation sample (else the first training one)
-  const std::vector<policy::Sample>& shown = to.validation.empty() ? samples : to.validation;
-  if (!shown.empty())
-    write_field_files(policy::velocity_field(r.checkpoint, shown.front(), 0), to.out / "field");
+  if (shown) write_field_files(policy::velocity_field(r.checkpoint, *shown, 0), to.out / "field");
   json done = {{"job", job.id},
                {"setting", to_string(job.setting)},
                {"steps", c.train.steps},
-               {"samples", samples.size()},
+               {"samples", sample_count},
                {"wall_s", r.wall_s},
                {"ms_per_step", r.ms_per_step},
                {"first_loss", r.first_loss},
@@ -345,6 +348,9 @@ void run_train_job(const Plan& plan, const TrainJob& job, const fs::path& out, c
   };
   if (!r.train_errors.empty()) done["train_errors"] = errors(r.train_errors);
   if (!r.validation_errors.empty()) done["validation_errors"] = errors(r.validation_errors);
+  // the same over the episode starts (the first keyframes) alone
+  if (!r.train_first_errors.empty()) done["train_first_errors"] = errors(r.train_first_errors);
+  if (!r.validation_first_errors.empty()) done["validation_first_errors"] = errors(r.validation_first_errors);
   write_file_atomic(report_file(out, job), done.dump(2) + "\n");
 }
 

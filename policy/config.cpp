@@ -199,6 +199,7 @@ void each_field(S& t, F&& f) {
   f("object_shift_m", t.object_shift_m);
   f("history_noise_m", t.history_noise_m);
   f("paraphrases", t.paraphrases);
+  f("start_weight", t.start_weight);
   f("ema", t.ema);
   f("checkpoint_every", t.checkpoint_every);
   f("log_every", t.log_every);
@@ -410,6 +411,8 @@ void validate_training(const PolicyConfig& c, const Need& need) {
        "train: object_shift_m in [0, 0.5] (metres) and object_yaw_deg in [0, 180]");
   need(c.train.history_noise_m >= 0 && c.train.history_noise_m <= 0.5,
        "train.history_noise_m must be in [0, 0.5] (metres)");
+  need(c.train.start_weight > 0 && c.train.start_weight <= 100,
+       "train.start_weight must be in (0, 100] (1 = every sample alike)");
   need(c.train.ema >= 0 && c.train.ema < 1, "train.ema must be in [0, 1) (0 = off)");
   need(c.train.device == "auto" || c.train.device == "cpu" || c.train.device == "cuda",
        "train.device must be auto, cpu or cuda");

@@ -290,6 +290,13 @@ struct TrainConfig {
   // each step draws each sample's instruction among its episode's paraphrases (else the one fixed when
   // the dataset was read)
   bool paraphrases = false;
+  // How often a batch draws a sample at an episode's start (the arm at its start pose, the target
+  // the first keyframe), relative to any other sample (1 = uniform over samples). The first keyframe
+  // is where the policy must find the named object from the scene alone (every later one starts next
+  // to it, from the hand's pose): on 50 scenes per task it stayed 4-13 cm off on the training
+  // samples themselves after 10,000 steps where every later keyframe was within 1-2 cm (round 23),
+  // and it is one sample in six or seven (our choice)
+  double start_weight = 1.0;
   // The exponential moving average of the weights that checkpoints, probes and inference use (0 = off,
   // the weights of the last step): after each step avg = d avg + (1 - d) w, with d = min(ema,
   // (1 + k) / (10 + k)) at step k, so that the first steps do not keep the initial weights. Diffusion

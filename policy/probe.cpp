@@ -169,4 +169,21 @@ KeyframeErrors keyframe_errors_from_json(const std::string& task, const nlohmann
   return e;
 }
 
+std::vector<KeyframeErrors> start_keyframe_errors(const std::vector<Sample>& samples,
+                                                  const std::vector<PolicyOutput>& predicted) {
+  if (samples.size() != predicted.size()) {
+    throw InputError("start_keyframe_errors: " + std::to_string(predicted.size()) + " predictions for " +
+                     std::to_string(samples.size()) + " samples");
+  }
+  std::vector<Sample> starts;
+  std::vector<PolicyOutput> outputs;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    if (samples[i].observation.gripper_history.size() > 1) continue;
+    starts.push_back(samples[i]);
+    outputs.push_back(predicted[i]);
+  }
+  if (starts.empty()) return {};
+  return keyframe_errors(starts, outputs);
+}
+
 }  // namespace tudp::policy

@@ -70,4 +70,10 @@ std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,
                                             const std::vector<PolicyOutput>& predicted,
                                             ProbeGroup group = ProbeGroup::kTask);
 
+// The same per task and "all" over the samples at an episode's start alone (the arm at its start
+// pose: the first keyframe's, where the policy finds the named object from the scene and the
+// instruction alone, every later one starting next to it). Empty when none of `samples` is one
+std::vector<KeyframeErrors> start_keyframe_errors(const std::vector<Sample>& samples,
+                                                  const std::vector<PolicyOutput>& predicted);
+
 }  // namespace tudp::policy

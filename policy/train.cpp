@@ -1,5 +1,10 @@
 #include "policy/train.h"
 
+#if defined(__GLIBC__)
+#include <malloc.h>  // malloc_trim
+#endif
+
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
@@ -86,14 +91,6 @@ void truncate_csv(const fs::path& path, int step) {
   write_file_atomic(path, kept);
 }
 
-// the rows of step k: drawn uniformly from one generator per step, so any step can be reproduced
-torch::Tensor batch_rows(int64_t n, int batch, std::uint64_t seed, int step) {
-  Rng rng(seed_hash(Seed{seed}, "batch", {static_cast<std::uint64_t>(step)}));
-  std::vector<int64_t> rows(static_cast<size_t>(batch));
-  for (auto& r : rows) r = static_cast<int64_t>(rng.below(static_cast<std::uint64_t>(n)));
-  return torch::tensor(rows, torch::kLong);
-}
-
 // the losses of a step, for the progress line
 std::string losses_text(const StepLosses& l, double samples_per_s) {
   char buf[160];
@@ -103,7 +100,7 @@ std::string losses_text(const StepLosses& l, double samples_per_s) {
 }
 
 // probe.csv's lines of one probe: a line per task of the split
-void append_probe_rows(std::ostream& csv, int step, const char* split,
+void append_probe_rows(std::ostream& csv, int step, const std::string& split,
                        const std::vector<KeyframeErrors>& errors) {
   for (const KeyframeErrors& e : errors) {
     csv << step << "," << split << "," << e.task << "," << e.samples << "," << e.position_median_cm << ","
@@ -112,6 +109,12 @@ void append_probe_rows(std::ostream& csv, int step, const char* split,
   }
   csv.flush();
 }
+
+// curve.csv's columns: a probed step's median position errors (cm) over the probed training and
+// validation samples, then over their episode starts alone (the first keyframe's); empty on other
+// steps. Curves written before the last two were added have 9 columns, before the probe 7
+constexpr const char* kCurveHeader =
+    "step,phase,loss,score,noise,gripper,ms,train_pos_cm,val_pos_cm,train_first_pos_cm,val_first_pos_cm";
 
 // a logged step of the curve: its phase, loss and time
 struct Logged {
@@ -126,11 +129,11 @@ std::vector<Logged> keep_curve_until(const fs::path& curve_path, int start) {
   std::ifstream in(curve_path);
   std::string line, kept;
   for (bool header = true; std::getline(in, line); header = false) {
-    if (header) {
-      kept += line + "\n";
+    if (header) {  // today's, whatever the rows before the resume hold (the readers take either)
+      kept += std::string(kCurveHeader) + "\n";
       continue;
     }
-    // step,phase,loss,score,noise,gripper,ms[,train_pos_cm,val_pos_cm]; the last two may be empty
+    // kCurveHeader's 11 fields, or the first 9 or 7; the probe's may be empty
     std::vector<double> v;
     std::stringstream fields(line);
     try {
@@ -141,9 +144,9 @@ std::vector<Logged> keep_curve_until(const fs::path& curve_path, int start) {
     } catch (const std::exception&) {
       v.clear();
     }
-    if (v.size() != 7 && v.size() != 9) {
-      throw InputError("'" + curve_path.string() + "' has a line that is not step,phase,loss,score,noise," +
-                       "gripper,ms[,train_pos_cm,val_pos_cm]: '" + line + "'");
+    if (v.size() != 7 && v.size() != 9 && v.size() != 11) {
+      throw InputError("'" + curve_path.string() + "' has a line that is not " + kCurveHeader +
+                       " (or its first 9 or 7 fields): '" + line + "'");
     }
     if (v[0] > start) continue;
     kept += line + "\n";
@@ -194,7 +197,7 @@ RunStart begin_run(Trainer& trainer, const PolicyConfig& config, const TrainOpti
     r.logged = keep_curve_until(curve_path, r.start);
     truncate_csv(probe_path, r.finished ? r.start - 1 : r.start);
   } else {
-    write_file_atomic(curve_path, "step,phase,loss,score,noise,gripper,ms,train_pos_cm,val_pos_cm\n");
+    write_file_atomic(curve_path, std::string(kCurveHeader) + "\n");
     write_file_atomic(probe_path,
                       "step,split,task,samples,position_median_cm,position_p90_cm,rotation_median_deg,"
                       "open_accuracy,collide_accuracy,iterations_mean\n");
@@ -207,19 +210,57 @@ RunStart begin_run(Trainer& trainer, const PolicyConfig& config, const TrainOpti
 void append_curve_row(std::ofstream& curve, int done, const StepLosses& l, double ms,
                       const TrainReport* probed) {
   curve << done << "," << l.phase << "," << l.total << "," << l.score << "," << l.noise << "," << l.gripper
-        << "," << ms << ",";
-  if (probed) curve << probed->train_errors.back().position_median_cm;
-  curve << ",";
-  if (probed && !probed->validation_errors.empty())
-    curve << probed->validation_errors.back().position_median_cm;
+        << "," << ms;
+  // the "all" row's median of each probe's list (empty where the probe had none), or four empties
+  if (probed) {
+    const std::vector<KeyframeErrors>* lists[] = {&probed->train_errors, &probed->validation_errors,
+                                                  &probed->train_first_errors,
+                                                  &probed->validation_first_errors};
+    for (const auto* errors : lists) {
+      curve << ",";
+      if (!errors->empty()) curve << errors->back().position_median_cm;
+    }
+  } else {
+    curve << ",,,,";
+  }
   curve << "\n";
   curve.flush();
 }
 
 }  // namespace
 
-TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& vocabulary,
-                         const PolicyConfig& given, const TrainOptions& options) {
+BatchDraw::BatchDraw(const std::vector<Sample>& samples, double start_weight) : size_(samples.size()) {
+  if (start_weight == 1.0) return;  // uniform: the draw of every run before the setting
+  cumulative_.reserve(samples.size());
+  double sum = 0;
+  for (const Sample& s : samples) {
+    sum += s.observation.gripper_history.size() <= 1 ? start_weight : 1.0;
+    cumulative_.push_back(sum);
+  }
+}
+
+// drawn from one generator per step, so that any step can be reproduced (a resumed run's too)
+std::vector<std::int64_t> BatchDraw::rows(int batch, std::uint64_t seed, int step) const {
+  TUDP_DEMAND(size_ > 0 && batch > 0, "a batch is drawn from no samples");
+  Rng rng(seed_hash(Seed{seed}, "batch", {static_cast<std::uint64_t>(step)}));
+  std::vector<std::int64_t> rows(static_cast<size_t>(batch));
+  for (auto& r : rows) {
+    if (cumulative_.empty()) {
+      r = static_cast<std::int64_t>(rng.below(static_cast<std::uint64_t>(size_)));
+    } else {
+      const double u = rng.uniform() * cumulative_.back();
+      const auto it = std::upper_bound(cumulative_.begin(), cumulative_.end(), u);
+      r = std::min<std::int64_t>(it - cumulative_.begin(), static_cast<std::int64_t>(size_) - 1);
+    }
+  }
+  return rows;
+}
+
+namespace {
+// train_policy's body; `release`, when given, is `samples`, emptied once they are one batch
+TrainReport train_samples(const std::vector<Sample>& samples, std::vector<Sample>* release,
+                          const Vocabulary& vocabulary, const PolicyConfig& given,
+                          const TrainOptions& options) {
   validate(given, "the training config");
   if (samples.empty()) throw InputError("no training samples (is the dataset empty?)");
   // the training keyframes' box goes into config.json and every checkpoint (model.clamp_position)
@@ -229,6 +270,7 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   const torch::Device device = choose_device(config.train.device);
   create_output_directory(options.out, "training directory (--out)");
   const nn::Batch data = whole_dataset(samples, vocabulary, config.model);
+  const BatchDraw draw(samples, config.train.start_weight);
   if (config.train.turns_objects() && !data.object.defined()) {
     throw InputError(
         "train.object_yaw_deg and object_shift_m need every training sample's object masks "
@@ -248,6 +290,13 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   const std::vector<size_t> train_rows = probe_rows(samples.size(), config.train.probe_samples);
   std::vector<Sample> train_probe;
   for (size_t i : train_rows) train_probe.push_back(samples[i]);
+  if (release) {
+    std::vector<Sample>().swap(*release);
+    // glibc keeps the freed images (each under its growing mmap threshold) in its heap; give them back
+#if defined(__GLIBC__)
+    malloc_trim(0);
+#endif
+  }
   nn::Batch val_data;
   if (!options.validation.empty() && config.train.probe_every > 0) {
     val_data = whole_dataset(options.validation, vocabulary, config.model);
@@ -256,17 +305,21 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   auto run_probe = [&](int done) {
     const LoadOptions load;
     const AveragedWeights averaged(trainer);  // what a checkpoint of this step would predict
-    auto one = [&](const std::vector<Sample>& set, const nn::Batch& batch, const char* split) {
+    // every sample's errors as `split`, the episode starts' alone as `split`_first
+    auto one = [&](const std::vector<Sample>& set, const nn::Batch& batch, const std::string& split,
+                   std::vector<KeyframeErrors>& errors, std::vector<KeyframeErrors>& first) {
       const auto predicted = predict_rows(trainer, config, batch, load, config.train.seed, 64);
-      const auto errors = keyframe_errors(set, predicted);
+      errors = keyframe_errors(set, predicted);
+      first = start_keyframe_errors(set, predicted);
       append_probe_rows(probe_csv, done, split, errors);
-      return errors;
+      append_probe_rows(probe_csv, done, split + "_first", first);
     };
-    report.train_errors = one(
-        train_probe,
+    one(train_probe,
         data.index(torch::tensor(std::vector<int64_t>(train_rows.begin(), train_rows.end()), torch::kLong)),
-        "train");
-    if (val_data.image.defined()) report.validation_errors = one(options.validation, val_data, "val");
+        "train", report.train_errors, report.train_first_errors);
+    if (val_data.image.defined()) {
+      one(options.validation, val_data, "val", report.validation_errors, report.validation_first_errors);
+    }
   };
 
   report.device = device.str();
@@ -277,7 +330,8 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   Progress progress(options.progress_label, "steps", config.train.steps, start, shown);
   for (int step = start; step < config.train.steps; ++step) {
     const auto s0 = Clock::now();
-    const torch::Tensor rows = batch_rows(data.image.size(0), config.train.batch, config.train.seed, step);
+    const torch::Tensor rows =
+        torch::tensor(draw.rows(config.train.batch, config.train.seed, step), torch::kLong);
     const StepLosses l = trainer.step(data, rows, step);
     const double ms = std::chrono::duration<double, std::milli>(Clock::now() - s0).count();
     const int done = step + 1;
@@ -303,6 +357,17 @@ TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& v
   summarise(logged, std::chrono::duration<double>(Clock::now() - t0).count(), report);
   report.checkpoint = last;
   return report;
+}
+}  // namespace
+
+TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& vocabulary,
+                         const PolicyConfig& config, const TrainOptions& options) {
+  return train_samples(samples, nullptr, vocabulary, config, options);
+}
+
+TrainReport train_policy(std::vector<Sample>&& samples, const Vocabulary& vocabulary,
+                         const PolicyConfig& config, const TrainOptions& options) {
+  return train_samples(samples, &samples, vocabulary, config, options);
 }
 
 }  // namespace tudp::policy

@@ -3,6 +3,7 @@
 // a progress bar, a CSV training curve, and checkpoints every K steps and at the end.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -41,9 +42,29 @@ struct TrainReport {
   std::string device;
   // the last probe's keyframe errors (empty when train.probe_every is 0), "all" last in each
   std::vector<KeyframeErrors> train_errors, validation_errors;
+  // the same over the probed samples at an episode's start alone (start_keyframe_errors; empty when
+  // the probe held none)
+  std::vector<KeyframeErrors> train_first_errors, validation_first_errors;
+};
+
+// Which training samples each step's batch holds: uniform over the samples, or with an episode's
+// start samples start_weight times as likely as any other (TrainConfig::start_weight)
+class BatchDraw {
+ public:
+  BatchDraw(const std::vector<Sample>& samples, double start_weight);
+  std::vector<std::int64_t> rows(int batch, std::uint64_t seed, int step) const;
+
+ private:
+  size_t size_;
+  std::vector<double> cumulative_;  // empty: uniform
 };
 
 TrainReport train_policy(const std::vector<Sample>& samples, const Vocabulary& vocabulary,
+                         const PolicyConfig& config, const TrainOptions& options);
+// The same, releasing the samples once they are one batch: a training keeps its samples as tensors
+// at the encoder's size (about 0.4 MB each with four cameras at 64 px) and the probe's few, so the
+// observations as loaded (about 1.3 MB each at 128 px) need not stay beside them for the whole run
+TrainReport train_policy(std::vector<Sample>&& samples, const Vocabulary& vocabulary,
                          const PolicyConfig& config, const TrainOptions& options);
 
 // One operation's share of a profiled training step: its self time (the time inside it, less the

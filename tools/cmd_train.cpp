@@ -41,7 +41,7 @@ int run_train(const TrainArgs& a) {
   policy::validate(c, "the training config");
   const eval::SampleOptions so = eval::training_sample_options(c, names(a.tasks), panda_urdf());
   int episodes = 0;
-  const auto samples = eval::load_training_samples(a.data, so, &episodes);
+  auto samples = eval::load_training_samples(a.data, so, &episodes);
   std::cout << "training " << policy::to_string(c.train.method) << " on " << samples.size()
             << " samples from " << episodes << " episodes of " << a.data << "\n";
   policy::TrainOptions o;
@@ -53,7 +53,8 @@ int run_train(const TrainArgs& a) {
     std::cout << "validating on " << o.validation.size() << " samples from " << episodes << " episodes of "
               << a.val << (c.train.probe_every > 0 ? "" : " (train.probe_every is 0: never)") << "\n";
   }
-  const policy::TrainReport r = policy::train_policy(samples, eval::task_vocabulary(), c, o);
+  // the samples go, once they are the training's tensors
+  const policy::TrainReport r = policy::train_policy(std::move(samples), eval::task_vocabulary(), c, o);
   std::cout << r.steps << " steps in " << r.wall_s << " s (" << r.ms_per_step << " ms/step on " << r.device
             << "); loss " << r.first_loss << " -> " << r.last_loss << "; checkpoint " << r.checkpoint.string()
             << "\n";
@@ -63,6 +64,13 @@ int run_train(const TrainArgs& a) {
     if (!r.validation_errors.empty())
       std::cout << ", val " << r.validation_errors.back().position_median_cm << " cm";
     std::cout << " (" << (fs::path(a.out) / "probe.csv").string() << ")\n";
+  }
+  if (!r.train_first_errors.empty()) {
+    std::cout << "median first keyframe error (episode starts): train "
+              << r.train_first_errors.back().position_median_cm << " cm";
+    if (!r.validation_first_errors.empty())
+      std::cout << ", val " << r.validation_first_errors.back().position_median_cm << " cm";
+    std::cout << "\n";
   }
   return 0;
 }

@@ -91,6 +91,7 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   c.train.method = Method::kDdpm;
   c.train.seed = 18446744073709551557ull;  // beyond int64
   c.train.object_yaw_deg = 15;
+  c.train.start_weight = 3;
   const json j = to_json(c);
   // the four sections in order, each with its fields, none twice
   ASSERT_EQ(j.size(), 4u);
@@ -98,11 +99,12 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   EXPECT_EQ(j["model"].size(), 32u);
   EXPECT_EQ(j["tudp"].size(), 26u);
   EXPECT_EQ(j["ddpm"].size(), 7u);
-  EXPECT_EQ(j["train"].size(), 23u);
+  EXPECT_EQ(j["train"].size(), 24u);
   const PolicyConfig back = config_from_json(j, "test");
   EXPECT_EQ(to_json(back), j);
   EXPECT_EQ(back.train.seed, c.train.seed);
   EXPECT_EQ(back.train.object_yaw_deg, 15);
+  EXPECT_EQ(back.train.start_weight, 3);
   EXPECT_EQ(back.tudp.field_other_fraction, 0.25);
   EXPECT_TRUE(back.model.context_first);
   EXPECT_EQ(back.model.workspace_lo, c.model.workspace_lo);
@@ -222,7 +224,7 @@ TEST(ConfigYamlTest, TheMethodIsOneOfTwoNamesReadOnce) {
   }
 }
 
-TEST(ConfigYamlTest, TheAverageTheProprioceptionNoiseAndTheObjectsAugmentationAreBounded) {
+TEST(ConfigYamlTest, TheAverageTheProprioceptionNoiseTheObjectsAugmentationAndTheStartWeightAreBounded) {
   PolicyConfig c;
   c.train.ema = 0.999;
   c.train.history_noise_m = 0.05;
@@ -241,6 +243,11 @@ TEST(ConfigYamlTest, TheAverageTheProprioceptionNoiseAndTheObjectsAugmentationAr
   c.train.object_shift_m = 0;
   c.train.object_yaw_deg = -1;
   expect_refused(c, "train: object_shift_m in [0, 0.5] (metres) and object_yaw_deg in [0, 180]");
+  c.train.object_yaw_deg = 0;
+  c.train.start_weight = 0;
+  expect_refused(c, "train.start_weight must be in (0, 100]");
+  c.train.start_weight = 3;
+  EXPECT_NO_THROW(validate(c, "test"));
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <map>
 #include <sstream>
 
+#include "eval/curves.h"
 #include "eval/field_plot.h"
 #include "eval/observations.h"
 #include "policy/data.h"
@@ -76,6 +77,59 @@ TEST(TrainTest, ASamplesPastPosesBeginAtTheEpisodeStartAsInARollout) {
   }
 }
 
+// train.start_weight: the batches draw an episode's start samples that many times as often as the
+// others; at 1 the draw is the uniform one of every run before the setting (a resume or a rerun of an
+// older config draws the same batches); each step's rows are the same whenever they are drawn
+TEST(TrainTest, AStartWeightDrawsTheEpisodesStartsThatMuchMoreOften) {
+  // ten samples, the first two at an episode's start (the start pose alone in their history)
+  std::vector<Sample> set(10);
+  for (size_t i = 0; i < set.size(); ++i) {
+    set[i].observation.gripper_history.assign(i < 2 ? 1 : 3, sim::Pose());
+  }
+  auto start_share = [&](const BatchDraw& draw) {
+    int starts = 0, all = 0;
+    for (int step = 0; step < 200; ++step) {
+      for (const std::int64_t r : draw.rows(32, 7, step)) {
+        EXPECT_GE(r, 0);
+        EXPECT_LT(r, 10);
+        starts += r < 2 ? 1 : 0;
+        ++all;
+      }
+    }
+    return static_cast<double>(starts) / all;
+  };
+  const BatchDraw uniform(set, 1.0), weighted(set, 4.0);
+  // 2 of 10 samples; weighted 4 : 1, 8 of 16
+  EXPECT_NEAR(start_share(uniform), 0.2, 0.03);
+  EXPECT_NEAR(start_share(weighted), 0.5, 0.03);
+  EXPECT_EQ(weighted.rows(32, 7, 5), weighted.rows(32, 7, 5));
+  EXPECT_NE(weighted.rows(32, 7, 5), weighted.rows(32, 7, 6));
+  EXPECT_NE(weighted.rows(32, 7, 5), weighted.rows(32, 8, 5));
+  // the uniform draw is one Rng::below per row from the step's generator
+  Rng rng(seed_hash(Seed{7}, "batch", {5}));
+  std::vector<std::int64_t> before(32);
+  for (auto& r : before) r = static_cast<std::int64_t>(rng.below(10));
+  EXPECT_EQ(uniform.rows(32, 7, 5), before);
+}
+
+// a training handed its samples (an rvalue, as `train` and a plan's trainings do) lets them go once
+// they are one batch, and trains as one that borrows them
+TEST(TrainTest, MovedSamplesAreReleasedAndTrainTheSame) {
+  const auto data = samples();
+  const PolicyConfig c = small_config("ddpm", 5);
+  TrainOptions o;
+  o.progress = false;
+  o.out = scratch("borrowed");
+  const TrainReport borrowed = train_policy(data, eval::task_vocabulary(), c, o);
+  std::vector<Sample> given = data;
+  o.out = scratch("released");
+  const TrainReport released = train_policy(std::move(given), eval::task_vocabulary(), c, o);
+  EXPECT_TRUE(given.empty());  // NOLINT(bugprone-use-after-move): emptied on purpose
+  EXPECT_EQ(released.steps, 5);
+  EXPECT_EQ(released.first_loss, borrowed.first_loss);
+  EXPECT_EQ(released.last_loss, borrowed.last_loss);
+}
+
 TEST(TrainTest, LearnsTheKeyframePositionsOfTenDemos) {
   const auto data = samples();
   ASSERT_GE(data.size(), 30U) << "10 demos of 3 keyframes";
@@ -137,8 +191,19 @@ TEST(TrainTest, GeneralisesToValidationDemosItNeverSaw) {
   ProbeOptions po;
   po.batch = 64;
   po.seed = 0;
-  const auto again = keyframe_errors(val, predict_samples(anchored.checkpoint, val, po));
+  const auto predicted = predict_samples(anchored.checkpoint, val, po);
+  const auto again = keyframe_errors(val, predicted);
   EXPECT_NEAR(again.back().position_median_cm, a, 1e-3) << "probe of the checkpoint = training's probe";
+  // the first keyframes alone: one per val episode, the same as the probe's of the checkpoint, in the
+  // last row of curve.csv beside the medians of every sample
+  ASSERT_FALSE(anchored.validation_first_errors.empty());
+  const KeyframeErrors& first = anchored.validation_first_errors.back();
+  EXPECT_EQ(first.task, "all");
+  EXPECT_EQ(first.samples, 5) << "5 val demos";
+  EXPECT_NEAR(start_keyframe_errors(val, predicted).back().position_median_cm, first.position_median_cm,
+              1e-3);
+  ASSERT_FALSE(anchored.train_first_errors.empty());
+  EXPECT_GT(anchored.train_first_errors.back().samples, 0);
   // resuming the finished run probes its last step again: the same figures (what a sweep's done.json
   // carries), probe.csv as it was
   auto text = [](const fs::path& f) {
@@ -148,6 +213,36 @@ TEST(TrainTest, GeneralisesToValidationDemosItNeverSaw) {
     return ss.str();
   };
   const fs::path dir = anchored.checkpoint.parent_path();
+  auto fields = [](const std::string& line) {
+    std::vector<std::string> f;
+    std::stringstream row(line);
+    for (std::string x; std::getline(row, x, ',');) f.push_back(x);
+    if (!line.empty() && line.back() == ',') f.emplace_back();
+    return f;
+  };
+  std::vector<std::string> rows;
+  {
+    std::ifstream in(dir / "curve.csv");
+    for (std::string line; std::getline(in, line);) rows.push_back(line);
+  }
+  ASSERT_GE(rows.size(), 2U);
+  EXPECT_EQ(rows[0],
+            "step,phase,loss,score,noise,gripper,ms,train_pos_cm,val_pos_cm,train_first_pos_cm,"
+            "val_first_pos_cm");
+  const std::vector<std::string> last = fields(rows.back());
+  ASSERT_EQ(last.size(), 11U) << rows.back();
+  EXPECT_NEAR(std::stod(last[8]), a, 1e-3);
+  EXPECT_NEAR(std::stod(last[10]), first.position_median_cm, 1e-3);
+  EXPECT_EQ(fields(rows[1]).size(), 11U) << "an unprobed step: " << rows[1];
+  // a curve of the columns before the first keyframes' (9) resumes: its rows kept, today's header
+  {
+    std::ofstream out(dir / "curve.csv");
+    out << "step,phase,loss,score,noise,gripper,ms,train_pos_cm,val_pos_cm\n";
+    for (size_t i = 1; i < rows.size(); ++i) {
+      const std::vector<std::string> f = fields(rows[i]);
+      for (size_t k = 0; k < 9; ++k) out << f[k] << (k < 8 ? "," : "\n");
+    }
+  }
   const std::string probes = text(dir / "probe.csv");
   PolicyConfig c = small_config("tudp", 400);
   c.train.lr = 3e-3;
@@ -165,6 +260,16 @@ TEST(TrainTest, GeneralisesToValidationDemosItNeverSaw) {
   ASSERT_FALSE(resumed.train_errors.empty());
   EXPECT_EQ(resumed.train_errors.back().position_median_cm, anchored.train_errors.back().position_median_cm);
   EXPECT_EQ(text(dir / "probe.csv"), probes);
+  ASSERT_FALSE(resumed.validation_first_errors.empty());
+  EXPECT_EQ(resumed.validation_first_errors.back().position_median_cm, first.position_median_cm);
+  std::ifstream kept(dir / "curve.csv");
+  std::string header, row;
+  std::getline(kept, header);
+  EXPECT_EQ(header, rows[0]);
+  std::getline(kept, row);
+  EXPECT_EQ(fields(row).size(), 9U) << "the old rows as they were: " << row;
+  eval::write_training_plots(dir);  // both widths in one curve
+  EXPECT_TRUE(fs::exists(dir / "curve_error.svg"));
 }
 
 // the training samples as one batch, as train_policy holds them
