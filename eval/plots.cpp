@@ -21,6 +21,18 @@ constexpr std::array<std::array<int, 3>, 6> kColours = {
 constexpr double kWidth = 800, kHeight = 480;
 constexpr double kLeft = 80, kRight = kWidth - 30, kTop = 64, kBottom = kHeight - 62;
 
+// where each series' legend entry begins (x), the entries right-aligned to the plot in a row, each
+// as wide as its swatch and name (about 7.5 units a character in both renderings), at least 150
+std::vector<double> legend_x(const LinePlot& p) {
+  std::vector<double> x(p.series.size());
+  double right = kRight;
+  for (std::size_t k = p.series.size(); k-- > 0;) {
+    right -= std::max(150.0, 34.0 + 7.5 * static_cast<double>(p.series[k].name.size()) + 20.0);
+    x[k] = right;
+  }
+  return x;
+}
+
 std::string number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%g", v);
@@ -123,6 +135,7 @@ std::string plot_svg(const LinePlot& p) {
   s += "<text transform=\"translate(22 " + fixed((kTop + kBottom) / 2, 1) +
        ") rotate(-90)\" text-anchor=\"middle\">" + xml(p.y_label) + "</text>\n";
   // series: error bars, line, markers, legend entry
+  const std::vector<double> legend = legend_x(p);
   for (std::size_t k = 0; k < p.series.size(); ++k) {
     const Series& ser = p.series[k];
     const std::string c = rgb(kColours[k % kColours.size()]);
@@ -142,7 +155,7 @@ std::string plot_svg(const LinePlot& p) {
     for (std::size_t i = 0; i < ser.x.size(); ++i)
       s += "<circle cx=\"" + fixed(l.px(ser.x[i]), 1) + "\" cy=\"" + fixed(l.py(ser.y[i]), 1) +
            "\" r=\"4\" fill=\"" + c + "\"/>\n";
-    const double lx = kRight - 150.0 * static_cast<double>(p.series.size() - k), ly = kTop - 16;
+    const double lx = legend[k], ly = kTop - 16;
     s += "<line x1=\"" + fixed(lx, 1) + "\" y1=\"" + fixed(ly, 1) + "\" x2=\"" + fixed(lx + 28, 1) +
          "\" y2=\"" + fixed(ly, 1) + "\" stroke=\"" + c + "\" stroke-width=\"2.5\"/>\n";
     s +=
@@ -200,6 +213,7 @@ void write_plot_png(const LinePlot& p, const std::filesystem::path& file) {
     }
   }
   // series: error bars, line, markers, legend entry
+  const std::vector<double> legend = legend_x(p);
   for (std::size_t k = 0; k < p.series.size(); ++k) {
     const Series& ser = p.series[k];
     const cv::Scalar c = colour(kColours[k % kColours.size()]);
@@ -218,7 +232,7 @@ void write_plot_png(const LinePlot& p, const std::filesystem::path& file) {
     for (std::size_t i = 0; i < ser.x.size(); ++i)
       cv::circle(img, at(l.px(ser.x[i]), l.py(ser.y[i])), static_cast<int>(4 * kScale), c, cv::FILLED,
                  cv::LINE_AA);
-    const double lx = kRight - 150.0 * static_cast<double>(p.series.size() - k), ly = kTop - 16;
+    const double lx = legend[k], ly = kTop - 16;
     cv::line(img, at(lx, ly), at(lx + 28, ly), c, thick, cv::LINE_AA);
     cv::circle(img, at(lx + 14, ly), static_cast<int>(4 * kScale), c, cv::FILLED, cv::LINE_AA);
     put(ser.name, lx + 34, ly + 5, 0, text, thin);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -424,6 +425,33 @@ TEST(ReportTest, AblationTablesAndPlots) {
   EXPECT_NE(html.find("<svg"), std::string::npos);
   EXPECT_NE(html.find("Components ablation"), std::string::npos);
   EXPECT_NE(html.find("single-view"), std::string::npos);
+}
+
+// a chart's legend gives each entry its name's room: long names (a training curve's four errors) do
+// not run into the next entry, and the row ends inside the plot's right edge (770 of 800 units)
+TEST(ReportTest, LegendEntriesMakeRoomForLongNames) {
+  LinePlot p{"errors", "step", "cm", {}, {}, {}, false};
+  for (const char* name : {"train", "val", "train, first keyframe", "val, first keyframe"})
+    p.series.push_back({name, {1, 2}, {1, 2}, {}});
+  const std::string svg = plot_svg(p);
+  std::array<double, 4> x{};  // each legend name's x
+  for (size_t k = 0; k < x.size(); ++k) {
+    const size_t end = svg.find(">" + p.series[k].name + "</text>");
+    ASSERT_NE(end, std::string::npos) << p.series[k].name;
+    x[k] = std::stod(svg.substr(svg.rfind("<text x=\"", end) + 9));
+  }
+  const std::array<double, 4> chars = {5, 3, 21, 19};  // the names' lengths
+  for (size_t k = 1; k < x.size(); ++k) {
+    // a name, then the next entry's swatch (34 units before its text)
+    EXPECT_GE(x[k] - 34 - x[k - 1], 7.0 * chars[k - 1]) << p.series[k - 1].name;
+  }
+  EXPECT_LE(x[3] + 7.0 * chars[3], 770.0);
+  // two short names keep the 150 units apart they always had
+  p.series.resize(2);
+  const std::string two = plot_svg(p);
+  const double a = std::stod(two.substr(two.rfind("<text x=\"", two.find(">train</text>")) + 9));
+  const double b = std::stod(two.substr(two.rfind("<text x=\"", two.find(">val</text>")) + 9));
+  EXPECT_DOUBLE_EQ(b - a, 150.0);
 }
 
 TEST(ReportTest, CorruptLinesAreSkippedCountedAndNamed) {
