@@ -164,7 +164,7 @@ nn::Batch make_batch(const std::vector<const Observation*>& obs,
     b.focus = torch::empty({B, 3});
     b.has_focus = torch::zeros({B});
     b.at_start = torch::zeros({B}, torch::kBool);
-    for (int64_t i = 0; i < B; ++i) b.at_start[i] = obs[static_cast<size_t>(i)]->gripper_history.size() <= 1;
+    for (int64_t i = 0; i < B; ++i) b.at_start[i] = at_episode_start(*obs[static_cast<size_t>(i)]);
     object_masks(obs, c, b);
     for (int64_t i = 0; i < B; ++i) {
       const sim::Action& a = *targets[static_cast<size_t>(i)];

@@ -44,6 +44,12 @@ struct Observation {
   int variation = 0;  // logging only
 };
 
+// Whether `o` is an episode's start: the arm at its start pose, the start pose alone in its history
+// (a training sample's target is then the episode's first keyframe)
+inline bool at_episode_start(const Observation& o) {
+  return o.gripper_history.size() <= 1;
+}
+
 struct PolicyOutput {
   sim::Action action;
   int iterations = 0;         // denoising iterations actually run

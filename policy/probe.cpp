@@ -178,7 +178,7 @@ std::vector<KeyframeErrors> start_keyframe_errors(const std::vector<Sample>& sam
   std::vector<Sample> starts;
   std::vector<PolicyOutput> outputs;
   for (size_t i = 0; i < samples.size(); ++i) {
-    if (samples[i].observation.gripper_history.size() > 1) continue;
+    if (!at_episode_start(samples[i].observation)) continue;
     starts.push_back(samples[i]);
     outputs.push_back(predicted[i]);
   }

@@ -234,7 +234,7 @@ BatchDraw::BatchDraw(const std::vector<Sample>& samples, double start_weight) : 
   cumulative_.reserve(samples.size());
   double sum = 0;
   for (const Sample& s : samples) {
-    sum += s.observation.gripper_history.size() <= 1 ? start_weight : 1.0;
+    sum += at_episode_start(s.observation) ? start_weight : 1.0;
     cumulative_.push_back(sum);
   }
 }
