@@ -128,6 +128,7 @@ void each_field(S& m, F&& f) {
   f("history_order", m.history_order);
   f("language_film", m.language_film);
   f("context_first", m.context_first);
+  f("scene_language_layers", m.scene_language_layers);
   f("anchor_features", m.anchor_features);
   f("anchor_window", m.anchor_window);
   f("anchor_votes", m.anchor_votes);
@@ -328,6 +329,8 @@ void validate_model(const PolicyConfig& c, const Need& need) {
        "model.width / model.heads must be at least 6 (3-D rotary encoding)");
   need(c.model.cross_layers >= 1 && c.model.ffn_mult >= 1 && c.model.history >= 1 && c.model.max_words >= 1,
        "model sizes must be positive");
+  need(c.model.scene_language_layers >= 0 && c.model.scene_language_layers <= 8,
+       "model.scene_language_layers must be 0 (off) to 8");
   need((c.model.workspace_hi - c.model.workspace_lo).minCoeff() > 0,
        "model.workspace_hi must exceed workspace_lo");
   need(c.model.position_readout == "anchored" || c.model.position_readout == "absolute",

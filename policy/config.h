@@ -101,6 +101,16 @@ struct ModelConfig {
   // 12-15 %, and its members succeeded in 65 % of them, not 59 %; the baseline's did not change.
   // Default off (the order before; the presets were not rerun with it)
   bool context_first = false;
+  // Layers in which every scene token reads the instruction (0 = off): each a residual cross-attention
+  // from the tokens to the instruction's words, then a feed-forward, both starting as the identity
+  // (their output layers zeroed). The change each token takes reaches the finer grid's anchors inside
+  // it too, so that what the action query and the readout choose among depends on which object the
+  // instruction names. 3D Diffuser Actor cross-attends its visual tokens to the instruction before the
+  // denoising; here the instruction reached only the action query (context tokens, or model.language_film's
+  // one scale and shift of the CNN), and the episode's first keyframe, the one that must find the
+  // object, stayed 5-9 cm off on the 18 tasks (rounds 22-23). Our choice of where: on the 8-px tokens,
+  // a quarter of the anchors' cost
+  int scene_language_layers = 0;
   // Whether the readout reads what it chose: the attention-weighted mean of the anchors' features is
   // added (through a linear layer) to the query before the offset, rotation and gripper heads, so
   // that the rotation can follow the chosen surface (which way the chest faces) rather than be

@@ -141,6 +141,25 @@ torch::Tensor FusionLayerImpl::forward(torch::Tensor q, const Rotary& q_rot, con
   return q;
 }
 
+SceneLanguageLayerImpl::SceneLanguageLayerImpl(int width, int heads, int ffn_mult) {
+  n1 = register_module("n1", torch::nn::LayerNorm(torch::nn::LayerNormOptions({width})));
+  n2 = register_module("n2", torch::nn::LayerNorm(torch::nn::LayerNormOptions({width})));
+  words_attn = register_module("words_attn", CrossAttention(width, heads, false));
+  ff1 = register_module("ff1", torch::nn::Linear(width, width * ffn_mult));
+  ff2 = register_module("ff2", torch::nn::Linear(width * ffn_mult, width));
+  torch::NoGradGuard g;
+  for (auto* out : {&words_attn->wo, &ff2}) {
+    (*out)->weight.zero_();
+    (*out)->bias.zero_();
+  }
+}
+
+torch::Tensor SceneLanguageLayerImpl::forward(const torch::Tensor& x_in, const torch::Tensor& words,
+                                              const torch::Tensor& pad) {
+  const torch::Tensor x = x_in + words_attn(n1(x_in), words, Rotary(), Rotary(), pad);
+  return x + ff2(torch::gelu(ff1(n2(x))));
+}
+
 FusionImpl::FusionImpl(const ModelConfig& c)
     : head_width(c.width / c.heads), wavelengths(c.rotary_wavelengths) {
   embed = register_module("embed", torch::nn::Linear(kActionDim, c.width));
@@ -201,6 +220,11 @@ EncoderImpl::EncoderImpl(const ModelConfig& c, int vocabulary_size)
     language_film->weight.zero_();  // the identity at the start
     language_film->bias.zero_();
   }
+  if (c.scene_language_layers > 0) {
+    scene_language = register_module("scene_language", torch::nn::ModuleList());
+    for (int i = 0; i < c.scene_language_layers; ++i)
+      scene_language->push_back(SceneLanguageLayer(w, c.heads, c.ffn_mult));
+  }
 }
 
 Encoded EncoderImpl::forward(const Batch& b) {
@@ -248,6 +272,19 @@ Encoded EncoderImpl::forward(const Batch& b) {
   };
   Encoded e;
   e.scene = tokens(f);
+  if (scene_language) {
+    const torch::Tensor pad = b.words.eq(0);
+    torch::Tensor read = e.scene;
+    for (const auto& layer : *scene_language)
+      read = layer->as<SceneLanguageLayer>()->forward(read, lang, pad);
+    // what each token took from the words, back on its map, for the finer anchors inside it
+    const torch::Tensor change = (read - e.scene)
+                                     .view({B, C, f.size(2) * f.size(3), W})
+                                     .permute({0, 1, 3, 2})
+                                     .reshape({B * C, W, f.size(2), f.size(3)});
+    f = f + change;
+    e.scene = read;
+  }
   e.scene_pos = points(8);
   e.scene_rotary = rotary_tables(e.scene_pos, head_width, wavelengths);
   torch::Tensor hist = proprio(without_xy(b.history, equivariant));

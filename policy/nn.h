@@ -129,6 +129,18 @@ struct FusionLayerImpl : torch::nn::Module {
 };
 TORCH_MODULE(FusionLayer);
 
+// model.scene_language_layers: the scene tokens x [B, N, W] read the instruction's words [B, L, W]
+// (pad [B, L] true = padding): x + attention(norm(x), words), then + feed-forward(norm(x)); both
+// output layers start at zero, so a new layer is the identity
+struct SceneLanguageLayerImpl : torch::nn::Module {
+  SceneLanguageLayerImpl(int width, int heads, int ffn_mult);
+  torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& words, const torch::Tensor& pad);
+  torch::nn::LayerNorm n1{nullptr}, n2{nullptr};
+  CrossAttention words_attn{nullptr};
+  torch::nn::Linear ff1{nullptr}, ff2{nullptr};
+};
+TORCH_MODULE(SceneLanguageLayer);
+
 // one fusion ("alignment") module: the action query through the layers
 struct FusionImpl : torch::nn::Module {
   FusionImpl(const ModelConfig& c);
@@ -152,8 +164,9 @@ struct EncoderImpl : torch::nn::Module {
   torch::nn::Conv2d fine{nullptr};  // anchor_stride 4: the second convolution's features to the width
   torch::nn::GroupNorm g1{nullptr}, g2{nullptr};
   torch::Tensor camera_embed, word_pos;
-  torch::Tensor history_slot;                // [history, W] with model.history_order, else undefined
-  torch::nn::Linear language_film{nullptr};  // model.language_film: words to 2 x 32 (scale, shift)
+  torch::Tensor history_slot;                     // [history, W] with model.history_order, else undefined
+  torch::nn::Linear language_film{nullptr};       // model.language_film: words to 2 x 32 (scale, shift)
+  torch::nn::ModuleList scene_language{nullptr};  // model.scene_language_layers, or null
   torch::nn::Embedding words{nullptr};
   torch::nn::Linear proprio{nullptr};
   int cameras;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <utility>
 
@@ -88,10 +89,16 @@ std::vector<PolicyOutput> predict_samples(const std::filesystem::path& checkpoin
                       std::max(1, o.batch));
 }
 
-std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,
-                                            const std::vector<PolicyOutput>& predicted, ProbeGroup group) {
+namespace {
+
+// keyframe_errors over the samples `keep` accepts (their places among their episodes' kept samples),
+// without copying them; `caller` names the function in the error for unequal lengths
+std::vector<KeyframeErrors> errors_of_kept(const std::vector<Sample>& samples,
+                                           const std::vector<PolicyOutput>& predicted, ProbeGroup group,
+                                           const std::function<bool(const Sample&)>& keep,
+                                           const char* caller) {
   if (samples.size() != predicted.size()) {
-    throw InputError("keyframe_errors: " + std::to_string(predicted.size()) + " predictions for " +
+    throw InputError(std::string(caller) + ": " + std::to_string(predicted.size()) + " predictions for " +
                      std::to_string(samples.size()) + " samples");
   }
   struct Acc {
@@ -104,6 +111,7 @@ std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,
   std::map<std::pair<std::string, int>, int> seen;  // samples so far of each (task, episode)
   Acc all;
   for (size_t i = 0; i < samples.size(); ++i) {
+    if (!keep(samples[i])) continue;
     const std::string& task = samples[i].observation.task;
     const int place = ++seen[{task, samples[i].episode}];
     const int index = group == ProbeGroup::kKeyframe    ? place
@@ -146,6 +154,14 @@ std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,
   return out;
 }
 
+}  // namespace
+
+std::vector<KeyframeErrors> keyframe_errors(const std::vector<Sample>& samples,
+                                            const std::vector<PolicyOutput>& predicted, ProbeGroup group) {
+  return errors_of_kept(
+      samples, predicted, group, [](const Sample&) { return true; }, "keyframe_errors");
+}
+
 nlohmann::json to_json(const KeyframeErrors& e) {
   return {{"samples", e.samples},
           {"position_median_cm", e.position_median_cm},
@@ -171,19 +187,9 @@ KeyframeErrors keyframe_errors_from_json(const std::string& task, const nlohmann
 
 std::vector<KeyframeErrors> start_keyframe_errors(const std::vector<Sample>& samples,
                                                   const std::vector<PolicyOutput>& predicted) {
-  if (samples.size() != predicted.size()) {
-    throw InputError("start_keyframe_errors: " + std::to_string(predicted.size()) + " predictions for " +
-                     std::to_string(samples.size()) + " samples");
-  }
-  std::vector<Sample> starts;
-  std::vector<PolicyOutput> outputs;
-  for (size_t i = 0; i < samples.size(); ++i) {
-    if (!at_episode_start(samples[i].observation)) continue;
-    starts.push_back(samples[i]);
-    outputs.push_back(predicted[i]);
-  }
-  if (starts.empty()) return {};
-  return keyframe_errors(starts, outputs);
+  const auto at_start = [](const Sample& s) { return at_episode_start(s.observation); };
+  if (samples.size() == predicted.size() && std::none_of(samples.begin(), samples.end(), at_start)) return {};
+  return errors_of_kept(samples, predicted, ProbeGroup::kTask, at_start, "start_keyframe_errors");
 }
 
 }  // namespace tudp::policy

@@ -83,6 +83,7 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   c.tudp.score_in_phase2 = true;
   c.tudp.field_other_fraction = 0.25;
   c.model.context_first = true;
+  c.model.scene_language_layers = 2;
   c.model.clamp_position = true;
   c.model.clamp_margin_m = 0.02;
   c.model.position_lo = {-0.1, -0.2, 0.76};
@@ -96,7 +97,7 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   // the four sections in order, each with its fields, none twice
   ASSERT_EQ(j.size(), 4u);
   EXPECT_EQ(j.begin().key(), "ddpm");  // nlohmann's object keeps its keys sorted
-  EXPECT_EQ(j["model"].size(), 32u);
+  EXPECT_EQ(j["model"].size(), 33u);
   EXPECT_EQ(j["tudp"].size(), 26u);
   EXPECT_EQ(j["ddpm"].size(), 7u);
   EXPECT_EQ(j["train"].size(), 24u);
@@ -107,6 +108,7 @@ TEST(ConfigJsonTest, EveryFieldRoundTripsThroughConfigJson) {
   EXPECT_EQ(back.train.start_weight, 3);
   EXPECT_EQ(back.tudp.field_other_fraction, 0.25);
   EXPECT_TRUE(back.model.context_first);
+  EXPECT_EQ(back.model.scene_language_layers, 2);
   EXPECT_EQ(back.model.workspace_lo, c.model.workspace_lo);
   EXPECT_EQ(back.model.cameras, c.model.cameras);
   EXPECT_EQ(back.model.anchor_target, "interaction");

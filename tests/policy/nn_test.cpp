@@ -117,6 +117,45 @@ TEST(NnTest, LanguageFilmStartsAsTheIdentityAndThenMakesTheSceneDependOnTheInstr
   EXPECT_FALSE(torch::allclose(film->forward(top).anchor, film->forward(middle).anchor));
 }
 
+TEST(NnTest, SceneLanguageLayersStartAsTheIdentityAndThenMakeTheSceneReadTheInstruction) {
+  ModelConfig c = tiny_model();
+  torch::manual_seed(5);
+  Encoder plain(c, 10);
+  c.scene_language_layers = 2;
+  torch::manual_seed(5);
+  Encoder reads(c, 10);  // the same weights as plain's, and the layers registered after them
+  ASSERT_TRUE(reads->scene_language);
+  EXPECT_EQ(reads->scene_language->size(), 2u);
+  EXPECT_FALSE(plain->scene_language);
+  torch::NoGradGuard g;
+  const Batch top = one_observation({1, 2, 3}), middle = one_observation({1, 4, 3});
+  // new layers change nothing: the plain encoder's tokens and anchors, whatever the words
+  const Encoded p = plain->forward(top), r = reads->forward(top);
+  EXPECT_TRUE(torch::equal(r.scene, p.scene));
+  EXPECT_TRUE(torch::equal(r.anchor, p.anchor));
+  EXPECT_TRUE(torch::equal(reads->forward(middle).scene, r.scene));
+  // with weights in the output layers every scene token and every anchor of the finer grid depends on
+  // which words it read; the past poses' anchors (after the scene's) do not
+  for (const auto& layer : *reads->scene_language) {
+    auto* l = layer->as<SceneLanguageLayer>();
+    l->words_attn->wo->weight.normal_(0.0, 0.5);
+    l->ff2->weight.normal_(0.0, 0.5);
+  }
+  const Encoded a = reads->forward(top), b = reads->forward(middle);
+  const int64_t n_scene = a.scene.size(1), n_fine = a.anchor.size(1) - c.history;
+  EXPECT_EQ(n_fine, 4 * n_scene);                                               // anchor_stride 4
+  const torch::Tensor scene_moved = (a.scene - b.scene).abs().amax(-1) > 1e-6;  // [1, N]
+  const torch::Tensor anchor_moved = (a.anchor - b.anchor).abs().amax(-1) > 1e-6;
+  EXPECT_TRUE(scene_moved.all().item<bool>());
+  EXPECT_TRUE(anchor_moved.narrow(1, 0, n_fine).all().item<bool>());
+  EXPECT_FALSE(anchor_moved.narrow(1, n_fine, c.history).any().item<bool>());
+  // the padding after the words is not read: its embeddings changed, the tokens are the same
+  reads->word_pos.narrow(0, 3, reads->word_pos.size(0) - 3).normal_(0.0, 1.0);
+  EXPECT_TRUE(torch::allclose(reads->forward(top).scene, a.scene, 1e-5, 1e-6));
+  reads->word_pos.narrow(0, 0, 1).normal_(0.0, 1.0);
+  EXPECT_FALSE(torch::allclose(reads->forward(top).scene, a.scene, 1e-5, 1e-6));
+}
+
 TEST(NnTest, ContextFirstReadsTheInstructionBeforeTheScene) {
   // one fusion layer written out in both orders: model.context_first gives context, then scene, then
   // the feed-forward; the default scene, then context

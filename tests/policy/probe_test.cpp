@@ -79,6 +79,55 @@ TEST(ProbeTest, RowsPerKeyframeAndPerVariationSplitWhatTheTasksRowPools) {
   EXPECT_EQ(variations[2].keyframe, -1);
 }
 
+TEST(ProbeTest, TheStartKeyframesAreTheSamplesAtTheStartPoseAlone) {
+  // two drawer episodes of three keyframes whose first is 8 / 10 cm off, the rest 1 cm; a close_jar
+  // episode's second keyframe (not at the start) 20 cm off, and its first 3 cm
+  std::vector<Sample> samples;
+  std::vector<PolicyOutput> predicted;
+  const double err[2][3] = {{8, 1, 1}, {10, 1, 1}};
+  auto add = [&](Sample s, int keyframe, double cm) {
+    s.observation.gripper_history.assign(static_cast<size_t>(keyframe) + 1, sim::Pose::Identity());
+    samples.push_back(s);
+    predicted.push_back(off_by(s, cm));
+  };
+  for (int e = 0; e < 2; ++e) {
+    for (int k = 0; k < 3; ++k) add(sample("open_drawer", e, 0, 0.9 + 0.1 * k), k, err[e][k]);
+  }
+  add(sample("close_jar", 0, 1, 0.8), 0, 3);
+  add(sample("close_jar", 0, 1, 0.9), 1, 20);
+
+  const auto first = start_keyframe_errors(samples, predicted);
+  ASSERT_EQ(first.size(), 3U);
+  EXPECT_EQ(first[0].task, "close_jar");
+  EXPECT_EQ(first[0].samples, 1);
+  EXPECT_NEAR(first[0].position_median_cm, 3.0, 1e-9);
+  EXPECT_EQ(first[1].task, "open_drawer");
+  EXPECT_EQ(first[1].samples, 2);
+  EXPECT_NEAR(first[1].position_median_cm, 9.0, 1e-9);
+  EXPECT_EQ(first[2].task, "all");
+  EXPECT_EQ(first[2].samples, 3);
+  // the same figures as keyframe_errors over the start samples copied out
+  std::vector<Sample> starts;
+  std::vector<PolicyOutput> outputs;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    if (!at_episode_start(samples[i].observation)) continue;
+    starts.push_back(samples[i]);
+    outputs.push_back(predicted[i]);
+  }
+  const auto copied = keyframe_errors(starts, outputs);
+  ASSERT_EQ(copied.size(), first.size());
+  for (size_t i = 0; i < first.size(); ++i) EXPECT_EQ(to_json(first[i]), to_json(copied[i])) << first[i].task;
+
+  // no start sample: no rows; predictions that do not match the samples: named
+  EXPECT_TRUE(start_keyframe_errors({samples.back()}, {predicted.back()}).empty());
+  try {
+    start_keyframe_errors(samples, {predicted.front()});
+    ADD_FAILURE() << "one prediction for eight samples accepted";
+  } catch (const InputError& e) {
+    EXPECT_STREQ(e.what(), "start_keyframe_errors: 1 predictions for 8 samples");
+  }
+}
+
 TEST(ProbeTest, TheGroupIsOneOfThreeNames) {
   for (ProbeGroup g : {ProbeGroup::kTask, ProbeGroup::kKeyframe, ProbeGroup::kVariation}) {
     EXPECT_EQ(parse_probe_group(to_string(g)), g);
