@@ -187,9 +187,11 @@ KeyframeErrors keyframe_errors_from_json(const std::string& task, const nlohmann
 
 std::vector<KeyframeErrors> start_keyframe_errors(const std::vector<Sample>& samples,
                                                   const std::vector<PolicyOutput>& predicted) {
-  const auto at_start = [](const Sample& s) { return at_episode_start(s.observation); };
-  if (samples.size() == predicted.size() && std::none_of(samples.begin(), samples.end(), at_start)) return {};
-  return errors_of_kept(samples, predicted, ProbeGroup::kTask, at_start, "start_keyframe_errors");
+  std::vector<KeyframeErrors> rows = errors_of_kept(
+      samples, predicted, ProbeGroup::kTask, [](const Sample& s) { return at_episode_start(s.observation); },
+      "start_keyframe_errors");
+  if (rows.back().samples == 0) return {};  // only "all", over none
+  return rows;
 }
 
 }  // namespace tudp::policy
