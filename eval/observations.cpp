@@ -27,6 +27,7 @@ namespace fs = std::filesystem;
 SampleOptions training_sample_options(const policy::PolicyConfig& config, std::vector<std::string> tasks,
                                       const fs::path& urdf) {
   SampleOptions so = sample_options(config.model, std::move(tasks));
+  so.encode_for = config.model;
   if (config.train.turns_objects()) {
     so.object_ids_from = tasks::first_object_id(
         std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(urdf)));
@@ -150,7 +151,16 @@ std::vector<policy::Sample> load_training_samples(const fs::path& data, const Sa
       if (o.max_episodes >= 0 && used >= o.max_episodes) break;
       ++used;
       ++read;
+      const size_t first = out.size();
       append_episode_samples(tasks::read_episode(dir), dir, o, out);
+      if (o.encode_for) {
+        try {
+          for (size_t i = first; i < out.size(); ++i)
+            policy::encode_cameras(out[i].observation, *o.encode_for);
+        } catch (const InputError& e) {
+          throw InputError("episode '" + dir.string() + "': " + e.what());
+        }
+      }
     }
   }
   if (episodes_read) *episodes_read = read;

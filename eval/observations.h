@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,13 +26,18 @@ struct SampleOptions {
   // (tasks::first_object_id of the robot the dataset was made with); 0: none (what training needs
   // only for train.object_yaw_deg and object_shift_m)
   std::int32_t object_ids_from = 0;
+  // set: each sample's cameras encoded for this model as its episode is read (policy::encode_cameras),
+  // the full-size images dropped (a third of the memory; what the model computes is the same); unset:
+  // the observations as stored
+  std::optional<policy::ModelConfig> encode_for;
 };
 
 // the samples a model of `model` reads (its cameras, image size and history), of `tasks` (empty: all)
 SampleOptions sample_options(const policy::ModelConfig& model, std::vector<std::string> tasks = {});
 
-// What a training of `config` reads: sample_options of its model, and the object masks (from the ids
-// of tasks::first_object_id of the robot at `urdf`) when its augmentation needs them
+// What a training of `config` reads: sample_options of its model, the object masks (from the ids of
+// tasks::first_object_id of the robot at `urdf`) when its augmentation needs them, and the cameras
+// encoded for its model as they are read
 SampleOptions training_sample_options(const policy::PolicyConfig& config, std::vector<std::string> tasks,
                                       const std::filesystem::path& urdf);
 

@@ -6,6 +6,7 @@
 #include <torch/torch.h>
 
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "policy/config.h"
@@ -29,9 +30,10 @@ ModelConfig with_position_bounds(const ModelConfig& c, const std::vector<Sample>
 // [C, 6, S, S] rgb and normalised xyz of an observation's cameras, in the config's camera order
 void observation_image(const Observation& o, const ModelConfig& c, float* out);
 
-// the batch of these observations (targets too when given)
+// the batch of these observations (targets too when given); `row_written(i)`, when given, once row
+// i's images are in the batch (a caller may then free observation i's pixels)
 nn::Batch make_batch(const std::vector<const Observation*>& obs,
                      const std::vector<const sim::Action*>& targets, const Vocabulary& vocabulary,
-                     const ModelConfig& c);
+                     const ModelConfig& c, const std::function<void(size_t)>& row_written = {});
 
 }  // namespace tudp::policy

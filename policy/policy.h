@@ -33,8 +33,22 @@ struct CameraObservation {
   std::vector<std::uint8_t> object;
 };
 
+// An observation's cameras as one model reads them (policy::encode_cameras): each camera's rgb and
+// normalised points area-averaged to the encoder's size, and its object mask at that size. A training
+// set keeps this in place of the full-size images (about 0.4 MB a sample with four cameras at 128 px
+// and an encoder of 64, against 1.3 MB); a model of other sizes or another workspace refuses it.
+struct EncodedCameras {
+  int encoder_size = 0;  // 0: not encoded, the cameras' images are what a model reads
+  int image_size = 0;    // the cameras' size before
+  sim::Vec3 workspace_lo = sim::Vec3::Zero(), workspace_hi = sim::Vec3::Zero();  // the points' normalisation
+  std::vector<float> image;          // [cameras, 6, S, S]: rgb in [0, 1], then xyz in workspace units
+  std::vector<std::uint8_t> object;  // [cameras, S, S]; empty: the cameras had no object masks
+};
+
 struct Observation {
+  // once encoded (`encoded.encoder_size` > 0), each camera keeps its name and size and no pixels
   std::vector<CameraObservation> cameras;
+  EncodedCameras encoded;
   // the TCP at the episode start and after each keyframe action so far, oldest first (the model uses
   // the last ModelConfig::history of them)
   std::vector<sim::Pose> gripper_history;

@@ -6,6 +6,7 @@
 #include <optional>
 #include <vector>
 
+#include "policy/config.h"
 #include "policy/policy.h"
 
 namespace tudp::policy {
@@ -23,5 +24,14 @@ struct Sample {
   // the observation's instruction only
   std::vector<std::string> paraphrases;
 };
+
+// `o`'s cameras as a model of `c` reads them, in place of their images (Observation::encoded): what
+// such a model computes from `o` is the same to the bit, and the full-size pixels are freed. Throws
+// InputError naming what does not match when `o` is not an observation of `c`'s cameras and size.
+void encode_cameras(Observation& o, const ModelConfig& c);
+
+// Frees the pixels `o` holds, encoded or not, keeping the rest (a training's samples once they are
+// its tensors: their instructions, poses and targets are what its probes report by)
+void release_images(Observation& o);
 
 }  // namespace tudp::policy

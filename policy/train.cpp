@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "policy/data.h"
@@ -25,7 +26,10 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-nn::Batch whole_dataset(const std::vector<Sample>& samples, const Vocabulary& v, const ModelConfig& c) {
+// `release`, when given, is `samples`: each sample's pixels are freed once its row is written, so
+// that the images are held once, not twice, while the tensors fill
+nn::Batch whole_dataset(const std::vector<Sample>& samples, const Vocabulary& v, const ModelConfig& c,
+                        std::vector<Sample>* release = nullptr) {
   std::vector<const Observation*> obs;
   std::vector<const sim::Action*> targets;
   size_t paraphrases = 0;
@@ -35,7 +39,17 @@ nn::Batch whole_dataset(const std::vector<Sample>& samples, const Vocabulary& v,
     targets.push_back(&s.target);
     paraphrases = std::max(paraphrases, s.paraphrases.size());
   }
-  nn::Batch b = make_batch(obs, targets, v, c);
+  std::function<void(size_t)> written;
+  if (release) {
+    written = [release](size_t i) {
+      release_images((*release)[i].observation);
+#if defined(__GLIBC__)
+      // glibc keeps freed pixels (each under its growing mmap threshold) in its heap; give them back
+      if (i % 256 == 255) malloc_trim(0);
+#endif
+    };
+  }
+  nn::Batch b = make_batch(obs, targets, v, c, written);
   for (size_t i = 0; i < samples.size(); ++i) {
     if (!samples[i].focus) continue;
     const auto y = normalize_position(*samples[i].focus, c);
@@ -269,7 +283,7 @@ TrainReport train_samples(const std::vector<Sample>& samples, std::vector<Sample
   prepare_cpu_runtime(config.train.threads);
   const torch::Device device = choose_device(config.train.device);
   create_output_directory(options.out, "training directory (--out)");
-  const nn::Batch data = whole_dataset(samples, vocabulary, config.model);
+  const nn::Batch data = whole_dataset(samples, vocabulary, config.model, release);
   const BatchDraw draw(samples, config.train.start_weight);
   if (config.train.turns_objects() && !data.object.defined()) {
     throw InputError(
@@ -292,7 +306,6 @@ TrainReport train_samples(const std::vector<Sample>& samples, std::vector<Sample
   for (size_t i : train_rows) train_probe.push_back(samples[i]);
   if (release) {
     std::vector<Sample>().swap(*release);
-    // glibc keeps the freed images (each under its growing mmap threshold) in its heap; give them back
 #if defined(__GLIBC__)
     malloc_trim(0);
 #endif

@@ -329,6 +329,81 @@ TEST(TrainTest, AugmentationMovesWhatItSaysAndNothingElse) {
 // train.object_yaw_deg and object_shift_m: on the rows at an episode's start the objects' points turn
 // rigidly and shift, the target (position and rotation) with them; the robot's, the table's and the
 // floor's points, the heights, the past poses and every later row stay
+std::string file_bytes(const fs::path& f) {
+  std::ifstream in(f, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// eval::SampleOptions::encode_for (what a training reads): the cameras as the model reads them in
+// place of their pixels, the same batch to the bit, the same training, and no other model reads them
+TEST(TrainTest, SamplesEncodedAsTheyAreReadMakeTheSameBatchAndTheSameTraining) {
+  PolicyConfig c = small_config("tudp", 4);
+  c.train.object_yaw_deg = 20;  // the object masks are read and used
+  c.train.object_shift_m = 0.05;
+  eval::SampleOptions so;
+  so.cameras = {"front", "wrist"};
+  so.image_size = 64;
+  so.object_ids_from = tasks::first_object_id(
+      std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(testing::panda_urdf())));
+  const auto raw = eval::load_training_samples(dataset(), so);
+  so.encode_for = c.model;
+  auto encoded = eval::load_training_samples(dataset(), so);
+  ASSERT_EQ(encoded.size(), raw.size());
+  const Observation& first = encoded.front().observation;
+  EXPECT_EQ(first.encoded.encoder_size, 32);
+  EXPECT_EQ(first.encoded.image.size(), 2U * 6 * 32 * 32);
+  EXPECT_EQ(first.encoded.object.size(), 2U * 32 * 32);
+  ASSERT_EQ(first.cameras.size(), 2U);
+  EXPECT_EQ(first.cameras[1].name, "wrist");
+  EXPECT_TRUE(first.cameras[0].rgb.empty() && first.cameras[0].points_W.empty() &&
+              first.cameras[0].depth.empty() && first.cameras[0].object.empty());
+  EXPECT_EQ(first.instruction, raw.front().observation.instruction);
+
+  const nn::Batch a = sample_batch(raw, c.model), b = sample_batch(encoded, c.model);
+  EXPECT_TRUE(torch::equal(a.image, b.image));
+  ASSERT_TRUE(a.object.defined() && b.object.defined());
+  EXPECT_TRUE(torch::equal(a.object, b.object));
+  EXPECT_GT(b.object.sum().item<int64_t>(), 0);  // the drawer's pixels are there
+  EXPECT_TRUE(torch::equal(a.history, b.history));
+  EXPECT_TRUE(torch::equal(a.words, b.words));
+  EXPECT_TRUE(torch::equal(a.target, b.target));
+
+  // another encoder size, or another workspace, refuses them by name
+  ModelConfig other = c.model;
+  other.encoder_size = 16;
+  try {
+    sample_batch(encoded, other);
+    ADD_FAILURE() << "a model of encoder_size 16 read samples encoded for 32";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("encoder_size 32"), std::string::npos) << e.what();
+  }
+  other = c.model;
+  other.workspace_hi.z() += 0.1;
+  EXPECT_THROW(sample_batch(encoded, other), InputError);
+
+  // trained from them, released as their rows are written: the same checkpoint, byte for byte
+  TrainOptions o;
+  o.progress = false;
+  o.out = scratch("from_pixels");
+  const TrainReport from_pixels = train_policy(raw, eval::task_vocabulary(), c, o);
+  o.out = scratch("from_encoded");
+  const TrainReport from_encoded = train_policy(std::move(encoded), eval::task_vocabulary(), c, o);
+  EXPECT_EQ(from_encoded.last_loss, from_pixels.last_loss);
+  EXPECT_TRUE(file_bytes(from_encoded.checkpoint) == file_bytes(from_pixels.checkpoint));
+
+  // released pixels are not read as an image
+  Observation gone = raw.front().observation;
+  release_images(gone);
+  EXPECT_TRUE(gone.cameras[0].rgb.empty());
+  EXPECT_THROW(check_observation(gone, c.model.cameras, c.model.image_size), InputError);
+  Sample encoded_gone = raw.front();
+  encode_cameras(encoded_gone.observation, c.model);
+  release_images(encoded_gone.observation);
+  EXPECT_THROW(sample_batch({encoded_gone}, c.model), InputError);
+}
+
 TEST(TrainTest, TheObjectsAugmentationMovesTheObjectsAndTheTargetAlone) {
   eval::SampleOptions so;
   so.cameras = {"front", "wrist"};
