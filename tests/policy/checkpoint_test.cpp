@@ -30,13 +30,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace train_fixture;
 
-std::string bytes(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // a checkpoint written before a setting existed loads as what it was trained with, not as today's default
 TEST(TrainTest, OlderCheckpointsKeepTheSettingsTheyWereTrainedWith) {
   const nlohmann::json meta = {
@@ -99,9 +92,9 @@ TEST(TrainTest, SaveLoadGivesIdenticalOutputsAndResumeEqualsOneRun) {
     TrainOptions twice = whole;
     twice.out = scratch("twice_" + method);
     train_policy(data, vocab, small_config(method, 12), twice);
-    const std::string written = bytes(a.checkpoint);
+    const std::string written = file_bytes(a.checkpoint);
     EXPECT_GT(written.size(), 1000U);
-    EXPECT_TRUE(bytes(twice.out / "last.ckpt") == written) << method << ": the same bytes";
+    EXPECT_TRUE(file_bytes(twice.out / "last.ckpt") == written) << method << ": the same bytes";
     EXPECT_NE(x, pa->act(o, Seed{43}).action.to_array()) << method << ": another seed, another draw";
     // LoadOptions::anchor_window: the readout of the same weights averages fewer anchors, and a
     // window of 0 is the checkpoint's own readout (trained without one)

@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <fstream>
+#include <sstream>
 
 #include "eval/observations.h"
 #include "sim/rng.h"
@@ -72,6 +74,13 @@ fs::path scratch(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("tudp_train_test_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(p);
   return p;
+}
+
+std::string file_bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 double median_error(Policy& p, const std::vector<Sample>& data) {

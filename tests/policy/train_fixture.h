@@ -22,6 +22,8 @@ std::vector<Sample> samples();
 PolicyConfig small_config(const std::string& method, int steps);
 // an empty scratch directory of this process
 std::filesystem::path scratch(const std::string& name);
+// the whole file's bytes (empty when it cannot be read)
+std::string file_bytes(const std::filesystem::path& file);
 // the median distance (m) between predicted and demonstrated keyframe positions on the samples
 double median_error(Policy& p, const std::vector<Sample>& data);
 

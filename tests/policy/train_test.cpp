@@ -329,13 +329,6 @@ TEST(TrainTest, AugmentationMovesWhatItSaysAndNothingElse) {
 // train.object_yaw_deg and object_shift_m: on the rows at an episode's start the objects' points turn
 // rigidly and shift, the target (position and rotation) with them; the robot's, the table's and the
 // floor's points, the heights, the past poses and every later row stay
-std::string file_bytes(const fs::path& f) {
-  std::ifstream in(f, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 // eval::SampleOptions::encode_for (what a training reads): the cameras as the model reads them in
 // place of their pixels, the same batch to the bit, the same training, and no other model reads them
 TEST(TrainTest, SamplesEncodedAsTheyAreReadMakeTheSameBatchAndTheSameTraining) {
