@@ -113,10 +113,10 @@ bool has_object_masks(const Observation& o, const ModelConfig& c) {
 }
 
 // [C, S, S] of `o`'s object masks at the encoder's size: an encoder pixel is an object's when most
-// of the image pixels it averages are
+// of the image pixels it averages are. An encoded observation's are copied as they are: the caller
+// has read its image with observation_image, which checks the encoding, and has_object_masks
 void object_mask(const Observation& o, const ModelConfig& c, std::uint8_t* out) {
   if (o.encoded.encoder_size > 0) {
-    check_encoding(o.encoded, c);
     std::copy(o.encoded.object.begin(), o.encoded.object.end(), out);
     return;
   }

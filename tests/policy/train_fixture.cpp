@@ -4,10 +4,12 @@
 
 #include <algorithm>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include "eval/observations.h"
 #include "sim/rng.h"
+#include "tasks/env.h"
 #include "tasks/generate.h"
 #include "tests/sim/test_assets.h"
 
@@ -63,11 +65,19 @@ PolicyConfig small_config(const std::string& method, int steps) {
   return c;
 }
 
-std::vector<Sample> samples() {
+eval::SampleOptions sample_options(bool object_masks) {
   eval::SampleOptions o;
   o.cameras = {"front", "wrist"};
   o.image_size = 64;
-  return eval::load_training_samples(dataset(), o);
+  if (object_masks) {
+    o.object_ids_from = tasks::first_object_id(
+        std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(testing::panda_urdf())));
+  }
+  return o;
+}
+
+std::vector<Sample> samples() {
+  return eval::load_training_samples(dataset(), sample_options());
 }
 
 fs::path scratch(const std::string& name) {

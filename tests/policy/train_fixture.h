@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "eval/observations.h"
 #include "policy/config.h"
 #include "policy/policy.h"
 #include "policy/sample.h"
@@ -16,9 +17,13 @@ namespace tudp::policy::train_fixture {
 const std::filesystem::path& dataset();
 // 5 scripted demos of open_drawer's val split (never trained on), same cameras and size
 const std::filesystem::path& val_dataset();
-// the training samples of dataset()
+// how dataset()'s samples are read: its front and wrist cameras at 64 px, and with `object_masks`
+// each camera's mask of the task's objects (the first object id after the Panda's links), which
+// train.object_yaw_deg and object_shift_m need
+eval::SampleOptions sample_options(bool object_masks = false);
+// the training samples of dataset(), read with sample_options()
 std::vector<Sample> samples();
-// a small model over those cameras (encoder 32, batch 16, lr 1e-3, 2 threads, cpu)
+// a small model over those cameras (encoder 32, batch 16, lr 1e-3, one thread, cpu)
 PolicyConfig small_config(const std::string& method, int steps);
 // an empty scratch directory of this process
 std::filesystem::path scratch(const std::string& name);

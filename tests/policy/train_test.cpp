@@ -20,10 +20,7 @@
 #include "policy/trainer.h"
 #include "sim/angles.h"
 #include "sim/error.h"
-#include "tasks/env.h"
-#include "tasks/generate.h"
 #include "tests/policy/train_fixture.h"
-#include "tests/sim/test_assets.h"
 
 namespace tudp::policy {
 namespace {
@@ -326,20 +323,13 @@ TEST(TrainTest, AugmentationMovesWhatItSaysAndNothingElse) {
   }
 }
 
-// train.object_yaw_deg and object_shift_m: on the rows at an episode's start the objects' points turn
-// rigidly and shift, the target (position and rotation) with them; the robot's, the table's and the
-// floor's points, the heights, the past poses and every later row stay
 // eval::SampleOptions::encode_for (what a training reads): the cameras as the model reads them in
 // place of their pixels, the same batch to the bit, the same training, and no other model reads them
 TEST(TrainTest, SamplesEncodedAsTheyAreReadMakeTheSameBatchAndTheSameTraining) {
   PolicyConfig c = small_config("tudp", 4);
   c.train.object_yaw_deg = 20;  // the object masks are read and used
   c.train.object_shift_m = 0.05;
-  eval::SampleOptions so;
-  so.cameras = {"front", "wrist"};
-  so.image_size = 64;
-  so.object_ids_from = tasks::first_object_id(
-      std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(testing::panda_urdf())));
+  eval::SampleOptions so = sample_options(true);
   const auto raw = eval::load_training_samples(dataset(), so);
   so.encode_for = c.model;
   auto encoded = eval::load_training_samples(dataset(), so);
@@ -397,13 +387,11 @@ TEST(TrainTest, SamplesEncodedAsTheyAreReadMakeTheSameBatchAndTheSameTraining) {
   EXPECT_THROW(sample_batch({encoded_gone}, c.model), InputError);
 }
 
+// train.object_yaw_deg and object_shift_m: on the rows at an episode's start the objects' points turn
+// rigidly and shift, the target (position and rotation) with them; the robot's, the table's and the
+// floor's points, the heights, the past poses and every later row stay
 TEST(TrainTest, TheObjectsAugmentationMovesTheObjectsAndTheTargetAlone) {
-  eval::SampleOptions so;
-  so.cameras = {"front", "wrist"};
-  so.image_size = 64;
-  so.object_ids_from = tasks::first_object_id(
-      std::make_shared<const sim::RobotModel>(sim::RobotModel::from_urdf_file(testing::panda_urdf())));
-  const auto data = eval::load_training_samples(dataset(), so);
+  const auto data = eval::load_training_samples(dataset(), sample_options(true));
   PolicyConfig c = small_config("tudp", 1);
   c.train.object_yaw_deg = 30;
   c.train.object_shift_m = 0.05;
